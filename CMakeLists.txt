@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.16)
+project(FW-ORB-SLAM VERSION 0.1 LANGUAGES CXX)
+
+# Monocular visual SLAM for flapping-wing flying robots. See README.md.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Executables land in <build>/bin so tests and scripts find them in one place.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(FWSLAM_BUILD_TESTS "Build the GoogleTest suite" ON)
+set(FWSLAM_SANITIZE "" CACHE STRING
+    "Sanitizers to build with: empty, 'address,undefined' or 'thread'")
+
+add_compile_options(-Wall -Wextra)
+if(FWSLAM_SANITIZE)
+  add_compile_options(-fsanitize=${FWSLAM_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${FWSLAM_SANITIZE})
+endif()
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio video
+             calib3d features2d ximgproc)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
+find_package(Threads REQUIRED)
+
+include(cmake/fwslam_helpers.cmake)
+
+# Our own SLAM-agnostic libraries (each its own target).
+foreach(lib bow)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/Thirdparty/${lib}/CMakeLists.txt)
+    add_subdirectory(Thirdparty/${lib})
+  endif()
+endforeach()
+
+# Modules, in dependency order (a module links only modules listed before it).
+set(FWSLAM_MODULES core geometry preprocess features map optimization
+    place_recognition slam io synth)
+set(FWSLAM_PRESENT_MODULES "")
+foreach(module ${FWSLAM_MODULES})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
+    add_subdirectory(src/${module})
+    list(APPEND FWSLAM_PRESENT_MODULES fwslam_${module})
+  endif()
+endforeach()
+
+# The umbrella target `fwslam` that applications link.
+add_library(fwslam INTERFACE)
+target_link_libraries(fwslam INTERFACE ${FWSLAM_PRESENT_MODULES})
+
+add_subdirectory(Examples)
+
+if(FWSLAM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,183 @@
+#include "fwslam/io/settings_reader.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "fwslam/core/error.h"
+
+namespace fwslam {
+namespace {
+
+std::string Describe(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+std::string RangeText(double min, double max) {
+  std::ostringstream out;
+  out << "must be in [" << min << ", " << max << "]";
+  return out.str();
+}
+
+}  // namespace
+
+SettingsReader::SettingsReader(const std::string& path) : path_(path) {
+  std::ifstream probe(path);
+  if (!probe) ThrowInputError(path, "cannot open settings file");
+  try {
+    storage_.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
+  } catch (const cv::Exception& e) {
+    ThrowInputError(path, "not a valid OpenCV YAML settings file (" + e.msg + ")");
+  }
+  if (!storage_.isOpened()) ThrowInputError(path, "not a valid OpenCV YAML settings file");
+}
+
+bool SettingsReader::Has(const std::string& key) const {
+  return !storage_[key].empty() && !storage_[key].isNone();
+}
+
+cv::FileNode SettingsReader::Node(const std::string& key) {
+  consumed_.insert(key);
+  return storage_[key];
+}
+
+bool SettingsReader::Read(const std::string& key, double* value, double min, double max) {
+  if (!Has(key)) return false;
+  const cv::FileNode node = Node(key);
+  if (!node.isReal() && !node.isInt()) {
+    AddError(key, "expected a number");
+    return false;
+  }
+  const double read = node.real();
+  if (!std::isfinite(read) || read < min || read > max) {
+    AddError(key, "value " + Describe(read) + " " + RangeText(min, max));
+    return false;
+  }
+  *value = read;
+  return true;
+}
+
+bool SettingsReader::Read(const std::string& key, int* value, int min, int max) {
+  if (!Has(key)) return false;
+  const cv::FileNode node = Node(key);
+  double read = 0;
+  if (node.isInt()) {
+    read = static_cast<int>(node);
+  } else if (node.isReal() && std::floor(node.real()) == node.real()) {
+    read = node.real();
+  } else {
+    AddError(key, "expected an integer");
+    return false;
+  }
+  if (read < min || read > max) {
+    AddError(key, "value " + Describe(read) + " " + RangeText(min, max));
+    return false;
+  }
+  *value = static_cast<int>(read);
+  return true;
+}
+
+bool SettingsReader::Read(const std::string& key, bool* value) {
+  if (!Has(key)) return false;
+  const cv::FileNode node = Node(key);
+  if (node.isInt()) {
+    const int read = static_cast<int>(node);
+    if (read == 0 || read == 1) {
+      *value = read == 1;
+      return true;
+    }
+  } else if (node.isString()) {
+    std::string text = static_cast<std::string>(node);
+    std::transform(text.begin(), text.end(), text.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (text == "true" || text == "false") {
+      *value = text == "true";
+      return true;
+    }
+  }
+  AddError(key, "expected a boolean (0/1 or true/false)");
+  return false;
+}
+
+bool SettingsReader::Read(const std::string& key, std::string* value,
+                          const std::set<std::string>& allowed) {
+  if (!Has(key)) return false;
+  const cv::FileNode node = Node(key);
+  if (!node.isString()) {
+    AddError(key, "expected a string");
+    return false;
+  }
+  const std::string read = static_cast<std::string>(node);
+  if (!allowed.empty() && !allowed.count(read)) {
+    std::string options;
+    for (const auto& option : allowed) options += (options.empty() ? "" : ", ") + option;
+    AddError(key, "value '" + read + "' is not one of: " + options);
+    return false;
+  }
+  *value = read;
+  return true;
+}
+
+bool SettingsReader::Read(const std::string& key, std::vector<double>* values) {
+  if (!Has(key)) return false;
+  const cv::FileNode node = Node(key);
+  std::vector<double> read;
+  if (node.isSeq()) {
+    for (const auto& element : node) {
+      if (!element.isReal() && !element.isInt()) {
+        AddError(key, "expected a list of numbers");
+        return false;
+      }
+      read.push_back(element.real());
+    }
+  } else if (node.isMap()) {
+    cv::Mat matrix;
+    try {
+      node >> matrix;
+    } catch (const cv::Exception&) {
+      matrix.release();
+    }
+    if (matrix.empty()) {
+      AddError(key, "expected a list of numbers or an OpenCV matrix");
+      return false;
+    }
+    matrix.convertTo(matrix, CV_64F);
+    read.assign(matrix.begin<double>(), matrix.end<double>());
+  } else {
+    AddError(key, "expected a list of numbers");
+    return false;
+  }
+  *values = read;
+  return true;
+}
+
+void SettingsReader::IgnorePrefix(const std::string& prefix) {
+  for (const auto& key : storage_.root().keys()) {
+    if (key.rfind(prefix, 0) == 0) consumed_.insert(key);
+  }
+}
+
+void SettingsReader::AddError(const std::string& key, const std::string& problem) {
+  errors_.push_back("key '" + key + "': " + problem);
+}
+
+void SettingsReader::ThrowIfErrors() const {
+  if (errors_.empty()) return;
+  std::string message;
+  for (const auto& error : errors_) message += (message.empty() ? "" : "; ") + error;
+  ThrowInputError(path_, message);
+}
+
+std::vector<std::string> SettingsReader::UnknownKeys() const {
+  std::vector<std::string> unknown;
+  for (const auto& key : storage_.root().keys()) {
+    if (!consumed_.count(key)) unknown.push_back(key);
+  }
+  return unknown;
+}
+
+}  // namespace fwslam
