@@ -38,3 +38,13 @@ function(fwslam_add_tool name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS})
 endfunction()
+
+# fwslam_add_sequence_fixture(NAME fw_synth-arguments...)
+# Renders a synthetic sequence into <build>/test_data/NAME once per ctest run,
+# as the CTest fixture seq_NAME; tests that read it declare
+#   set_tests_properties(my_test PROPERTIES FIXTURES_REQUIRED seq_NAME)
+function(fwslam_add_sequence_fixture name)
+  add_test(NAME render_${name}
+           COMMAND fw_synth ${ARGN} --out ${CMAKE_BINARY_DIR}/test_data/${name})
+  set_tests_properties(render_${name} PROPERTIES FIXTURES_SETUP seq_${name} TIMEOUT 300)
+endfunction()
