@@ -43,7 +43,7 @@ foreach(lib bow)
 endforeach()
 
 # Modules, in dependency order (a module links only modules listed before it).
-set(FWSLAM_MODULES core geometry preprocess features map optimization
+set(FWSLAM_MODULES core geometry preprocess features map matching optimization
     place_recognition slam io synth)
 set(FWSLAM_PRESENT_MODULES "")
 foreach(module ${FWSLAM_MODULES})
