@@ -109,11 +109,18 @@ class EvalTestCase(unittest.TestCase):
     def path(self, name):
         return os.path.join(self.dir, name)
 
-    def run_script(self, *args, tool=True):
-        command = [PYTHON, EVALUATE_ATE] + list(args)
+    def run_script(self, *args, tool=True, script=EVALUATE_ATE, env=None):
+        """Runs the script; tool=True passes --geodetic-tool; env replaces the
+        environment's FWSLAM_* variables (None: inherit)."""
+        command = [PYTHON, script] + list(args)
         if tool:
             command += ["--geodetic-tool", GEODETIC_TOOL]
-        return subprocess.run(command, capture_output=True, text=True, check=False)
+        environment = dict(os.environ)
+        if env is not None:
+            environment = {k: v for k, v in environment.items() if not k.startswith("FWSLAM_")}
+            environment.update(env)
+        return subprocess.run(command, capture_output=True, text=True, check=False,
+                              env=environment)
 
     def evaluate(self, *args):
         """Runs the script with --json; asserts success; returns the JSON."""
@@ -123,9 +130,9 @@ class EvalTestCase(unittest.TestCase):
         with open(out, encoding="utf-8") as f:
             return json.load(f)
 
-    def assert_input_error(self, expected_message, *args):
+    def assert_input_error(self, expected_message, *args, **kwargs):
         """The script fails with status 2 and exactly this one line on stderr."""
-        result = self.run_script(*args)
+        result = self.run_script(*args, **kwargs)
         self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
         self.assertEqual(result.stderr, f"evaluate_ate.py: {expected_message}\n")
         self.assertEqual(result.stdout, "")

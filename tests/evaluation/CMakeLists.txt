@@ -1,0 +1,31 @@
+# Tests of the trajectory evaluation: scripts/evaluate_ate.py (Python
+# unittest, one CTest test per module) and fw_geodetic's readers (GoogleTest).
+if(NOT TARGET fw_geodetic)
+  return()
+endif()
+
+set(FWSLAM_EVAL_PYTHON /usr/bin/python3)  # the interpreter with numpy and matplotlib
+set(FWSLAM_EVAL_PYTHON_TESTS test_alignment test_association test_evaluate_ate test_gps
+    test_input_errors)
+foreach(module ${FWSLAM_EVAL_PYTHON_TESTS})
+  add_test(NAME eval_${module}
+           COMMAND ${FWSLAM_EVAL_PYTHON} -m unittest ${module}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(eval_${module} PROPERTIES
+      TIMEOUT 120
+      LABELS evaluation
+      ENVIRONMENT "FWSLAM_BIN_DIR=$<TARGET_FILE_DIR:fw_geodetic>;FWSLAM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+endforeach()
+
+if(TARGET GeographicLib::GeographicLib)
+  set(FWSLAM_EVAL_GEOGRAPHICLIB GeographicLib::GeographicLib)
+else()
+  set(FWSLAM_EVAL_GEOGRAPHICLIB ${GeographicLib_LIBRARIES})
+endif()
+fwslam_add_gtest(test_gps_csv
+  SOURCES test_gps_csv.cc ${PROJECT_SOURCE_DIR}/Examples/Tools/fw_geodetic/gps_csv.cc
+  LIBS fwslam_core ${FWSLAM_EVAL_GEOGRAPHICLIB}
+  LABELS evaluation
+  TIMEOUT 60)
+target_include_directories(test_gps_csv PRIVATE ${PROJECT_SOURCE_DIR}/Examples/Tools/fw_geodetic
+                           ${GeographicLib_INCLUDE_DIRS})
