@@ -34,7 +34,7 @@ class Trajectory:
 
 def _read_text(path: str) -> List[str]:
     try:
-        with open(path, "r", encoding="utf-8") as f:
+        with open(path, "r", encoding="utf-8-sig") as f:
             return f.read().splitlines()
     except IsADirectoryError:
         raise EvalError(f"{path}: is a directory, not a file") from None

@@ -64,13 +64,15 @@ class UmeyamaTest(unittest.TestCase):
         errors = np.linalg.norm(s.apply(est) - self.p, axis=1)
         stats = error_stats(errors)
         # Isotropic 3-D noise: RMSE = sigma * sqrt(3); alignment absorbs 7 of 3N dof.
-        self.assertAlmostEqual(stats["rmse"], sigma * np.sqrt(3.0), delta=0.03 * sigma * np.sqrt(3.0))
+        expected = sigma * np.sqrt(3.0)
+        self.assertAlmostEqual(stats["rmse"], expected, delta=0.03 * expected)
         self.assertAlmostEqual(s.scale, 3.0, delta=3.0 * 1e-3)
         self.assertAlmostEqual(stats["rmse"] ** 2, stats["mean"] ** 2 + stats["std"] ** 2,
                                delta=1e-12)
 
     def test_rejects_too_few_pairs_and_a_still_estimate(self):
-        with self.assertRaisesRegex(EvalError, "^only 2 pose pairs: sim3 alignment needs at least 3$"):
+        with self.assertRaisesRegex(EvalError,
+                                    "^only 2 pose pairs: sim3 alignment needs at least 3$"):
             align(self.p[:2], self.p[:2], "sim3")
         still = np.zeros((10, 3))
         with self.assertRaisesRegex(EvalError, "^the estimate does not move"):

@@ -112,7 +112,8 @@ class RpeTest(unittest.TestCase):
         self.assertEqual((j - i).tolist(), [3] * 7)
 
     def test_delta_parsing(self):
-        self.assertEqual((parse_rpe_delta("10f").value, parse_rpe_delta("10f").unit), (10.0, "frames"))
+        delta = parse_rpe_delta("10f")
+        self.assertEqual((delta.value, delta.unit), (10.0, "frames"))
         self.assertEqual(parse_rpe_delta("2.5 metres").unit, "m")
         for bad in ("10", "2.5f", "0m", "-3m", "5 km"):
             with self.assertRaisesRegex(EvalError, f"^--rpe {bad}: "):

@@ -1,11 +1,11 @@
 // fw_geodetic's readers (Examples/Tools/fw_geodetic/gps_csv.h): timestamp units,
 // column matching, and the ENU track reader that scripts do not exercise.
 
-#include <sstream>
-#include <string>
+#include <gtest/gtest.h>
 
 #include <GeographicLib/LocalCartesian.hpp>
-#include <gtest/gtest.h>
+#include <sstream>
+#include <string>
 
 #include "fwslam/core/error.h"
 #include "gps_csv.h"
@@ -38,9 +38,10 @@ std::string EnuError(const std::string& text) {
 }
 
 TEST(GpsCsv, ReadsColumnsByNameInAnyOrder) {
-  const auto fixes = Parse("alt, lon ,speed,Latitude,#ignored,TIME\n"
-                           "400.5,8.25,3,47.5,x,12.5\n"
-                           "401.5,8.5,3,47.75,y,13.0\n");
+  const auto fixes = Parse(
+      "alt, lon ,speed,Latitude,#ignored,TIME\n"
+      "400.5,8.25,3,47.5,x,12.5\n"
+      "401.5,8.5,3,47.75,y,13.0\n");
   ASSERT_EQ(fixes.size(), 2u);
   EXPECT_DOUBLE_EQ(fixes[1].t_s, 13.0);
   EXPECT_DOUBLE_EQ(fixes[1].latitude_deg, 47.75);
@@ -54,13 +55,16 @@ TEST(GpsCsv, TimestampUnits) {
                    1700000001.5);
   EXPECT_NEAR(Parse("t lat lon alt\n1700000000500000000 1 2 3\n")[0].t_s, 1700000000.5, 1e-6);
   // A relative nanosecond clock is detected by its step (0.1 s = 1e8 ns).
-  EXPECT_DOUBLE_EQ(Parse("t lat lon alt\n0 1 2 3\n100000000 1 2 3\n200000000 1 2 3\n")[2].t_s,
-                   0.2);
+  EXPECT_DOUBLE_EQ(Parse("t lat lon alt\n0 1 2 3\n100000000 1 2 3\n200000000 1 2 3\n")[2].t_s, 0.2);
   // Relative seconds at 10 Hz stay seconds.
   EXPECT_DOUBLE_EQ(Parse("t lat lon alt\n0 1 2 3\n0.1 1 2 3\n")[1].t_s, 0.1);
   // An explicit unit wins over detection.
   EXPECT_DOUBLE_EQ(Parse("timestamp [ms],lat,lon,alt\n1500,1,2,3\n")[0].t_s, 1.5);
   EXPECT_DOUBLE_EQ(Parse("#timestamp [s],lat,lon,alt\n1e12,1,2,3\n")[0].t_s, 1e12);
+}
+
+TEST(GpsCsv, ByteOrderMarkIsIgnored) {
+  EXPECT_DOUBLE_EQ(Parse("\xEF\xBB\xBFtimestamp,lat,lon,alt\n1,2,3,4\n")[0].latitude_deg, 2.0);
 }
 
 TEST(GpsCsv, CommentLinesBeforeTheHeader) {
@@ -91,7 +95,8 @@ TEST(EnuTrack, ReadsTumAndCsvAndRejectsBadLines) {
   EXPECT_EQ(samples[1].enu_m, Vec3(4, 5, 6));
   EXPECT_EQ(EnuError("1 2 3\n"),
             "enu.txt: line 1: expected at least 4 fields (t east north up), found 3");
-  EXPECT_EQ(EnuError("1 2 north 3\n"), "enu.txt: line 1, column 3 (north): 'north' is not a number");
+  EXPECT_EQ(EnuError("1 2 north 3\n"),
+            "enu.txt: line 1, column 3 (north): 'north' is not a number");
   EXPECT_EQ(EnuError("2 0 0 0\n1 0 0 0\n"),
             "enu.txt: line 2: timestamp 1 is not after the previous sample's (line 1)");
   EXPECT_EQ(EnuError("# empty\n"), "enu.txt: no samples (expected lines 't east north up')");

@@ -103,7 +103,8 @@ class InputErrorTest(EvalTestCase):
 
     def test_bad_rpe_delta(self):
         self.assert_input_error(
-            "--rpe 3km: expected a positive number with a unit, frames (e.g. 10f) or metres (e.g. 5m)",
+            "--rpe 3km: expected a positive number with a unit, frames (e.g. 10f) or "
+            "metres (e.g. 5m)",
             "--est", self.path("est.txt"), "--gt", self.path("est.txt"), "--rpe", "3km")
 
     def test_unwritable_outputs(self):

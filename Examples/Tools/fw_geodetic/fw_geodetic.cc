@@ -11,6 +11,8 @@
 //
 // Exit codes: 0 success, 2 bad arguments or bad input (one line on stderr).
 
+#include <GeographicLib/Constants.hpp>
+#include <GeographicLib/LocalCartesian.hpp>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -19,9 +21,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <GeographicLib/Constants.hpp>
-#include <GeographicLib/LocalCartesian.hpp>
 
 #include "fwslam/core/error.h"
 #include "gps_csv.h"
@@ -64,8 +63,9 @@ GeodeticFix ParseOrigin(const std::string& text) {
   }
   if (values.size() != 3) ThrowInputError("--origin", "'" + text + "' is not LAT,LON,ALT");
   if (std::abs(values[0]) > 90.0 || std::abs(values[1]) > 180.0) {
-    ThrowInputError("--origin", "'" + text + "' has a latitude outside [-90, 90] or a longitude "
-                                "outside [-180, 180]");
+    ThrowInputError("--origin", "'" + text +
+                                    "' has a latitude outside [-90, 90] or a longitude "
+                                    "outside [-180, 180]");
   }
   GeodeticFix origin;
   origin.latitude_deg = values[0];

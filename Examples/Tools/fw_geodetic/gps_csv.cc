@@ -93,8 +93,8 @@ HeaderColumn NormalizeColumn(const std::string& field) {
   const auto open = text.find_first_of("[(");
   if (open != std::string::npos) {
     const auto close = text.find_first_of("])", open);
-    column.unit = Lower(Trim(text.substr(open + 1, close == std::string::npos ? std::string::npos
-                                                                            : close - open - 1)));
+    column.unit = Lower(Trim(
+        text.substr(open + 1, close == std::string::npos ? std::string::npos : close - open - 1)));
     text = text.substr(0, open);
   }
   column.name = Lower(Trim(text));
@@ -121,9 +121,9 @@ bool MatchHeader(const std::string& name, const std::string& text, int line, Hea
       const auto& aliases = RoleAliases(role);
       if (std::find(aliases.begin(), aliases.end(), column.name) == aliases.end()) continue;
       if (header->column[role] >= 0) {
-        ThrowInputError(name, Where(line) + ": columns " + std::to_string(header->column[role] + 1) +
-                                  " and " + std::to_string(c + 1) + " both name the " +
-                                  RoleName(role));
+        ThrowInputError(name, Where(line) + ": columns " +
+                                  std::to_string(header->column[role] + 1) + " and " +
+                                  std::to_string(c + 1) + " both name the " + RoleName(role));
       }
       header->column[role] = c;
       if (role == kTime) header->time_unit = column.unit;
@@ -151,8 +151,8 @@ double SecondsPerTick(const std::string& name, const Header& header, const std::
   if (unit == "us") return 1e-6;
   if (unit == "ns") return 1e-9;
   if (!unit.empty()) {
-    ThrowInputError(name, Where(header.line) + ": timestamp unit '" + unit +
-                              "' is not one of s, ms, us, ns");
+    ThrowInputError(
+        name, Where(header.line) + ": timestamp unit '" + unit + "' is not one of s, ms, us, ns");
   }
   double max_abs = 0.0;
   for (double value : t) max_abs = std::max(max_abs, std::abs(value));
@@ -168,16 +168,22 @@ double SecondsPerTick(const std::string& name, const Header& header, const std::
   return nanoseconds ? 1e-9 : 1.0;
 }
 
+// Lines without a UTF-8 byte order mark (spreadsheet exports start with one).
 std::vector<std::string> ReadLines(std::istream& in) {
+  static const std::string kByteOrderMark = "\xEF\xBB\xBF";
   std::vector<std::string> lines;
   std::string line;
   while (std::getline(in, line)) lines.push_back(line);
+  if (!lines.empty() && lines.front().rfind(kByteOrderMark, 0) == 0) {
+    lines.front().erase(0, kByteOrderMark.size());
+  }
   return lines;
 }
 
 std::ifstream OpenOrThrow(const std::string& path) {
   std::error_code ignored;
-  if (std::filesystem::is_directory(path, ignored)) ThrowInputError(path, "is a directory, not a file");
+  if (std::filesystem::is_directory(path, ignored))
+    ThrowInputError(path, "is a directory, not a file");
   std::ifstream in(path);
   if (!in) ThrowInputError(path, "cannot open file for reading");
   return in;
@@ -213,11 +219,13 @@ std::vector<GeodeticFix> ParseGpsCsv(std::istream& in, const std::string& name,
       }
       MatchHeader(name, text, line, &header);
       double unused = 0.0;
-      const bool all_numeric = std::all_of(header.names.begin(), header.names.end(),
-                                           [&](const std::string& f) { return ParseNumber(f, &unused); });
+      const bool all_numeric =
+          std::all_of(header.names.begin(), header.names.end(),
+                      [&](const std::string& f) { return ParseNumber(f, &unused); });
       if (all_numeric) {
-        ThrowInputError(name, Where(line) + ": no header line naming the columns (e.g. "
-                                            "'timestamp,latitude,longitude,altitude')");
+        ThrowInputError(name, Where(line) +
+                                  ": no header line naming the columns (e.g. "
+                                  "'timestamp,latitude,longitude,altitude')");
       }
       CheckHeaderComplete(name, header);
       have_header = true;
@@ -234,19 +242,19 @@ std::vector<GeodeticFix> ParseGpsCsv(std::istream& in, const std::string& name,
     for (int role = 0; role < kRoleCount; ++role) {
       const int c = header.column[role];
       if (!ParseNumber(fields[c], &value[role])) {
-        ThrowInputError(name, Where(line, c, header.names[c]) + ": '" + fields[c] +
-                                  "' is not a number");
+        ThrowInputError(name,
+                        Where(line, c, header.names[c]) + ": '" + fields[c] + "' is not a number");
       }
     }
     if (std::abs(value[kLatitude]) > 90.0) {
-      ThrowInputError(name, Where(line, header.column[kLatitude], header.names[header.column[kLatitude]]) +
-                                ": latitude " + fields[header.column[kLatitude]] +
-                                " is outside [-90, 90]");
+      ThrowInputError(
+          name, Where(line, header.column[kLatitude], header.names[header.column[kLatitude]]) +
+                    ": latitude " + fields[header.column[kLatitude]] + " is outside [-90, 90]");
     }
     if (std::abs(value[kLongitude]) > 180.0) {
-      ThrowInputError(name, Where(line, header.column[kLongitude], header.names[header.column[kLongitude]]) +
-                                ": longitude " + fields[header.column[kLongitude]] +
-                                " is outside [-180, 180]");
+      ThrowInputError(
+          name, Where(line, header.column[kLongitude], header.names[header.column[kLongitude]]) +
+                    ": longitude " + fields[header.column[kLongitude]] + " is outside [-180, 180]");
     }
     if (!raw_t.empty() && !(value[kTime] > raw_t.back())) {
       ThrowInputError(name, Where(line) + ": timestamp " + fields[header.column[kTime]] +
@@ -259,7 +267,8 @@ std::vector<GeodeticFix> ParseGpsCsv(std::istream& in, const std::string& name,
   }
   if (!have_header) ThrowInputError(name, "empty file: no header and no GPS fixes");
   if (fixes.empty()) {
-    ThrowInputError(name, "no GPS fixes after the header (line " + std::to_string(header.line) + ")");
+    ThrowInputError(name,
+                    "no GPS fixes after the header (line " + std::to_string(header.line) + ")");
   }
   const double scale = SecondsPerTick(name, header, raw_t, options);
   for (auto& fix : fixes) fix.t_s *= scale;
