@@ -5,7 +5,8 @@ import unittest
 
 import numpy as np
 
-from eval_testing import EvalTestCase, flight, rotation, transform_poses, write_tum
+from eval_testing import (EvalTestCase, flight, quaternion_multiply, rotation, transform_poses,
+                          write_tum)
 
 
 class EvaluateAteGroundTruthTest(EvalTestCase):
@@ -93,6 +94,37 @@ class EvaluateAteGroundTruthTest(EvalTestCase):
         last_before_gap = t[t < 108.0][-1]
         covered = (t[-1] - 100.0) - (112.0 - last_before_gap)
         self.assertAlmostEqual(r["coverage"], covered / span, delta=1e-6)
+
+    def test_rpe_of_a_known_drift(self):
+        # 0.05 m/s of position drift, then 3 deg/s of yaw drift (world frame):
+        # over 15 frames (0.5 s) the relative errors are 0.025 m and 1.5 deg,
+        # whatever the SE(3) alignment.
+        drift = np.outer(self.t - self.t[0], [0.03, 0.0, -0.04])
+        write_tum(self.path("drift.txt"), self.t, self.p + drift, self.q)
+        r = self.evaluate("--est", self.path("drift.txt"), "--gt", self.path("gt.txt"),
+                          "--align", "se3", "--rpe", "15f")
+        self.assertEqual(r["rpe"]["pairs"], len(self.t) - 15)
+        self.assertAlmostEqual(r["rpe"]["trans_m"]["max"], 0.025, delta=1e-6)
+        self.assertAlmostEqual(r["rpe"]["trans_m"]["rmse"], 0.025, delta=1e-6)
+        self.assertLess(r["rpe"]["rot_deg"]["max"], 1e-5)
+
+        yaw = np.radians(3.0) * (self.t - self.t[0])
+        q_drift = np.stack([np.zeros_like(yaw), np.zeros_like(yaw), np.sin(yaw / 2),
+                            np.cos(yaw / 2)], axis=1)
+        write_tum(self.path("yaw.txt"), self.t, self.p, quaternion_multiply(q_drift, self.q))
+        r = self.evaluate("--est", self.path("yaw.txt"), "--gt", self.path("gt.txt"),
+                          "--align", "se3", "--rpe", "15f")
+        self.assertAlmostEqual(r["rpe"]["rot_deg"]["rmse"], 1.5, delta=1e-6)
+        self.assertAlmostEqual(r["rpe"]["rot_deg"]["max"], 1.5, delta=1e-6)
+
+    def test_collinear_flight_still_aligns(self):
+        # A straight, level flight (FW-01) leaves the roll about the line free.
+        p = np.outer(np.arange(len(self.t)) * 0.1, [0.6, 0.8, 0.0]) + [1.0, 2.0, 20.0]
+        write_tum(self.path("line.txt"), self.t, p, self.q)
+        est = self.write_estimate(scale=3.0, p=p)
+        r = self.evaluate("--est", est, "--gt", self.path("line.txt"))
+        self.assertLess(r["ate_m"]["max"], 1e-6)
+        self.assertAlmostEqual(r["scale"], 1.0 / 3.0, delta=1e-9)
 
     def test_plot_is_a_png_of_the_expected_size(self):
         import matplotlib.image

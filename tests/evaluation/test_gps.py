@@ -46,6 +46,23 @@ class GpsTest(EvalTestCase):
         self.assertEqual(r["rpe"]["mode"], "displacement")
         self.assertLess(r["rpe"]["trans_m"]["max"], 2e-3)
 
+    def test_max_dt_drops_poses_in_a_gps_outage(self):
+        # 10 Hz GPS with a 3 s outage from 104 s to 107 s: poses more than
+        # max_dt from both fixes around them are dropped (89 poses at 30 Hz lie
+        # inside it; 16 (36) on each side are within 0.55 s (1.21 s) of a fix);
+        # 2 s keeps all.
+        fixes = np.flatnonzero(((self.t[::3] <= 104.0) | (self.t[::3] >= 107.0))) * 3
+        write_gps(self.path("outage.csv"), self.t[fixes], self.p[fixes])
+        gps_t = self.t[fixes]
+        inside = self.t <= gps_t[-1]
+        nearest = np.abs(self.t[:, None] - gps_t[None, :]).min(axis=1)
+        for max_dt, dropped in ((0.55, 89 - 2 * 16), (1.21, 89 - 2 * 36), (2.0, 0)):
+            with self.subTest(max_dt=max_dt):
+                r = self.evaluate("--est", self.path("est.txt"), "--gps", self.path("outage.csv"),
+                                  "--max-dt", str(max_dt))
+                self.assertEqual(r["pairs"], int(np.sum(inside & (nearest <= max_dt))))
+                self.assertEqual(r["pairs"], int(np.sum(inside)) - dropped)
+
     def write_variant(self, name, header, separator, columns, nanoseconds=False,
                       line_end="\n", preamble=""):
         """Rewrites gps.csv with another header and column order. `columns`
