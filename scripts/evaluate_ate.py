@@ -36,6 +36,18 @@ EXIT_INPUT_ERROR = 2
 DEFAULT_MAX_DT_S = 1.0
 
 
+RESULTS_HELP = """results:
+  pairs      estimate poses paired with the reference
+  coverage   fraction of the reference's time span between paired poses,
+             gaps longer than --max-gap excluded
+  scale      the Sim(3) scale (1 for se3 and none)
+  ATE        rmse, mean, median, std, max of |reference - aligned estimate| (m)
+  RPE        with --rpe: over pairs DELTA paired poses apart (10f) or DELTA metres
+             of reference path apart (5m); against ground truth the relative
+             poses (translation m, rotation deg), against GPS the displacements
+             in the aligned frame (m)"""
+
+
 def positive_float(text: str) -> float:
     try:
         value = float(text)
@@ -57,7 +69,9 @@ def origin_triplet(text: str):
 
 
 def parse_args(argv):
-    parser = argparse.ArgumentParser(prog=PROGRAM, description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog=PROGRAM, description=__doc__,
+                                     epilog=RESULTS_HELP,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--est", required=True, help="estimated trajectory, TUM format")
     reference = parser.add_mutually_exclusive_group(required=True)
     reference.add_argument("--gps", help="GPS CSV (timestamp, latitude, longitude, altitude)")
