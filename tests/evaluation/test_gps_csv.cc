@@ -68,7 +68,8 @@ TEST(GpsCsv, ByteOrderMarkIsIgnored) {
 }
 
 TEST(GpsCsv, CommentLinesBeforeTheHeader) {
-  const auto fixes = Parse("# recorded by U-Dove\n#\n\ntime,lat,lon,alt\n# fix\n1,2,3,4\n");
+  const auto fixes =
+      Parse("# recorded by U-Dove\n# t is GPS time\n#\n\ntime,lat,lon,alt\n# fix\n1,2,3,4\n");
   ASSERT_EQ(fixes.size(), 1u);
   EXPECT_DOUBLE_EQ(fixes[0].altitude_m, 4.0);
 }

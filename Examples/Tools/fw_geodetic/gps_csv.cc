@@ -107,32 +107,40 @@ struct Header {
   std::string time_unit;
   bool comma = false;
   int line = 0;
+  std::string duplicate;  // the first role named twice, as an error message
 };
 
-// Assigns columns to roles; returns whether any column names a timestamp.
-bool MatchHeader(const std::string& name, const std::string& text, int line, Header* header) {
+// Assigns columns to roles (the first of duplicates wins; CheckHeaderComplete
+// reports them); returns how many roles were named.
+int MatchHeader(const std::string& text, int line, Header* header) {
   header->comma = text.find(',') != std::string::npos;
   header->names = SplitFields(text, header->comma);
   header->line = line;
   header->column.fill(-1);
+  header->duplicate.clear();
   for (int c = 0; c < static_cast<int>(header->names.size()); ++c) {
     const HeaderColumn column = NormalizeColumn(header->names[c]);
     for (int role = 0; role < kRoleCount; ++role) {
       const auto& aliases = RoleAliases(role);
       if (std::find(aliases.begin(), aliases.end(), column.name) == aliases.end()) continue;
       if (header->column[role] >= 0) {
-        ThrowInputError(name, Where(line) + ": columns " +
-                                  std::to_string(header->column[role] + 1) + " and " +
-                                  std::to_string(c + 1) + " both name the " + RoleName(role));
+        if (header->duplicate.empty()) {
+          header->duplicate = "columns " + std::to_string(header->column[role] + 1) + " and " +
+                              std::to_string(c + 1) + " both name the " + RoleName(role);
+        }
+        continue;
       }
       header->column[role] = c;
       if (role == kTime) header->time_unit = column.unit;
     }
   }
-  return header->column[kTime] >= 0;
+  return static_cast<int>(
+      std::count_if(header->column.begin(), header->column.end(), [](int c) { return c >= 0; }));
 }
 
 void CheckHeaderComplete(const std::string& name, const Header& header) {
+  if (!header.duplicate.empty())
+    ThrowInputError(name, Where(header.line) + ": " + header.duplicate);
   for (int role = 0; role < kRoleCount; ++role) {
     if (header.column[role] >= 0) continue;
     std::string looked, found;
@@ -182,8 +190,9 @@ std::vector<std::string> ReadLines(std::istream& in) {
 
 std::ifstream OpenOrThrow(const std::string& path) {
   std::error_code ignored;
-  if (std::filesystem::is_directory(path, ignored))
+  if (std::filesystem::is_directory(path, ignored)) {
     ThrowInputError(path, "is a directory, not a file");
+  }
   std::ifstream in(path);
   if (!in) ThrowInputError(path, "cannot open file for reading");
   return in;
@@ -213,11 +222,13 @@ std::vector<GeodeticFix> ParseGpsCsv(std::istream& in, const std::string& name,
     if (text.empty()) continue;
     if (!have_header) {
       if (text.front() == '#') {
-        have_header = MatchHeader(name, text, line, &header);
+        // "# t is GPS time" is a comment, "#timestamp [ns],lat,..." a header.
+        constexpr int kMinHeaderRolesInComment = 2;
+        have_header = MatchHeader(text, line, &header) >= kMinHeaderRolesInComment;
         if (have_header) CheckHeaderComplete(name, header);
         continue;
       }
-      MatchHeader(name, text, line, &header);
+      MatchHeader(text, line, &header);
       double unused = 0.0;
       const bool all_numeric =
           std::all_of(header.names.begin(), header.names.end(),

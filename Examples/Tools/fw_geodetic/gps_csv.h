@@ -2,8 +2,8 @@
 // Readers for fw_geodetic's two inputs: GPS logs (CSV with a header naming the
 // columns) and local ENU tracks (`t east north up`, the tool's own output).
 //
-// GPS CSV: the first non-comment line is the header; a '#' line before any
-// data is the header if it names a timestamp column (EuRoC's "#timestamp [ns]"),
+// GPS CSV: the first non-comment line is the header; a '#' line before it is
+// the header if it names two of the columns below (EuRoC's "#timestamp [ns],..."),
 // otherwise a comment. Column names are matched case-insensitively after
 // stripping '#' and a bracketed unit: timestamp/time/t, lat/latitude,
 // lon/lng/longitude, alt/altitude/height; other columns are ignored. Fields are
