@@ -31,6 +31,13 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
+# Debian's FindGeographicLib sets variables only; give it the usual target.
+if(NOT TARGET GeographicLib::GeographicLib)
+  add_library(GeographicLib::GeographicLib UNKNOWN IMPORTED)
+  set_target_properties(GeographicLib::GeographicLib PROPERTIES
+      IMPORTED_LOCATION "${GeographicLib_LIBRARIES}"
+      INTERFACE_INCLUDE_DIRECTORIES "${GeographicLib_INCLUDE_DIRS}")
+endif()
 find_package(Threads REQUIRED)
 
 include(cmake/fwslam_helpers.cmake)

@@ -18,15 +18,9 @@ foreach(module ${FWSLAM_EVAL_PYTHON_TESTS})
 FWSLAM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endforeach()
 
-if(TARGET GeographicLib::GeographicLib)
-  set(FWSLAM_EVAL_GEOGRAPHICLIB GeographicLib::GeographicLib)
-else()
-  set(FWSLAM_EVAL_GEOGRAPHICLIB ${GeographicLib_LIBRARIES})
-endif()
 fwslam_add_gtest(test_gps_csv
   SOURCES test_gps_csv.cc ${PROJECT_SOURCE_DIR}/Examples/Tools/fw_geodetic/gps_csv.cc
-  LIBS fwslam_core ${FWSLAM_EVAL_GEOGRAPHICLIB}
+  LIBS fwslam_core GeographicLib::GeographicLib
   LABELS evaluation
   TIMEOUT 60)
-target_include_directories(test_gps_csv PRIVATE ${PROJECT_SOURCE_DIR}/Examples/Tools/fw_geodetic
-                           ${GeographicLib_INCLUDE_DIRS})
+target_include_directories(test_gps_csv PRIVATE ${PROJECT_SOURCE_DIR}/Examples/Tools/fw_geodetic)
