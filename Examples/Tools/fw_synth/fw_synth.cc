@@ -1,0 +1,108 @@
+// fw_synth: renders a synthetic flapping-wing sequence folder.
+//   fw_synth --preset straight|slight|sharp|circle --out DIR [--width W --height H
+//            --seconds S --fps F --seed N --no-jitter --no-blur
+//            --illumination none|outdoor|dark-alternating --flap-hz A:B --texture IMAGE...]
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "fwslam/core/error.h"
+#include "fwslam/synth/render_sequence.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: fw_synth --preset straight|slight|sharp|circle --out DIR [--width W --height H --seconds S "
+    "--fps F --seed N --no-jitter --no-blur --illumination none|outdoor|dark-alternating --flap-hz A:B "
+    "--texture IMAGE...]";
+
+double ParseNumber(const std::string& flag, const std::string& text) {
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size()) {
+    throw fwslam::Error("fw_synth: " + flag + " expects a number, got '" + text + "'");
+  }
+  return value;
+}
+
+int ParseInt(const std::string& flag, const std::string& text) {
+  const double value = ParseNumber(flag, text);
+  if (value != static_cast<double>(static_cast<long long>(value)) || std::abs(value) > 1e9) {
+    throw fwslam::Error("fw_synth: " + flag + " expects an integer, got '" + text + "'");
+  }
+  return static_cast<int>(value);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    fwslam::SynthOptions options;
+    std::string out;
+    bool have_preset = false;
+    const std::vector<std::string> args(argv + 1, argv + argc);
+    for (size_t i = 0; i < args.size(); ++i) {
+      const std::string& flag = args[i];
+      auto value = [&]() -> const std::string& {
+        if (i + 1 >= args.size() || args[i + 1].rfind("--", 0) == 0) {
+          throw fwslam::Error("fw_synth: " + flag + " needs a value");
+        }
+        return args[++i];
+      };
+      if (flag == "--preset") {
+        options.preset = value();
+        have_preset = true;
+      } else if (flag == "--out") {
+        out = value();
+      } else if (flag == "--width") {
+        options.width = ParseInt(flag, value());
+      } else if (flag == "--height") {
+        options.height = ParseInt(flag, value());
+      } else if (flag == "--seconds") {
+        options.seconds = ParseNumber(flag, value());
+        if (options.seconds <= 0) throw fwslam::Error("fw_synth options: seconds must be positive");
+      } else if (flag == "--fps") {
+        options.fps = ParseNumber(flag, value());
+      } else if (flag == "--seed") {
+        const std::string& text = value();
+        char* end = nullptr;
+        options.seed = std::strtoull(text.c_str(), &end, 10);
+        if (text.empty() || text[0] == '-' || end != text.c_str() + text.size()) {
+          throw fwslam::Error("fw_synth: --seed expects a non-negative integer, got '" + text + "'");
+        }
+      } else if (flag == "--no-jitter") {
+        options.jitter = false;
+      } else if (flag == "--no-blur") {
+        options.blur = false;
+      } else if (flag == "--illumination") {
+        options.illumination = value();
+      } else if (flag == "--flap-hz") {
+        const std::string& text = value();
+        const size_t colon = text.find(':');
+        if (colon == std::string::npos) throw fwslam::Error("fw_synth: --flap-hz expects A:B, got '" + text + "'");
+        options.flap_hz_min = ParseNumber(flag, text.substr(0, colon));
+        options.flap_hz_max = ParseNumber(flag, text.substr(colon + 1));
+      } else if (flag == "--texture") {
+        options.textures.push_back(value());
+        while (i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0) options.textures.push_back(args[++i]);
+      } else if (flag == "--help" || flag == "-h") {
+        std::printf("%s\n", kUsage);
+        return 0;
+      } else {
+        throw fwslam::Error("fw_synth: unknown argument '" + flag + "'; " + kUsage);
+      }
+    }
+    if (!have_preset) throw fwslam::Error(std::string("fw_synth: --preset is required; ") + kUsage);
+    if (out.empty()) throw fwslam::Error(std::string("fw_synth: --out is required; ") + kUsage);
+    const fwslam::SequenceSummary summary = fwslam::RenderSequence(options, out);
+    std::printf("fw_synth: %d frames %dx%d, path %.1f m, mean flapping %.2f Hz, %.2f renders/frame -> %s in %.1f s\n",
+                summary.num_frames, options.width, options.height, summary.path_length_m, summary.mean_flap_hz,
+                summary.mean_subexposures, out.c_str(), summary.render_seconds);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,338 @@
+#include "fwslam/synth/synth_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "fwslam/core/error.h"
+#include "synth_random.h"
+#include "synth_textures.h"
+
+namespace fwslam {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr uint64_t kGroundStream = 201, kObjectStream = 202, kTextureStream = 203, kCloudStream = 204;
+constexpr int kMinMipSize = 8;           // Coarsest mip level keeps at least this many texels per side.
+constexpr double kFacadeTexelM = 0.06;   // Sample spacing of the object textures, m.
+constexpr double kRoofTexelM = 0.06;
+constexpr double kFoliageTexelM = 0.035;
+constexpr double kBarkTexelM = 0.02;
+constexpr double kPoleTexelM = 0.02;
+constexpr int kFacadeVariants = 6, kRoofVariants = 4, kFoliageVariants = 3;
+constexpr double kMarkerClearanceM = 4.0;  // No object within this distance of a test marker, m.
+constexpr double kCloudShadowDepth = 0.45;  // Darkest cloud shadow removes this fraction of light.
+constexpr int kCloudTexels = 256;          // Period of the cloud field, texels.
+const Vec3 kSunDirection = Vec3(0.45, -0.35, 0.82).normalized();  // Towards the sun (SE, ~55 deg up).
+
+double Shade(const Vec3& normal) { return 0.6 + 0.4 * std::max(0.0, normal.dot(kSunDirection)); }
+
+// Index ranges of the texture library, built in this order.
+struct TextureIds {
+  int facade = 0, roof = 0, foliage = 0, bark = 0, pole = 0, marker = 0;
+};
+
+void AddQuadWall(const Vec3& top_left, const Vec3& right, const Vec3& normal, double length, double height,
+                 int texture, const Vec2& offset, SceneObject* object) {
+  SceneFace face;
+  face.origin = top_left;
+  face.u_axis = right;
+  face.v_axis = -Vec3::UnitZ();
+  face.normal = normal;
+  face.polygon = {{0, 0}, {length, 0}, {length, height}, {0, height}};
+  face.texture = texture;
+  face.texture_offset = offset;
+  face.shade = Shade(normal);
+  object->faces.push_back(face);
+}
+
+// A vertical prism with a regular n-gon (radius r, first vertex at `angle`)
+// from z0 to z1, with a flat top (apex == 0) or a pyramid cap `apex` high.
+void AddPrism(const Vec2& c, double r, int n, double angle, double z0, double z1, double apex, int side_texture,
+              int top_texture, SynthRandom* random, SceneObject* object) {
+  std::vector<Vec3> ring(n);
+  for (int k = 0; k < n; ++k) {
+    const double a = angle + 2 * kPi * k / n;
+    ring[k] = Vec3(c.x() + r * std::cos(a), c.y() + r * std::sin(a), z1);
+  }
+  double u0 = random->Uniform(0, 20);
+  const double v0 = random->Uniform(0, 20);
+  for (int k = 0; k < n; ++k) {
+    const Vec3 edge = ring[(k + 1) % n] - ring[k];
+    const double len = edge.norm();
+    const Vec3 right = edge / len;
+    const Vec3 normal = right.cross(Vec3::UnitZ());  // Outward for a counter-clockwise ring.
+    AddQuadWall(ring[k], right, normal, len, z1 - z0, side_texture, Vec2(u0, v0), object);
+    u0 += len;
+  }
+  const Vec2 offset(random->Uniform(0, 20), random->Uniform(0, 20));
+  if (apex <= 0) {
+    SceneFace top;
+    top.origin = Vec3(c.x(), c.y(), z1);
+    top.normal = Vec3::UnitZ();
+    for (const Vec3& p : ring) top.polygon.emplace_back(p.x() - c.x(), p.y() - c.y());
+    top.texture = top_texture;
+    top.texture_offset = offset + Vec2(r, r);
+    top.shade = Shade(top.normal);
+    object->faces.push_back(top);
+    return;
+  }
+  const Vec3 tip(c.x(), c.y(), z1 + apex);
+  for (int k = 0; k < n; ++k) {
+    const Vec3 e1 = ring[(k + 1) % n] - ring[k];
+    const Vec3 e2 = tip - ring[k];
+    SceneFace tri;
+    tri.origin = ring[k];
+    tri.u_axis = e1.normalized();
+    tri.v_axis = (e2 - tri.u_axis * tri.u_axis.dot(e2)).normalized();
+    tri.normal = tri.u_axis.cross(tri.v_axis);
+    tri.polygon = {{0, 0}, {e1.norm(), 0}, {tri.u_axis.dot(e2), tri.v_axis.dot(e2)}};
+    tri.texture = top_texture;
+    tri.texture_offset = offset;
+    tri.shade = Shade(tri.normal);
+    object->faces.push_back(tri);
+  }
+}
+
+void FinishBounds(SceneObject* object) {
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const SceneFace& f : object->faces) {
+    for (const Vec2& q : f.polygon) {
+      const Vec3 p = f.origin + f.u_axis * q.x() + f.v_axis * q.y();
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  }
+  object->center = 0.5 * (lo + hi);
+  object->radius = 0.5 * (hi - lo).norm();
+}
+
+}  // namespace
+
+MipTexture MakeMipTexture(const cv::Mat& level0, double texel_m) {
+  MipTexture texture;
+  texture.texel_m = texel_m;
+  texture.levels.push_back(level0);
+  while (std::min(texture.levels.back().cols, texture.levels.back().rows) >= 2 * kMinMipSize) {
+    cv::Mat next;
+    cv::pyrDown(texture.levels.back(), next);
+    texture.levels.push_back(next);
+  }
+  return texture;
+}
+
+SynthScene::SynthScene(const SynthOptions& options, const SynthTrajectory& trajectory) {
+  options.Check();
+  BuildGround(options, trajectory);
+  BuildObjects(options, trajectory);
+  if (options.illumination != "none") {
+    SynthRandom random(options.seed, kCloudStream);
+    // Periodic noise: a tiled random grid resized by an integer factor is periodic.
+    constexpr int kGrid = 8;
+    cv::Mat grid(kGrid, kGrid, CV_32F);
+    for (int y = 0; y < kGrid; ++y)
+      for (int x = 0; x < kGrid; ++x) grid.at<float>(y, x) = static_cast<float>(random.Uniform(-1, 1));
+    cv::Mat tiled, big;
+    cv::repeat(grid, 3, 3, tiled);
+    cv::resize(tiled, big, cv::Size(3 * kCloudTexels, 3 * kCloudTexels), 0, 0, cv::INTER_CUBIC);
+    const cv::Mat field = big(cv::Rect(kCloudTexels, kCloudTexels, kCloudTexels, kCloudTexels));
+    clouds_.create(kCloudTexels, kCloudTexels, CV_32F);
+    for (int y = 0; y < kCloudTexels; ++y) {
+      for (int x = 0; x < kCloudTexels; ++x) {
+        const float v = field.at<float>(y, x);
+        const float s = std::clamp((v - 0.1f) / 0.35f, 0.0f, 1.0f);
+        clouds_.at<float>(y, x) = static_cast<float>(kCloudShadowDepth) * s * s * (3 - 2 * s);
+      }
+    }
+    const double wind_dir = random.Uniform(0, 2 * kPi), wind_speed = random.Uniform(3.0, 6.0);
+    wind_mps_ = wind_speed * Vec2(std::cos(wind_dir), std::sin(wind_dir));
+  }
+}
+
+void SynthScene::BuildGround(const SynthOptions& options, const SynthTrajectory& trajectory) {
+  Vec2 lo, hi;
+  trajectory.HorizontalBounds(&lo, &hi);
+  lo -= Vec2::Constant(options.ground_margin_m);
+  hi += Vec2::Constant(options.ground_margin_m);
+  const double texel = options.ground_texel_m;
+  const cv::Size size(static_cast<int>(std::ceil((hi.x() - lo.x()) / texel)) + 1,
+                      static_cast<int>(std::ceil((hi.y() - lo.y()) / texel)) + 1);
+  ground_origin_ = lo;
+  std::vector<cv::Mat> photos;
+  for (const std::string& path : options.textures) {
+    cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+    if (image.empty()) throw Error("fw_synth options: cannot read texture '" + path + "'");
+    photos.push_back(image);
+  }
+  SynthRandom random(options.seed, kGroundStream);
+  cv::Mat level0 = MakeGroundTexture(size, texel, photos, &random);
+  for (const SynthMarker& marker : options.markers) {
+    if (marker.center_w.z() != 0.0 || marker.normal_w.normalized() != Vec3::UnitZ()) continue;
+    constexpr int kShift = 8;
+    const double a = (marker.center_w.x() - lo.x()) / texel, b = (marker.center_w.y() - lo.y()) / texel;
+    cv::circle(level0, cv::Point(static_cast<int>(std::lround(a * (1 << kShift))),
+                                 static_cast<int>(std::lround(b * (1 << kShift)))),
+               static_cast<int>(std::lround(marker.radius_m / texel * (1 << kShift))), cv::Scalar(255, 255, 255),
+               cv::FILLED, cv::LINE_AA, kShift);
+  }
+  ground_ = MakeMipTexture(level0, texel);
+}
+
+void SynthScene::BuildObjects(const SynthOptions& options, const SynthTrajectory& trajectory) {
+  SynthRandom tex_random(options.seed, kTextureStream);
+  TextureIds ids;
+  std::vector<cv::Mat> photos;
+  for (const std::string& path : options.textures) photos.push_back(cv::imread(path, cv::IMREAD_COLOR));
+  ids.facade = static_cast<int>(textures_.size());
+  for (int i = 0; i < kFacadeVariants; ++i) {
+    if (!photos.empty() && i % 2 == 1) {
+      cv::Mat resized;
+      cv::resize(photos[i / 2 % photos.size()], resized, cv::Size(512, 512), 0, 0, cv::INTER_AREA);
+      textures_.push_back(MakeMipTexture(resized, kFacadeTexelM));
+    } else {
+      textures_.push_back(MakeMipTexture(MakeFacadeTexture(kFacadeTexelM, &tex_random), kFacadeTexelM));
+    }
+  }
+  ids.roof = static_cast<int>(textures_.size());
+  for (int i = 0; i < kRoofVariants; ++i)
+    textures_.push_back(MakeMipTexture(MakeRoofTexture(kRoofTexelM, &tex_random), kRoofTexelM));
+  ids.foliage = static_cast<int>(textures_.size());
+  for (int i = 0; i < kFoliageVariants; ++i)
+    textures_.push_back(MakeMipTexture(MakeFoliageTexture(kFoliageTexelM, &tex_random), kFoliageTexelM));
+  ids.bark = static_cast<int>(textures_.size());
+  textures_.push_back(MakeMipTexture(MakeBarkTexture(kBarkTexelM, &tex_random), kBarkTexelM));
+  ids.pole = static_cast<int>(textures_.size());
+  textures_.push_back(MakeMipTexture(MakePoleTexture(kPoleTexelM, &tex_random), kPoleTexelM));
+  ids.marker = static_cast<int>(textures_.size());
+  textures_.push_back(MakeMipTexture(cv::Mat(16, 16, CV_8UC3, cv::Scalar(255, 255, 255)), 0.05));
+
+  // Objects: rejection sampling over the textured ground, no overlaps.
+  SynthRandom random(options.seed, kObjectStream);
+  const Vec2 lo = ground_origin_ + Vec2::Constant(5.0);
+  const Vec2 hi = ground_origin_ + Vec2(ground_.levels[0].cols, ground_.levels[0].rows) * ground_.texel_m -
+                  Vec2::Constant(5.0);
+  const double area = (hi - lo).prod();
+  const double max_height = options.altitude_m - options.altitude_wave_m - options.object_clearance_m;
+  constexpr double kCell = 25.0;  // Occupancy grid cell, m (larger than any footprint radius).
+  std::map<std::pair<int, int>, std::vector<std::pair<Vec2, double>>> occupied;
+  auto fits = [&](const Vec2& c, double r) {
+    for (const SynthMarker& marker : options.markers) {
+      if ((marker.center_w.head<2>() - c).norm() < r + kMarkerClearanceM) return false;
+    }
+    const int cx = static_cast<int>(std::floor(c.x() / kCell)), cy = static_cast<int>(std::floor(c.y() / kCell));
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy) {
+        auto it = occupied.find({cx + dx, cy + dy});
+        if (it == occupied.end()) continue;
+        for (const auto& [p, pr] : it->second)
+          if ((p - c).norm() < r + pr + 1.0) return false;
+      }
+    occupied[{cx, cy}].push_back({c, r});
+    return true;
+  };
+  (void)trajectory;
+  const int buildings = static_cast<int>(options.building_density * area / 1000.0);
+  const int trees = static_cast<int>(options.tree_density * area / 1000.0);
+  const int poles = static_cast<int>(options.pole_density * area / 1000.0);
+  for (int i = 0; i < buildings; ++i) {
+    const Vec2 c(random.Uniform(lo.x(), hi.x()), random.Uniform(lo.y(), hi.y()));
+    const double w = random.Uniform(6, 22), d = random.Uniform(6, 16);
+    const double h = std::min(max_height, random.Uniform(4, 16)), yaw = random.Uniform(0, kPi);
+    const int wall = ids.facade + random.Int(0, kFacadeVariants - 1), roof = ids.roof + random.Int(0, kRoofVariants - 1);
+    if (!fits(c, 0.5 * std::hypot(w, d))) continue;
+    SceneObject object;
+    const Vec3 ax(std::cos(yaw), std::sin(yaw), 0), ay(-std::sin(yaw), std::cos(yaw), 0);
+    const Vec3 c3(c.x(), c.y(), 0);
+    // Corners counter-clockwise seen from above; each wall's top-left corner seen from outside.
+    const Vec3 corners[4] = {c3 - ax * w / 2 - ay * d / 2, c3 + ax * w / 2 - ay * d / 2, c3 + ax * w / 2 + ay * d / 2,
+                             c3 - ax * w / 2 + ay * d / 2};
+    for (int k = 0; k < 4; ++k) {
+      const Vec3 edge = corners[(k + 1) % 4] - corners[k];
+      const double len = edge.norm();
+      const Vec3 right = edge / len;
+      const Vec3 normal = right.cross(Vec3::UnitZ());
+      AddQuadWall(corners[k] + Vec3(0, 0, h), right, normal, len, h, wall,
+                  Vec2(random.Uniform(0, 12), random.Uniform(0, 3)), &object);
+    }
+    SceneFace top;
+    top.origin = corners[0] + Vec3(0, 0, h);
+    top.u_axis = ax;
+    top.v_axis = ay;
+    top.normal = Vec3::UnitZ();
+    top.polygon = {{0, 0}, {w, 0}, {w, d}, {0, d}};
+    top.texture = roof;
+    top.texture_offset = Vec2(random.Uniform(0, 8), random.Uniform(0, 8));
+    top.shade = Shade(top.normal);
+    object.faces.push_back(top);
+    FinishBounds(&object);
+    objects_.push_back(object);
+  }
+  for (int i = 0; i < trees; ++i) {
+    const Vec2 c(random.Uniform(lo.x(), hi.x()), random.Uniform(lo.y(), hi.y()));
+    const double crown_r = random.Uniform(1.5, 3.5), trunk_h = random.Uniform(1.5, 3.5);
+    const double crown_h = std::min(max_height - trunk_h - crown_r, random.Uniform(2.0, 5.0));
+    const int foliage = ids.foliage + random.Int(0, kFoliageVariants - 1);
+    const double angle = random.Uniform(0, kPi);
+    if (crown_h <= 0.5 || !fits(c, crown_r)) continue;
+    SceneObject object;
+    AddPrism(c, 0.22, 4, angle, 0.0, trunk_h, 0.0, ids.bark, ids.bark, &random, &object);
+    AddPrism(c, crown_r, 6, angle, trunk_h, trunk_h + crown_h, 0.6 * crown_r, foliage, foliage, &random, &object);
+    FinishBounds(&object);
+    objects_.push_back(object);
+  }
+  for (int i = 0; i < poles; ++i) {
+    const Vec2 c(random.Uniform(lo.x(), hi.x()), random.Uniform(lo.y(), hi.y()));
+    const double h = std::min(max_height, random.Uniform(6, 11));
+    if (!fits(c, 0.5)) continue;
+    SceneObject object;
+    AddPrism(c, 0.18, 4, random.Uniform(0, kPi), 0.0, h, 0.0, ids.pole, ids.pole, &random, &object);
+    FinishBounds(&object);
+    objects_.push_back(object);
+  }
+  // Test markers off the ground: flat 24-gons facing their normal.
+  for (const SynthMarker& marker : options.markers) {
+    const Vec3 n = marker.normal_w.normalized();
+    if (marker.center_w.z() == 0.0 && n == Vec3::UnitZ()) continue;
+    SceneObject object;
+    SceneFace disc;
+    disc.origin = marker.center_w;
+    disc.normal = n;
+    disc.u_axis = (std::abs(n.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX()).cross(n).normalized();
+    disc.v_axis = n.cross(disc.u_axis);
+    constexpr int kDiscSides = 24;
+    for (int k = 0; k < kDiscSides; ++k) {
+      const double a = 2 * kPi * k / kDiscSides;
+      disc.polygon.emplace_back(marker.radius_m * std::cos(a), marker.radius_m * std::sin(a));
+    }
+    disc.texture = ids.marker;
+    disc.shade = 1.0;
+    object.faces.push_back(disc);
+    FinishBounds(&object);
+    objects_.push_back(object);
+  }
+}
+
+double SynthScene::CloudShade(double x, double y, double t) const {
+  if (clouds_.empty()) return 1.0;
+  double u = (x - wind_mps_.x() * t) / cloud_texel_m_, v = (y - wind_mps_.y() * t) / cloud_texel_m_;
+  u -= std::floor(u / kCloudTexels) * kCloudTexels;
+  v -= std::floor(v / kCloudTexels) * kCloudTexels;
+  const int x0 = static_cast<int>(u) % kCloudTexels, y0 = static_cast<int>(v) % kCloudTexels;
+  const int x1 = (x0 + 1) % kCloudTexels, y1 = (y0 + 1) % kCloudTexels;
+  const double fx = u - std::floor(u), fy = v - std::floor(v);
+  const double s = (1 - fy) * ((1 - fx) * clouds_.at<float>(y0, x0) + fx * clouds_.at<float>(y0, x1)) +
+                   fy * ((1 - fx) * clouds_.at<float>(y1, x0) + fx * clouds_.at<float>(y1, x1));
+  return 1.0 - s;
+}
+
+cv::Vec3f SynthScene::SkyColour(const Vec3& direction_w) const {
+  const double elevation = std::asin(std::clamp(direction_w.normalized().z(), -1.0, 1.0));
+  const float k = static_cast<float>(std::sqrt(std::clamp(elevation / (0.5 * kPi), 0.0, 1.0)));
+  const cv::Vec3f zenith(225.0f, 165.0f, 115.0f);
+  return (1.0f - k) * HorizonColour() + k * zenith;
+}
+
+}  // namespace fwslam
