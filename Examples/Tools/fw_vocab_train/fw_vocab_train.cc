@@ -2,9 +2,9 @@
 //                [--seed S] [--max-images M] [--max-side PX] [--text FILE]
 //
 // Trains a bow::Vocabulary on the ORB descriptors of every image found under
-// the given folders (recursively; plain image files may be given too). The
-// file list is sorted byte-wise and extraction is single-threaded, so the same
-// inputs and options reproduce the output file bit for bit.
+// the given folders (recursively; plain image files may be given too). Each
+// folder's files are sorted byte-wise and extraction is single-threaded, so the
+// same inputs (in the same order) and options reproduce the file bit for bit.
 //
 // Features: OpenCV ORB with the settings of the project's ORBextractor
 // (scale factor 1.2, 8 levels, FAST threshold 20); the project's extractor
@@ -114,22 +114,34 @@ bool IsImage(const fs::path& path) {
   return kExtensions.count(ext) > 0;
 }
 
-// Every image under the inputs, by canonical path (symbolic links to one file,
-// common in wallpaper packages, count once), sorted byte-wise.
+// The images under each input in the order the inputs are given, those of one
+// folder sorted byte-wise by their path relative to it, so the list (and the
+// trained file) does not depend on where the folders are. A file reached twice
+// (symbolic links, common in wallpaper packages, or overlapping inputs) counts
+// once, at its first place.
 std::vector<std::string> ListImages(const std::vector<std::string>& inputs) {
-  std::set<std::string> files;
+  std::vector<std::string> images;
+  std::set<std::string> seen;  // canonical paths
+  auto add = [&](const fs::path& path) {
+    if (seen.insert(fs::canonical(path).string()).second) images.push_back(path.string());
+  };
   for (const std::string& input : inputs) {
     const fs::path root(input);
     if (fs::is_regular_file(root)) {
-      files.insert(fs::canonical(root).string());
+      add(root);
       continue;
     }
     if (!fs::is_directory(root)) throw bow::Error(input + ": no such file or directory");
+    std::vector<std::string> relative;
     for (const auto& entry : fs::recursive_directory_iterator(root, fs::directory_options::follow_directory_symlink)) {
-      if (entry.is_regular_file() && IsImage(entry.path())) files.insert(fs::canonical(entry.path()).string());
+      if (entry.is_regular_file() && IsImage(entry.path())) {
+        relative.push_back(entry.path().lexically_relative(root).generic_string());
+      }
     }
+    std::sort(relative.begin(), relative.end());
+    for (const std::string& path : relative) add(root / path);
   }
-  return {files.begin(), files.end()};
+  return images;
 }
 
 // One-line progress bar on stderr, redrawn only when the shown value changes

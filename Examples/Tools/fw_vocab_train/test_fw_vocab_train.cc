@@ -58,15 +58,27 @@ TEST_F(VocabTrainTool, TrainsReproduciblyOnTheImagesUnderTheFolders) {
   ASSERT_EQ(RunTool(common + " --out " + (kWork / "two.bin").string(), &err), 0) << err;
   EXPECT_EQ(ReadText(kWork / "one.bin"), ReadText(kWork / "two.bin"));
 
+  // The same images in another place train the same file.
+  const fs::path moved = kWork / "elsewhere/deeper/images";
+  fs::create_directories(moved);
+  fs::copy(kWork / "images", moved, fs::copy_options::recursive | fs::copy_options::skip_symlinks);
+  ASSERT_EQ(RunTool(moved.string() + " --k 6 --levels 3 --features 400 --seed 3 --out " +
+                        (kWork / "moved.bin").string(), &err), 0) << err;
+  EXPECT_EQ(ReadText(kWork / "one.bin"), ReadText(kWork / "moved.bin"));
+
   const bow::Vocabulary vocabulary = bow::Vocabulary::Load((kWork / "one.bin").string());
   EXPECT_EQ(vocabulary.training_images(), 6u);
   EXPECT_EQ(vocabulary.branching(), 6);
   EXPECT_EQ(vocabulary.levels(), 3);
   EXPECT_GT(vocabulary.word_count(), 150u);
 
-  // --max-images keeps the first images in sorted order.
+  // --max-images keeps the first images in sorted order: a/t0.png, a/t1.png.
   ASSERT_EQ(RunTool(common + " --max-images 2 --out " + (kWork / "two_images.bin").string(), &err), 0) << err;
   EXPECT_EQ(bow::Vocabulary::Load((kWork / "two_images.bin").string()).training_images(), 2u);
+  ASSERT_EQ(RunTool((kWork / "images/a/t0.png").string() + " " + (kWork / "images/a/t1.png").string() +
+                        " --k 6 --levels 3 --features 400 --seed 3 --out " + (kWork / "files.bin").string(),
+                    &err), 0) << err;
+  EXPECT_EQ(ReadText(kWork / "two_images.bin"), ReadText(kWork / "files.bin"));
 }
 
 TEST_F(VocabTrainTool, BadArgumentsFailWithOneLine) {
