@@ -20,6 +20,7 @@
 #include "bow/error.h"
 #include "bow/opencv.h"
 #include "bow/vocabulary.h"
+#include "orb_settings.h"
 
 namespace {
 
@@ -82,7 +83,7 @@ int main(int argc, char** argv) {
       throw bow::Error(args.images + ": " + std::to_string(files.size()) + " frames, need more than --far " +
                        std::to_string(args.far_min));
     }
-    cv::Ptr<cv::ORB> orb = cv::ORB::create(args.features, 1.2f, 8, 31, 0, 2, cv::ORB::HARRIS_SCORE, 31, 20);
+    cv::Ptr<cv::ORB> orb = fw_vocab::CreateOrb(args.features);
     std::vector<cv::Mat> descriptors;
     for (const std::string& file : files) {
       const cv::Mat image = cv::imread(file, cv::IMREAD_GRAYSCALE);

@@ -6,9 +6,7 @@
 // folder's files are sorted byte-wise and extraction is single-threaded, so the
 // same inputs (in the same order) and options reproduce the file bit for bit.
 //
-// Features: OpenCV ORB with the settings of the project's ORBextractor
-// (scale factor 1.2, 8 levels, FAST threshold 20); the project's extractor
-// computes its descriptors with the same OpenCV code, so they are compatible.
+// Features: OpenCV ORB with the project's ORBextractor settings (orb_settings.h).
 
 #include <unistd.h>
 
@@ -29,6 +27,7 @@
 #include "bow/error.h"
 #include "bow/opencv.h"
 #include "bow/vocabulary.h"
+#include "orb_settings.h"
 
 namespace {
 
@@ -43,12 +42,6 @@ struct Arguments {
   size_t max_images = 0;  // 0: all images found
   int max_side = 0;       // px; larger images are downscaled (INTER_AREA) first; 0: native size
 };
-
-// ORB settings of the project's extractor (Brief: scaleFactor 1.2, nlevels 8, fastThreshold 20).
-constexpr float kOrbScaleFactor = 1.2f;
-constexpr int kOrbLevels = 8;
-constexpr int kOrbPatchSize = 31;
-constexpr int kOrbFastThreshold = 20;
 
 const char kUsage[] =
     "usage: fw_vocab_train IMAGE_DIR... --out FILE [--k K] [--levels L] [--features N] [--seed S] "
@@ -204,8 +197,7 @@ int main(int argc, char** argv) {
     if (images.size() < 2) throw bow::Error("need at least 2 images, found " + std::to_string(images.size()));
 
     const auto start = std::chrono::steady_clock::now();
-    cv::Ptr<cv::ORB> orb = cv::ORB::create(args.features, kOrbScaleFactor, kOrbLevels, kOrbPatchSize, 0, 2,
-                                           cv::ORB::HARRIS_SCORE, kOrbPatchSize, kOrbFastThreshold);
+    cv::Ptr<cv::ORB> orb = fw_vocab::CreateOrb(args.features);
     std::vector<cv::Mat> descriptors;
     size_t total = 0;
     {
