@@ -1,0 +1,87 @@
+#pragma once
+// The settings of a run, parsed once from an ORB-SLAM3 monocular settings file
+// into typed, validated structs (config/reference.yaml documents every key).
+//
+// Both ORB-SLAM3 key styles are read unchanged:
+// - old style: Camera.fx/fy/cx/cy, Camera.k1/k2/p1/p2[/k3] (PinHole) or
+//   Camera.k1..k4 (KannalaBrandt8), optional Camera.type (default PinHole, as
+//   in ORB-SLAM2 files), optional Camera.imageScale;
+// - File.version: "1.0": Camera1.fx/fy/cx/cy, Camera1.k1.., required
+//   Camera.type, optional Camera.newWidth/newHeight.
+// Common to both: Camera.width/height, Camera.fps, Camera.RGB, ORBextractor.*.
+// Our own sections: System.* (SystemConfig), Stabilizer.* and Enhancer.*
+// (PreprocessorConfig, read by io/preprocess_settings.h).
+//
+// Every missing required key, wrong type or out-of-range value is collected
+// and thrown as one Error naming the file and each key. Keys nobody reads are
+// returned as warnings, except the ORB-SLAM3 keys FW-ORB-SLAM knowingly does
+// not use (viewer, stereo, IMU, atlas files: see KnownUnusedKeys()).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fwslam/features/orb_extractor_config.h"
+#include "fwslam/geometry/camera_model.h"
+#include "fwslam/io/settings_reader.h"
+#include "fwslam/slam/system_config.h"
+
+namespace fwslam {
+
+struct Settings {
+  std::string path;                 ///< The settings file read.
+  bool version_1_0 = false;         ///< File.version "1.0" (Camera1.* keys) vs the old style.
+
+  /// The lens model at the working resolution (width x height below): any
+  /// Camera.newWidth/newHeight or Camera.imageScale resize already applied to
+  /// its intrinsics. Immutable and shared, so Settings copies cheaply.
+  std::shared_ptr<const CameraModel> camera;
+  int input_width = 0;              ///< Camera.width: size of the images on disk, pixels.
+  int input_height = 0;             ///< Camera.height.
+  int width = 0;                    ///< Working width after resizing (= input_width if none).
+  int height = 0;                   ///< Working height after resizing.
+  double fps = 30;                  ///< Camera.fps, frames per second (default 30, warned).
+  /// Camera.RGB: 1 if frames are in RGB order, 0 for BGR (OpenCV's order,
+  /// which ImageSequence delivers). Default 0. ORB-SLAM3's example files say 1
+  /// although imread gives BGR: only the grey conversion weights differ.
+  bool rgb = false;
+
+  ORBextractorConfig orb;           ///< ORBextractor.*
+  SystemConfig system;              ///< System.*
+  // PREPROCESS: engineer B's `PreprocessorConfig preprocess;` (Stabilizer.*,
+  // Enhancer.*) goes here, read in LoadSettings at the PREPROCESS mark.
+
+  /// Unknown keys and defaults worth knowing about, one line each, naming the file.
+  std::vector<std::string> warnings;
+
+  /// Whether images from the sequence must be resized to width x height.
+  bool NeedsResize() const { return width != input_width || height != input_height; }
+  /// Resizes a frame of input_width x input_height to the working size
+  /// (INTER_AREA shrinking, INTER_LINEAR enlarging); returns it unchanged when
+  /// no resize is configured. Throws Error naming the settings file if the
+  /// frame has another size than Camera.width x Camera.height.
+  cv::Mat ToWorkingSize(const cv::Mat& image) const;
+};
+
+/// Reads and validates a settings file; throws Error listing every problem.
+Settings LoadSettings(const std::string& path);
+
+/// Multi-line human-readable effective values (to log at start-up).
+std::string DescribeSettings(const Settings& settings);
+
+// Section readers, usable alone (tests, tools). Each reads its keys from
+// `reader`, records problems in it and leaves defaults where keys are absent.
+
+/// Camera.* / Camera1.*: fills camera, sizes, fps, rgb and version_1_0;
+/// appends warnings (missing fps).
+void ReadCameraSettings(SettingsReader& reader, Settings* settings);
+/// ORBextractor.*
+void ReadORBextractorConfig(SettingsReader& reader, ORBextractorConfig* config);
+/// System.*
+void ReadSystemConfig(SettingsReader& reader, SystemConfig* config);
+
+/// ORB-SLAM3 keys read by nobody on purpose (monocular-only system, no viewer,
+/// no atlas files): exact keys and prefixes ending in '.'.
+const std::vector<std::string>& KnownUnusedKeys();
+
+}  // namespace fwslam

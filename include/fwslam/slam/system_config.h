@@ -1,0 +1,32 @@
+#pragma once
+// Options of the SLAM system as a whole, read from our own "System.*" keys
+// (ORB-SLAM3's System.LoadAtlasFromFile / SaveAtlasToFile are ignored). The
+// SLAM engineers extend this struct; io/settings.cc reads it.
+
+#include <string>
+
+#include "fwslam/core/error.h"
+
+namespace fwslam {
+
+struct SystemConfig {
+  /// System.deterministic: run tracking and local mapping in one thread, one
+  /// step per frame (ProcessOne), so a run is repeatable bit for bit. Off: the
+  /// threaded ORB-SLAM3 architecture, faster but timing-dependent.
+  bool deterministic = false;
+  /// System.seed: seed of every random choice (RANSAC, sampling) so that a
+  /// deterministic run is reproducible; >= 0.
+  int seed = 0;
+  /// System.useStabilizerRotationPrior: give tracking the inter-frame camera
+  /// rotation estimated by the stabilizer as the motion prior, instead of the
+  /// constant-velocity model alone (flapping makes the latter wrong every
+  /// half wing beat).
+  bool use_stabilizer_rotation_prior = true;
+
+  /// Throws Error naming the first inconsistent option.
+  void Check() const {
+    if (seed < 0) throw Error("System.seed must be >= 0");
+  }
+};
+
+}  // namespace fwslam

@@ -1,0 +1,161 @@
+#include "fwslam/io/settings.h"
+
+#include <limits>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "fwslam/core/error.h"
+#include "fwslam/geometry/kannala_brandt_camera.h"
+
+namespace fwslam {
+namespace {
+
+// ORBextractor bounds: FAST thresholds are 8-bit intensity differences; more
+// than 16 pyramid levels at scale 1.2 shrink a 1080p image below 100 px.
+constexpr int kMaxFeatures = 1000000;
+constexpr double kMaxScaleFactor = 2.0;
+constexpr int kMaxLevels = 16;
+constexpr int kMaxFastThreshold = 255;
+
+std::string Describe(const CameraModel& camera) {
+  std::ostringstream out;
+  const PinholeIntrinsics& k = camera.Intrinsics();
+  out << camera.Name() << " " << camera.width << "x" << camera.height << " fx=" << k.fx
+      << " fy=" << k.fy << " cx=" << k.cx << " cy=" << k.cy;
+  if (const auto* radtan = dynamic_cast<const PinholeRadTanCamera*>(&camera)) {
+    const auto& d = radtan->Coefficients();
+    out << " k1=" << d.k1 << " k2=" << d.k2 << " p1=" << d.p1 << " p2=" << d.p2 << " k3=" << d.k3;
+  } else if (const auto* fisheye = dynamic_cast<const KannalaBrandt8Camera*>(&camera)) {
+    const auto& d = fisheye->Coefficients();
+    out << " k1=" << d.k1 << " k2=" << d.k2 << " k3=" << d.k3 << " k4=" << d.k4;
+  }
+  return out.str();
+}
+
+}  // namespace
+
+const std::vector<std::string>& KnownUnusedKeys() {
+  static const std::vector<std::string> keys = {
+      "Viewer.",                   // Pangolin viewer layout: we have no viewer.
+      "System.LoadAtlasFromFile",  // Atlas persistence: not supported.
+      "System.SaveAtlasToFile",
+      "System.thFarPoints",        // Far-point culling of stereo/RGB-D tracking.
+      "Camera2.",                  // Second camera of stereo rigs.
+      "Camera.bf",                 // Stereo baseline times focal length.
+      "Camera.lappingBegin",       // Stereo fisheye overlap (old style).
+      "Camera.lappingEnd",
+      "Camera.lappingBegin2",
+      "Camera.lappingEnd2",
+      "Camera1.overlappingBegin",  // Stereo fisheye overlap (File.version 1.0).
+      "Camera1.overlappingEnd",
+      "Stereo.",
+      "ThDepth",                   // Stereo/RGB-D close/far point threshold.
+      "DepthMapFactor",            // RGB-D depth scale.
+      "RGBD.",
+      "LEFT.",                     // Stereo rectification matrices.
+      "RIGHT.",
+      "Tlr",                       // Stereo extrinsics (old style).
+      "Trl",
+      "Tbc",                       // Camera-IMU extrinsics (old style).
+      "IMU.",                      // Inertial noise model: monocular only here.
+      "InsertKFsWhenLost",         // Inertial keyframe policy.
+  };
+  return keys;
+}
+
+cv::Mat Settings::ToWorkingSize(const cv::Mat& image) const {
+  if (image.cols != input_width || image.rows != input_height) {
+    ThrowInputError(path, "frame is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                              " but Camera.width x Camera.height is " + std::to_string(input_width) +
+                              "x" + std::to_string(input_height));
+  }
+  if (!NeedsResize()) return image;
+  cv::Mat resized;
+  const bool shrink = width * height < input_width * input_height;
+  cv::resize(image, resized, cv::Size(width, height), 0, 0, shrink ? cv::INTER_AREA : cv::INTER_LINEAR);
+  return resized;
+}
+
+void ReadORBextractorConfig(SettingsReader& reader, ORBextractorConfig* config) {
+  reader.Read("ORBextractor.nFeatures", &config->num_features, 1, kMaxFeatures);
+  double scale_factor = config->scale_factor;
+  if (reader.Read("ORBextractor.scaleFactor", &scale_factor, 1.0, kMaxScaleFactor)) {
+    if (scale_factor > 1.0) {
+      config->scale_factor = scale_factor;
+    } else {
+      reader.AddError("ORBextractor.scaleFactor", "value 1 must be > 1");
+    }
+  }
+  reader.Read("ORBextractor.nLevels", &config->num_levels, 1, kMaxLevels);
+  const bool has_initial =
+      reader.Read("ORBextractor.iniThFAST", &config->initial_fast_threshold, 1, kMaxFastThreshold);
+  const bool has_min =
+      reader.Read("ORBextractor.minThFAST", &config->min_fast_threshold, 1, kMaxFastThreshold);
+  if ((has_initial || has_min) && config->min_fast_threshold > config->initial_fast_threshold) {
+    reader.AddError("ORBextractor.minThFAST",
+                    "value " + std::to_string(config->min_fast_threshold) +
+                        " must be <= ORBextractor.iniThFAST (" +
+                        std::to_string(config->initial_fast_threshold) + ")");
+  }
+}
+
+void ReadSystemConfig(SettingsReader& reader, SystemConfig* config) {
+  reader.Read("System.deterministic", &config->deterministic);
+  reader.Read("System.seed", &config->seed, 0, std::numeric_limits<int>::max());
+  reader.Read("System.useStabilizerRotationPrior", &config->use_stabilizer_rotation_prior);
+}
+
+Settings LoadSettings(const std::string& path) {
+  SettingsReader reader(path);
+  Settings settings;
+  settings.path = path;
+  ReadCameraSettings(reader, &settings);
+  ReadORBextractorConfig(reader, &settings.orb);
+  ReadSystemConfig(reader, &settings.system);
+  // PREPROCESS: ReadPreprocessorConfig(reader, &settings.preprocess);
+
+  for (const auto& key : KnownUnusedKeys()) {
+    if (key.back() == '.') {
+      reader.IgnorePrefix(key);
+    } else {
+      reader.Ignore(key);
+    }
+  }
+  reader.ThrowIfErrors();
+  for (const auto& key : reader.UnknownKeys()) {
+    settings.warnings.push_back(path + ": unknown key '" + key + "' is ignored");
+  }
+  // The readers enforce the same bounds as Check(); this guards their agreement.
+  try {
+    settings.orb.Check();
+    settings.system.Check();
+  } catch (const Error& e) {
+    ThrowInputError(path, e.what());
+  }
+  return settings;
+}
+
+std::string DescribeSettings(const Settings& settings) {
+  std::ostringstream out;
+  out << "settings " << settings.path << " ("
+      << (settings.version_1_0 ? "File.version 1.0" : "old key style") << ")\n";
+  out << "  camera: " << (settings.camera ? Describe(*settings.camera) : "none") << "\n";
+  if (settings.NeedsResize()) {
+    out << "  resize: " << settings.input_width << "x" << settings.input_height << " -> "
+        << settings.width << "x" << settings.height << "\n";
+  }
+  out << "  fps: " << settings.fps << ", RGB: " << settings.rgb << "\n";
+  const auto& orb = settings.orb;
+  out << "  ORBextractor: nFeatures=" << orb.num_features << " scaleFactor=" << orb.scale_factor
+      << " nLevels=" << orb.num_levels << " iniThFAST=" << orb.initial_fast_threshold
+      << " minThFAST=" << orb.min_fast_threshold << "\n";
+  const auto& system = settings.system;
+  out << "  System: deterministic=" << system.deterministic << " seed=" << system.seed
+      << " useStabilizerRotationPrior=" << system.use_stabilizer_rotation_prior << "\n";
+  // PREPROCESS: the Stabilizer.* / Enhancer.* summary goes here.
+  for (const auto& warning : settings.warnings) out << "  warning: " << warning << "\n";
+  return out.str();
+}
+
+}  // namespace fwslam
