@@ -349,5 +349,36 @@ TEST(Settings, DescribeListsEffectiveValues) {
   EXPECT_NE(text.find("resize: 1024x768 -> 640x480"), std::string::npos) << text;
 }
 
+TEST(Settings, ConfigFilesLoadWithoutWarnings) {
+  const std::string config = std::string(FWSLAM_SOURCE_DIR) + "/config/";
+  const Settings synth = LoadSettings(config + "fw_synth_640x360.yaml");
+  EXPECT_EQ(synth.width, 640);
+  EXPECT_EQ(synth.height, 360);
+  EXPECT_EQ(synth.camera->Intrinsics().fx, 512.0);
+  EXPECT_EQ(synth.camera->Intrinsics().cx, 319.5);
+  EXPECT_EQ(RadTan(synth).Coefficients().k1, -0.08);
+  EXPECT_EQ(synth.fps, 30);
+  EXPECT_TRUE(synth.warnings.empty()) << synth.warnings.front();
+
+  const Settings paper = LoadSettings(config + "fw_1920x1080.yaml");
+  EXPECT_TRUE(paper.version_1_0);
+  EXPECT_EQ(paper.width, 1920);
+  EXPECT_EQ(paper.height, 1080);
+  EXPECT_FALSE(paper.NeedsResize());
+  EXPECT_EQ(paper.camera->Intrinsics().fx, 1536.0);
+  EXPECT_EQ(paper.camera->Intrinsics().cy, 539.5);
+  EXPECT_EQ(paper.orb.num_features, 2000);
+  EXPECT_TRUE(paper.warnings.empty()) << paper.warnings.front();
+
+  const Settings reference = LoadSettings(config + "reference.yaml");
+  EXPECT_EQ(reference.width, 640);
+  EXPECT_EQ(reference.height, 480);
+  EXPECT_TRUE(RadTan(reference).Coefficients().IsZero());
+  ExpectDefaultOrbAndSystem(reference);  // The reference file shows the defaults.
+  EXPECT_FALSE(reference.rgb);
+  EXPECT_EQ(reference.fps, 30);
+  EXPECT_TRUE(reference.warnings.empty()) << reference.warnings.front();
+}
+
 }  // namespace
 }  // namespace fwslam

@@ -1,0 +1,118 @@
+%YAML:1.0
+# FW-ORB-SLAM settings reference: every key the system reads, with its type,
+# unit, range and default. This file is itself valid and loads as is (a
+# 640x480 pinhole camera); keys shown commented out are alternatives or
+# optional.
+#
+# The file is OpenCV FileStorage YAML with ORB-SLAM3's flat dotted keys, and
+# ORB-SLAM3 monocular settings files are read unchanged, in either key style:
+#   - old style (no File.version): the lens keys are Camera.fx, Camera.k1, ...
+#   - File.version: "1.0": the lens keys are Camera1.fx, Camera1.k1, ...
+# Everything else (Camera.width, Camera.fps, ORBextractor.*, ...) is spelled
+# the same in both styles.
+#
+# All problems (missing required key, wrong type, value out of range) are
+# reported together in one error naming the file and each key. Keys that
+# nothing reads are reported as warnings ("unknown key 'X' is ignored"),
+# except these ORB-SLAM3 keys, which are ignored quietly because a monocular
+# system without viewer does not use them:
+#   Viewer.*  System.LoadAtlasFromFile  System.SaveAtlasToFile  System.thFarPoints
+#   Camera2.*  Camera.bf  Camera.lappingBegin/End(2)  Camera1.overlappingBegin/End
+#   Stereo.*  ThDepth  DepthMapFactor  RGBD.*  LEFT.*  RIGHT.*  Tlr  Trl  Tbc
+#   IMU.*  InsertKFsWhenLost
+
+#------------------------------------------------------------------------------
+# Camera
+#------------------------------------------------------------------------------
+# File.version: string, optional. "1.0" selects the Camera1.* lens keys; any
+# other value is an error. Absent: old style (Camera.* lens keys).
+File.version: "1.0"
+
+# Camera.type: string, "PinHole" or "KannalaBrandt8". Required with
+# File.version "1.0"; optional in the old style (default "PinHole", as in
+# ORB-SLAM2 files, which have no such key).
+Camera.type: "PinHole"
+
+# Focal lengths and principal point, pixels, of the images as stored on disk
+# (before any resize). Required. fx, fy in [1, 1e6]; cx in [0, Camera.width],
+# cy in [0, Camera.height]. Pixel (0, 0) is the centre of the top-left pixel.
+Camera1.fx: 500.0
+Camera1.fy: 500.0
+Camera1.cx: 319.5
+Camera1.cy: 239.5
+
+# PinHole distortion, OpenCV's radial-tangential model (k1, k2, p1, p2, k3).
+# k1, k2, p1, p2: all four or none (none: no distortion; a partial set is an
+# error). k3: optional, default 0.
+Camera1.k1: 0.0
+Camera1.k2: 0.0
+Camera1.p1: 0.0
+Camera1.p2: 0.0
+Camera1.k3: 0.0
+
+# KannalaBrandt8 (equidistant fisheye, as cv::fisheye) distortion instead:
+# with Camera.type: "KannalaBrandt8", k1..k4, all four or none (none: the pure
+# equidistant model theta_d = theta). p1/p2 are not read.
+#Camera1.k1: 0.0
+#Camera1.k2: 0.0
+#Camera1.k3: 0.0
+#Camera1.k4: 0.0
+
+# Size of the images on disk, pixels. Required, in [1, 100000]. Frames of
+# another size are an error.
+Camera.width: 640
+Camera.height: 480
+
+# Resize the frames before processing (the intrinsics are scaled to match, as
+# u' = (u + 0.5) s - 0.5 for cv::resize's centre-aligned sampling; ORB-SLAM3
+# scales by s alone, 0.5 (1 - s) px apart). Optional, in [1, 100000]; either
+# may be given alone, the other side then keeps its size. Default: no resize.
+#Camera.newWidth: 320
+#Camera.newHeight: 240
+# Old-style alternative: one factor for both sides, in [0.01, 4]; cannot be
+# combined with Camera.newWidth/newHeight. Default 1.
+#Camera.imageScale: 0.5
+
+# Frame rate, frames per second, in [0.1, 10000]. Optional, default 30 (with
+# a warning). Times the frames of sequences that carry no timestamps.
+Camera.fps: 30
+
+# Colour order of the frames: 1 RGB, 0 BGR (OpenCV's order, which the
+# sequence reader delivers). Optional, default 0. Grey images ignore it.
+Camera.RGB: 0
+
+#------------------------------------------------------------------------------
+# ORB extractor (ORB-SLAM3's keys and defaults)
+#------------------------------------------------------------------------------
+# Keypoints per image, in [1, 1000000]. Default 1000.
+ORBextractor.nFeatures: 1000
+# Scale step between pyramid levels, in (1, 2]. Default 1.2.
+ORBextractor.scaleFactor: 1.2
+# Pyramid levels, in [1, 16]. Default 8.
+ORBextractor.nLevels: 8
+# FAST thresholds (grey-level differences), in [1, 255], minThFAST <=
+# iniThFAST. The image is divided in a grid; each cell is tried with
+# iniThFAST first and with minThFAST where that finds no corner. Lower both
+# for low-contrast images. Defaults 20 and 7.
+ORBextractor.iniThFAST: 20
+ORBextractor.minThFAST: 7
+
+#------------------------------------------------------------------------------
+# System (FW-ORB-SLAM's own)
+#------------------------------------------------------------------------------
+# Run tracking and local mapping in one thread, one step per frame, so that a
+# run is repeatable bit for bit (0/1 or true/false). Default 0: the threaded
+# ORB-SLAM3 architecture.
+System.deterministic: 0
+# Seed of every random choice (RANSAC, sampling), integer >= 0. Default 0.
+System.seed: 0
+# Give tracking the inter-frame rotation estimated by the stabilizer as its
+# motion prior instead of the constant-velocity model alone (0/1). Default 1.
+System.useStabilizerRotationPrior: 1
+
+#------------------------------------------------------------------------------
+# Stabilizer.* and Enhancer.* (the preprocessing front-end)
+#------------------------------------------------------------------------------
+# STABILIZER-ENHANCER: the keys of sections Stabilizer.* and Enhancer.* are
+# documented in include/fwslam/preprocess/ (PreprocessorConfig) and go here.
+# Absent keys take the documented defaults, with both stages enabled.
