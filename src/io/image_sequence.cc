@@ -10,6 +10,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <opencv2/videoio/registry.hpp>
 
 #include "fwslam/core/error.h"
 
@@ -224,9 +225,13 @@ class VideoSequence final : public ImageSequence {
   }
 
  private:
+  // FFmpeg when OpenCV has it: the other backends (GStreamer) accept fewer
+  // files and flood stderr when they fail on one they cannot read.
   void Reopen() {
     capture_.release();
-    if (!capture_.open(path_) || !capture_.isOpened()) {
+    const int backend =
+        cv::videoio_registry::hasBackend(cv::CAP_FFMPEG) ? cv::CAP_FFMPEG : cv::CAP_ANY;
+    if (!capture_.open(path_, backend) || !capture_.isOpened()) {
       ThrowInputError(path_, "cannot open as a video (unknown format or codec)");
     }
     next_ = 0;
@@ -294,6 +299,7 @@ std::unique_ptr<ImageSequence> ImageSequence::Open(const std::string& path, doub
   const fs::file_status status = fs::status(path, error);
   if (error || !fs::exists(status)) ThrowInputError(path, "no such file or folder");
   if (fs::is_directory(status)) return OpenFolder(fs::path(path), fallback_fps);
+  if (IsImageFileName(path)) ThrowInputError(path, "is a single image; pass the folder that holds the images");
   return std::make_unique<VideoSequence>(path, fallback_fps);
 }
 

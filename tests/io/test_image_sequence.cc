@@ -81,6 +81,16 @@ TEST(ImageSequence, SequenceFolderWithTimesTxt) {
   ExpectFramesInOrder(*sequence, 4);
 }
 
+TEST(ImageSequence, TimesTxtBesideTheImages) {
+  const fs::path folder = Folder("times_flat");
+  WriteFrames(folder, 3);
+  WriteText(folder / "times.txt", "10.0\n10.5\n11.0\n");
+  const auto sequence = ImageSequence::Open(folder.string(), 30.0);
+  EXPECT_EQ(sequence->source(), ImageSequence::Source::kSequenceFolder);
+  EXPECT_EQ(sequence->timestamps(), (std::vector<double>{10.0, 10.5, 11.0}));
+  ExpectFramesInOrder(*sequence, 3);
+}
+
 TEST(ImageSequence, NanosecondTimesTxt) {
   const fs::path folder = Folder("times_ns");
   WriteFrames(folder / "images", 2);
@@ -217,6 +227,11 @@ TEST(ImageSequence, ErrorsNameTheFileAndLine) {
   WriteText(not_video / "clip.mp4", "this is not a video");
   EXPECT_EQ(OpenError((not_video / "clip.mp4").string()),
             (not_video / "clip.mp4").string() + ": cannot open as a video (unknown format or codec)");
+
+  const fs::path single = Folder("single");
+  WriteFrames(single, 1);
+  EXPECT_EQ(OpenError((single / "000000.png").string()),
+            (single / "000000.png").string() + ": is a single image; pass the folder that holds the images");
 
   EXPECT_EQ(OpenError(empty.string(), 0.0), empty.string() + ": fallback frame rate must be positive");
 }

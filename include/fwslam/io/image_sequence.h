@@ -7,14 +7,16 @@
 //   are the frames); else fallback_fps;
 // - a plain folder of images (every file OpenCV reads by extension, sorted by
 //   name), timestamps i / fallback_fps;
-// - a video file (.mp4/.mov/.avi/.mkv/... through cv::VideoCapture), read
-//   sequentially, timestamps from the container (CAP_PROP_POS_MSEC), else
-//   from its frame rate, else from fallback_fps.
+// - a video file (.mp4/.mov/.avi/.mkv/... through cv::VideoCapture, FFmpeg
+//   backend when available), read sequentially, timestamps from the container
+//   (CAP_PROP_POS_MSEC), else from its frame rate, else from fallback_fps.
+//   Open decodes the whole file once to count the frames exactly.
 //
 // Problems with the sequence as a whole throw Error naming the file (and the
 // line in a timestamps file). A frame that cannot be decoded is not fatal:
 // Read returns the reason, naming the file, so the caller can report it and
-// skip the frame.
+// skip the frame. One thread reads a sequence at a time (Read is not const:
+// a video has a read position).
 
 #include <cstddef>
 #include <memory>
