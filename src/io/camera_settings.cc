@@ -31,22 +31,28 @@ std::string Number(double value) {
   return out.str();
 }
 
-// A required lens key, with a hint when the file uses the other key style's
-// spelling of it (the commonest mistake when editing ORB-SLAM3 files).
-void ReadLensKey(SettingsReader& reader, const std::string& prefix, const std::string& name,
-                 double* value, double min, double max) {
+// A lens key spelled in the other key style's way (Camera.fx in a
+// File.version "1.0" file, Camera1.fx in an old one) is the commonest mistake
+// when editing ORB-SLAM3 files, and would otherwise leave the key unread.
+// Reports it as an error on the expected key; returns whether it did.
+bool ReportWrongKeyStyle(SettingsReader& reader, const std::string& prefix, const std::string& name,
+                         bool required) {
   const std::string key = prefix + name;
   const std::string other = (prefix == "Camera1." ? "Camera." : "Camera1.") + name;
-  if (!reader.Has(key) && reader.Has(other)) {
-    reader.Ignore(other);
-    reader.AddError(key, prefix == "Camera1."
-                             ? "required key is missing (the file has '" + other +
-                                   "', but File.version \"1.0\" files use Camera1.*)"
-                             : "required key is missing (the file has '" + other +
-                                   "', which needs File.version: \"1.0\")");
-    return;
-  }
-  reader.ReadRequired(key, value, min, max);
+  if (reader.Has(key) || !reader.Has(other)) return false;
+  reader.Ignore(other);
+  const std::string missing = required ? "required key is missing" : "missing";
+  reader.AddError(key, prefix == "Camera1."
+                           ? missing + " (the file has '" + other +
+                                 "', but File.version \"1.0\" files use Camera1.*)"
+                           : missing + " (the file has '" + other +
+                                 "', which needs File.version: \"1.0\")");
+  return true;
+}
+
+void ReadLensKey(SettingsReader& reader, const std::string& prefix, const std::string& name,
+                 double* value, double min, double max) {
+  if (!ReportWrongKeyStyle(reader, prefix, name, true)) reader.ReadRequired(prefix + name, value, min, max);
 }
 
 // Distortion coefficients that are given all together or not at all (a
@@ -54,6 +60,9 @@ void ReadLensKey(SettingsReader& reader, const std::string& prefix, const std::s
 // of absent keys stay 0.
 void ReadCoefficientGroup(SettingsReader& reader, const std::string& prefix,
                           const std::vector<std::string>& names, const std::vector<double*>& values) {
+  bool wrong_style = false;
+  for (const auto& name : names) wrong_style = ReportWrongKeyStyle(reader, prefix, name, false) || wrong_style;
+  if (wrong_style) return;
   std::string present;
   for (const auto& name : names) {
     if (reader.Has(prefix + name)) present += (present.empty() ? "" : ", ") + prefix + name;
@@ -138,7 +147,7 @@ void ReadCameraSettings(SettingsReader& reader, Settings* settings) {
   } else {
     ReadCoefficientGroup(reader, lens, {"k1", "k2", "p1", "p2"},
                          {&radtan.k1, &radtan.k2, &radtan.p1, &radtan.p2});
-    reader.Read(lens + "k3", &radtan.k3);
+    if (!ReportWrongKeyStyle(reader, lens, "k3", false)) reader.Read(lens + "k3", &radtan.k3);
   }
 
   const bool has_width = reader.ReadRequired("Camera.width", &settings->input_width, 1, kMaxImageSidePx);

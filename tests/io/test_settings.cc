@@ -279,6 +279,19 @@ TEST(Settings, WrongKeyStyleGetsAHint) {
                                    "Camera.width: 640\nCamera.height: 480\nCamera.fps: 30\n");
   EXPECT_EQ(LoadError(v1), v1 + ": key 'Camera1.fx': required key is missing (the file has "
                                 "'Camera.fx', but File.version \"1.0\" files use Camera1.*)");
+  const std::string v1_distortion =
+      WriteTemp("v1_with_old_distortion.yaml",
+                "%YAML:1.0\nFile.version: \"1.0\"\nCamera.type: \"PinHole\"\n"
+                "Camera1.fx: 500\nCamera1.fy: 500\nCamera1.cx: 320\nCamera1.cy: 240\n"
+                "Camera.k1: 0.1\nCamera.k2: 0.01\nCamera.p1: 0.0\nCamera.p2: 0.0\nCamera.k3: 0.001\n"
+                "Camera.width: 640\nCamera.height: 480\nCamera.fps: 30\n");
+  std::string expected = v1_distortion + ": ";
+  for (const std::string name : {"k1", "k2", "p1", "p2", "k3"}) {
+    expected += std::string(name == "k1" ? "" : "; ") + "key 'Camera1." + name +
+                "': missing (the file has 'Camera." + name +
+                "', but File.version \"1.0\" files use Camera1.*)";
+  }
+  EXPECT_EQ(LoadError(v1_distortion), expected);
   const std::string old = WriteTemp("old_with_v1_keys.yaml",
                                     "%YAML:1.0\nCamera1.fx: 500\nCamera.fy: 500\nCamera.cx: 320\n"
                                     "Camera.cy: 240\nCamera.width: 640\nCamera.height: 480\n");
