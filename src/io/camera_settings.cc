@@ -52,7 +52,9 @@ bool ReportWrongKeyStyle(SettingsReader& reader, const std::string& prefix, cons
 
 void ReadLensKey(SettingsReader& reader, const std::string& prefix, const std::string& name,
                  double* value, double min, double max) {
-  if (!ReportWrongKeyStyle(reader, prefix, name, true)) reader.ReadRequired(prefix + name, value, min, max);
+  if (!ReportWrongKeyStyle(reader, prefix, name, true)) {
+    reader.ReadRequired(prefix + name, value, min, max);
+  }
 }
 
 // Distortion coefficients that are given all together or not at all (a
@@ -61,7 +63,9 @@ void ReadLensKey(SettingsReader& reader, const std::string& prefix, const std::s
 void ReadCoefficientGroup(SettingsReader& reader, const std::string& prefix,
                           const std::vector<std::string>& names, const std::vector<double*>& values) {
   bool wrong_style = false;
-  for (const auto& name : names) wrong_style = ReportWrongKeyStyle(reader, prefix, name, false) || wrong_style;
+  for (const auto& name : names) {
+    wrong_style = ReportWrongKeyStyle(reader, prefix, name, false) || wrong_style;
+  }
   if (wrong_style) return;
   std::string present;
   for (const auto& name : names) {
@@ -150,10 +154,16 @@ void ReadCameraSettings(SettingsReader& reader, Settings* settings) {
     if (!ReportWrongKeyStyle(reader, lens, "k3", false)) reader.Read(lens + "k3", &radtan.k3);
   }
 
-  const bool has_width = reader.ReadRequired("Camera.width", &settings->input_width, 1, kMaxImageSidePx);
-  const bool has_height = reader.ReadRequired("Camera.height", &settings->input_height, 1, kMaxImageSidePx);
-  if (has_width && reader.Has(lens + "cx")) CheckPrincipalPoint(reader, lens + "cx", intrinsics.cx, settings->input_width);
-  if (has_height && reader.Has(lens + "cy")) CheckPrincipalPoint(reader, lens + "cy", intrinsics.cy, settings->input_height);
+  const bool has_width =
+      reader.ReadRequired("Camera.width", &settings->input_width, 1, kMaxImageSidePx);
+  const bool has_height =
+      reader.ReadRequired("Camera.height", &settings->input_height, 1, kMaxImageSidePx);
+  if (has_width && reader.Has(lens + "cx")) {
+    CheckPrincipalPoint(reader, lens + "cx", intrinsics.cx, settings->input_width);
+  }
+  if (has_height && reader.Has(lens + "cy")) {
+    CheckPrincipalPoint(reader, lens + "cy", intrinsics.cy, settings->input_height);
+  }
   if (has_width && has_height) ReadResize(reader, settings);
 
   if (!reader.Has("Camera.fps")) {

@@ -163,7 +163,9 @@ class FileSequence final : public ImageSequence {
     } catch (const cv::Exception& e) {
       return {cv::Mat(), file + ": cannot decode image (" + e.msg + ")"};
     }
-    if (image.empty()) return {cv::Mat(), file + ": cannot decode image (corrupt or unsupported format)"};
+    if (image.empty()) {
+      return {cv::Mat(), file + ": cannot decode image (corrupt or unsupported format)"};
+    }
     return {image, ""};
   }
 
@@ -187,7 +189,9 @@ class VideoSequence final : public ImageSequence {
     while (capture_.grab()) container_ms.push_back(capture_.get(cv::CAP_PROP_POS_MSEC));
     if (container_ms.empty()) ThrowInputError(path, "video has no frames");
     bool increasing = true;
-    for (size_t i = 1; i < container_ms.size(); ++i) increasing = increasing && container_ms[i] > container_ms[i - 1];
+    for (size_t i = 1; i < container_ms.size(); ++i) {
+      increasing = increasing && container_ms[i] > container_ms[i - 1];
+    }
     if (increasing && container_ms.size() > 1) {
       for (double ms : container_ms) timestamps_.push_back(ms * kSecondsPerMillisecond);
       timestamp_origin_ = "the video container";
@@ -299,7 +303,9 @@ std::unique_ptr<ImageSequence> ImageSequence::Open(const std::string& path, doub
   const fs::file_status status = fs::status(path, error);
   if (error || !fs::exists(status)) ThrowInputError(path, "no such file or folder");
   if (fs::is_directory(status)) return OpenFolder(fs::path(path), fallback_fps);
-  if (IsImageFileName(path)) ThrowInputError(path, "is a single image; pass the folder that holds the images");
+  if (IsImageFileName(path)) {
+    ThrowInputError(path, "is a single image; pass the folder that holds the images");
+  }
   return std::make_unique<VideoSequence>(path, fallback_fps);
 }
 
