@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -65,7 +66,7 @@ std::vector<std::pair<int, std::string>> ContentLines(const std::string& file) {
 bool ParseTimestamp(const std::string& token, double* seconds) {
   std::istringstream in(token);
   double value = 0;
-  if (!(in >> value) || !in.eof()) return false;
+  if (!(in >> value) || !in.eof() || !std::isfinite(value)) return false;
   const bool integer = std::all_of(token.begin(), token.end(),
                                    [](unsigned char c) { return std::isdigit(c) != 0; });
   *seconds = integer && value >= kNanosecondsThreshold ? value * kSecondsPerNanosecond : value;

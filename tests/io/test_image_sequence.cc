@@ -140,6 +140,21 @@ TEST(ImageSequence, PlainFolderSortedByNameAnyFormat) {
   ExpectFramesInOrder(*sequence, 3);
 }
 
+TEST(ImageSequence, GreyAndSixteenBitImagesReadAsEightBit) {
+  const fs::path folder = Folder("grey");
+  cv::imwrite((folder / "a.png").string(), cv::Mat(kHeight, kWidth, CV_8UC1, cv::Scalar(77)));
+  cv::imwrite((folder / "b.png").string(), cv::Mat(kHeight, kWidth, CV_16UC1, cv::Scalar(200 * 256)));
+  const auto sequence = ImageSequence::Open(folder.string(), 30.0);
+  const auto grey = sequence->Read(0);
+  ASSERT_TRUE(grey.ok()) << grey.error;
+  EXPECT_EQ(grey.image.type(), CV_8UC1);
+  EXPECT_EQ(grey.image.at<uint8_t>(10, 10), 77);
+  const auto deep = sequence->Read(1);
+  ASSERT_TRUE(deep.ok()) << deep.error;
+  EXPECT_EQ(deep.image.type(), CV_8UC1);
+  EXPECT_EQ(deep.image.at<uint8_t>(10, 10), 200);
+}
+
 TEST(ImageSequence, CorruptImageInTheMiddleIsReportedNotFatal) {
   const fs::path folder = Folder("corrupt");
   WriteFrames(folder / "images", 5);
@@ -207,6 +222,11 @@ TEST(ImageSequence, ErrorsNameTheFileAndLine) {
   const fs::path malformed = Folder("malformed");
   WriteFrames(malformed / "images", 3);
   WriteText(malformed / "times.txt", "0.0\n# comment\n0.1x\n0.2\n");
+  const fs::path not_finite = Folder("not_finite");
+  WriteFrames(not_finite / "images", 2);
+  WriteText(not_finite / "times.txt", "0.0\ninf\n");
+  EXPECT_EQ(OpenError(not_finite.string()),
+            (not_finite / "times.txt").string() + ": line 2: expected one timestamp in seconds, got 'inf'");
   EXPECT_EQ(OpenError(malformed.string()),
             (malformed / "times.txt").string() + ": line 3: expected one timestamp in seconds, got '0.1x'");
 
