@@ -64,6 +64,26 @@ const std::vector<std::string>& KnownUnusedKeys() {
   return keys;
 }
 
+void Settings::Check() const {
+  const std::string& where = path.empty() ? std::string("settings") : path;
+  if (!camera) ThrowInputError(where, "no camera model");
+  if (input_width <= 0 || input_height <= 0 || width <= 0 || height <= 0) {
+    ThrowInputError(where, "image sizes must be positive");
+  }
+  if (camera->width != width || camera->height != height) {
+    ThrowInputError(where, "camera model is " + std::to_string(camera->width) + "x" +
+                               std::to_string(camera->height) + " but the working size is " +
+                               std::to_string(width) + "x" + std::to_string(height));
+  }
+  if (!(fps > 0)) ThrowInputError(where, "Camera.fps must be positive");
+  try {
+    orb.Check();
+    system.Check();
+  } catch (const Error& e) {
+    ThrowInputError(where, e.what());
+  }
+}
+
 cv::Mat Settings::ToWorkingSize(const cv::Mat& image) const {
   if (image.cols != input_width || image.rows != input_height) {
     ThrowInputError(path, "frame is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
@@ -127,12 +147,7 @@ Settings LoadSettings(const std::string& path) {
     settings.warnings.push_back(path + ": unknown key '" + key + "' is ignored");
   }
   // The readers enforce the same bounds as Check(); this guards their agreement.
-  try {
-    settings.orb.Check();
-    settings.system.Check();
-  } catch (const Error& e) {
-    ThrowInputError(path, e.what());
-  }
+  settings.Check();
   return settings;
 }
 

@@ -184,8 +184,12 @@ TEST(Settings, OrbSlam3TUMVIFisheyeLoadsUnchanged) {
   const Settings s = LoadSettings(kOrbSlam3 + "TUM-VI.yaml");
   EXPECT_TRUE(s.version_1_0);
   const auto& camera = Fisheye(s);
+  EXPECT_EQ(s.input_width, 512);
+  EXPECT_EQ(s.input_height, 512);
   EXPECT_EQ(s.width, 512);
   EXPECT_EQ(s.height, 512);
+  EXPECT_EQ(camera.width, 512);
+  EXPECT_EQ(camera.height, 512);
   EXPECT_EQ(camera.Intrinsics().fx, 190.978477);
   EXPECT_EQ(camera.Intrinsics().fy, 190.973307);
   EXPECT_EQ(camera.Intrinsics().cx, 254.931706);
@@ -330,6 +334,30 @@ TEST(Settings, NewWidthAloneKeepsTheOtherSide) {
   EXPECT_DOUBLE_EQ(s.camera->Intrinsics().fy, 500.0);
   EXPECT_DOUBLE_EQ(s.camera->Intrinsics().cx, 159.75);
   EXPECT_DOUBLE_EQ(s.camera->Intrinsics().cy, 240.0);
+}
+
+TEST(Settings, CheckCatchesHandBuiltInconsistencies) {
+  Settings s = LoadSettings(kData + "orb_extractor.yaml");
+  EXPECT_NO_THROW(s.Check());
+  auto expect_error = [](const Settings& bad, const std::string& message) {
+    try {
+      bad.Check();
+      ADD_FAILURE() << "expected: " << message;
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()), message);
+    }
+  };
+  Settings resized = s;
+  resized.width = 320;
+  expect_error(resized, s.path + ": camera model is 640x480 but the working size is 320x480");
+  Settings bad_orb = s;
+  bad_orb.orb.num_levels = 0;
+  expect_error(bad_orb, s.path + ": ORBextractor.nLevels must be in [1, 16]");
+  Settings no_camera;
+  expect_error(no_camera, "settings: no camera model");
+  Settings bad_fps = s;
+  bad_fps.fps = 0;
+  expect_error(bad_fps, s.path + ": Camera.fps must be positive");
 }
 
 TEST(Settings, MissingFileNamesIt) {

@@ -54,6 +54,11 @@ struct Settings {
   /// Unknown keys and defaults worth knowing about, one line each, naming the file.
   std::vector<std::string> warnings;
 
+  /// Throws Error naming the file and the first inconsistency (no camera,
+  /// camera size other than width x height, non-positive sizes or fps, or a
+  /// section's own Check()). LoadSettings calls it; hand-built Settings should.
+  void Check() const;
+
   /// Whether images from the sequence must be resized to width x height.
   bool NeedsResize() const { return width != input_width || height != input_height; }
   /// Resizes a frame of input_width x input_height to the working size
