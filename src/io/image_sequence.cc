@@ -181,7 +181,9 @@ class FileSequence final : public ImageSequence {
 
 // Frames decoded from a video file. Open runs through the file once to count
 // the frames and collect their timestamps (CAP_PROP_FRAME_COUNT is an
-// estimate for many containers), then reads sequentially.
+// estimate for many containers), then reads sequentially. If grab() fails
+// before the end, the sequence ends there: OpenCV cannot tell a damaged frame
+// from the end of the file. A warning then compares with the announced count.
 class VideoSequence final : public ImageSequence {
  public:
   VideoSequence(const std::string& path, double fallback_fps) : ImageSequence(path, Source::kVideo) {
@@ -189,6 +191,12 @@ class VideoSequence final : public ImageSequence {
     std::vector<double> container_ms;
     while (capture_.grab()) container_ms.push_back(capture_.get(cv::CAP_PROP_POS_MSEC));
     if (container_ms.empty()) ThrowInputError(path, "video has no frames");
+    const double announced = capture_.get(cv::CAP_PROP_FRAME_COUNT);
+    if (announced > static_cast<double>(container_ms.size())) {
+      warnings_.push_back(path + ": " + std::to_string(container_ms.size()) + " of " +
+                          std::to_string(std::lround(announced)) +
+                          " announced frames could be read");
+    }
     bool increasing = true;
     for (size_t i = 1; i < container_ms.size(); ++i) {
       increasing = increasing && container_ms[i] > container_ms[i - 1];
@@ -212,7 +220,13 @@ class VideoSequence final : public ImageSequence {
 
   Frame Read(std::size_t i) override {
     CheckIndex(i);
-    if (i < next_) Reopen();
+    if (i < next_) {
+      try {
+        Reopen();
+      } catch (const Error& e) {
+        return {cv::Mat(), e.what()};
+      }
+    }
     while (next_ < i) {
       if (!capture_.grab()) return {cv::Mat(), FrameName(i) + ": cannot seek to the frame"};
       ++next_;

@@ -203,6 +203,26 @@ TEST(ImageSequence, VideoFileReadsFramesAndContainerTimestamps) {
   EXPECT_EQ(FrameIndexOf(ahead.image), 4);
 }
 
+TEST(ImageSequence, TruncatedVideoKeepsTheReadableFramesAndWarns) {
+  const fs::path folder = Folder("truncated_video");
+  const std::string video = (folder / "clip.avi").string();
+  {
+    cv::VideoWriter writer(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25.0,
+                           cv::Size(kWidth, kHeight));
+    ASSERT_TRUE(writer.isOpened());
+    for (int i = 0; i < 10; ++i) writer.write(TestFrame(i));
+  }
+  // Cut off the last tenth: the end of the last frames and the AVI index.
+  fs::resize_file(video, fs::file_size(video) * 9 / 10);
+  const auto sequence = ImageSequence::Open(video, 30.0);
+  ASSERT_GT(sequence->size(), 0u);
+  ASSERT_LT(sequence->size(), 10u);
+  ASSERT_EQ(sequence->warnings().size(), 1u);
+  EXPECT_EQ(sequence->warnings()[0],
+            video + ": " + std::to_string(sequence->size()) + " of 10 announced frames could be read");
+  ExpectFramesInOrder(*sequence, static_cast<int>(sequence->size()));
+}
+
 TEST(ImageSequence, ErrorsNameTheFileAndLine) {
   EXPECT_EQ(OpenError("/nonexistent/seq"), "/nonexistent/seq: no such file or folder");
 
