@@ -106,6 +106,21 @@ TEST(KannalaBrandt8Camera, AxisAndAngleFunctions) {
   EXPECT_EQ(clone->height, 480);
 }
 
+TEST(KannalaBrandt8Camera, VirtualCameraMapsUndistortTheFisheye) {
+  const auto camera = TumViCamera();
+  const PinholeIntrinsics pinhole{150.0, 150.0, 199.5, 149.5};
+  cv::Mat map_x, map_y;
+  BuildVirtualCameraMaps(camera, pinhole, Mat3::Identity(), 400, 300, &map_x, &map_y);
+  for (const auto& [u, v] : std::vector<std::pair<int, int>>{{0, 0}, {199, 149}, {399, 299}, {50, 250}}) {
+    const Vec3 ray = pinhole.Unproject(Vec2(u, v));
+    const Vec2 fisheye_px = camera.Project(ray);
+    EXPECT_NEAR(map_x.at<float>(v, u), fisheye_px.x(), 1e-3);
+    EXPECT_NEAR(map_y.at<float>(v, u), fisheye_px.y(), 1e-3);
+    // And the fisheye pixel sees the pinhole pixel's ray.
+    EXPECT_LT((camera.Unproject(fisheye_px) - ray).norm(), 1e-9);
+  }
+}
+
 TEST(KannalaBrandt8Camera, RejectsBadIntrinsics) {
   try {
     KannalaBrandt8Camera({0.0, 300.0, 320.0, 240.0}, {}, 640, 480);
