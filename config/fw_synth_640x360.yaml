@@ -4,8 +4,9 @@
 # Every key is documented in config/reference.yaml; absent Stabilizer.*,
 # Enhancer.* and System.* keys take their documented defaults.
 #
-# fw_synth writes the same camera into each rendered sequence as camera.yaml;
-# the intrinsics here must match its defaults.
+# fw_synth writes the same camera into each rendered sequence as camera.yaml
+# (SynthOptions defaults: focal_ratio 0.8, k1 -0.08, k2 0.012, p1 0.0004,
+# p2 -0.0003); tests/io/test_rendered_sequence.cc checks that they agree.
 
 Camera.type: "PinHole"
 
@@ -15,9 +16,9 @@ Camera.cx: 319.5
 Camera.cy: 179.5
 
 Camera.k1: -0.08
-Camera.k2: 0.01
-Camera.p1: 0.0
-Camera.p2: 0.0
+Camera.k2: 0.012
+Camera.p1: 0.0004
+Camera.p2: -0.0003
 Camera.k3: 0.0
 
 Camera.width: 640

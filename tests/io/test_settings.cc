@@ -398,6 +398,9 @@ TEST(Settings, ConfigFilesLoadWithoutWarnings) {
   EXPECT_EQ(synth.camera->Intrinsics().fx, 512.0);
   EXPECT_EQ(synth.camera->Intrinsics().cx, 319.5);
   EXPECT_EQ(RadTan(synth).Coefficients().k1, -0.08);
+  EXPECT_EQ(RadTan(synth).Coefficients().k2, 0.012);
+  EXPECT_EQ(RadTan(synth).Coefficients().p1, 0.0004);
+  EXPECT_EQ(RadTan(synth).Coefficients().p2, -0.0003);
   EXPECT_EQ(synth.fps, 30);
   EXPECT_TRUE(synth.warnings.empty()) << synth.warnings.front();
 
