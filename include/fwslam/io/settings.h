@@ -5,10 +5,11 @@
 // Both ORB-SLAM3 key styles are read unchanged:
 // - old style: Camera.fx/fy/cx/cy, Camera.k1/k2/p1/p2[/k3] (PinHole) or
 //   Camera.k1..k4 (KannalaBrandt8), optional Camera.type (default PinHole, as
-//   in ORB-SLAM2 files), optional Camera.imageScale;
+//   in ORB-SLAM2 files);
 // - File.version: "1.0": Camera1.fx/fy/cx/cy, Camera1.k1.., required
-//   Camera.type, optional Camera.newWidth/newHeight.
-// Common to both: Camera.width/height, Camera.fps, Camera.RGB, ORBextractor.*.
+//   Camera.type.
+// Common to both: Camera.width/height, Camera.fps, Camera.RGB, ORBextractor.*,
+// and a resize by Camera.newWidth/newHeight or Camera.imageScale.
 // Our own sections: System.* (SystemConfig), Stabilizer.* and Enhancer.*
 // (PreprocessorConfig, read by io/preprocess_settings.h).
 //
