@@ -17,9 +17,10 @@
 # except these ORB-SLAM3 keys, which are ignored quietly because a monocular
 # system without viewer does not use them:
 #   Viewer.*  System.LoadAtlasFromFile  System.SaveAtlasToFile  System.thFarPoints
-#   Camera2.*  Camera.bf  Camera.lappingBegin/End(2)  Camera1.overlappingBegin/End
-#   Stereo.*  ThDepth  DepthMapFactor  RGBD.*  LEFT.*  RIGHT.*  Tlr  Trl  Tbc
-#   IMU.*  InsertKFsWhenLost
+#   Camera2.*  Camera.bf  Camera.lappingBegin  Camera.lappingEnd
+#   Camera.lappingBegin2  Camera.lappingEnd2  Camera1.overlappingBegin
+#   Camera1.overlappingEnd  Stereo.*  ThDepth  DepthMapFactor  RGBD.*  LEFT.*
+#   RIGHT.*  Tlr  Trl  Tbc  IMU.*  InsertKFsWhenLost
 
 #------------------------------------------------------------------------------
 # Camera

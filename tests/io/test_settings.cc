@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
+#include <set>
 #include <string>
 
 #include "fwslam/core/error.h"
@@ -235,6 +237,16 @@ TEST(Settings, UnknownKeysWarnKnownOrbSlam3KeysAreQuiet) {
   ASSERT_EQ(s.warnings.size(), 2u);
   EXPECT_EQ(s.warnings[0], path + ": unknown key 'Camera.fxx' is ignored");
   EXPECT_EQ(s.warnings[1], path + ": unknown key 'System.determinstic' is ignored");
+}
+
+TEST(Settings, ReferenceFileListsEveryQuietlyIgnoredKey) {
+  std::ifstream in(std::string(FWSLAM_SOURCE_DIR) + "/config/reference.yaml");
+  const std::set<std::string> words{std::istream_iterator<std::string>(in),
+                                    std::istream_iterator<std::string>()};
+  for (const std::string& key : KnownUnusedKeys()) {
+    const std::string shown = key.back() == '.' ? key + "*" : key;
+    EXPECT_EQ(words.count(shown), 1u) << shown;
+  }
 }
 
 TEST(Settings, EveryProblemReportedInOneError) {
