@@ -25,7 +25,7 @@
 #------------------------------------------------------------------------------
 # Camera
 #------------------------------------------------------------------------------
-# File.version: string, optional. "1.0" selects the Camera1.* lens keys; any
+# File.version: quoted string, optional. "1.0" selects the Camera1.* lens keys; any
 # other value is an error. Absent: old style (Camera.* lens keys).
 File.version: "1.0"
 

@@ -318,6 +318,9 @@ TEST(Settings, WrongKeyStyleGetsAHint) {
 TEST(Settings, VersionAndResizeErrors) {
   const std::string version = WriteTemp("version.yaml", kMinimalCamera + "File.version: \"2.0\"\n");
   EXPECT_EQ(LoadError(version), version + ": key 'File.version': value '2.0' is not one of: 1.0");
+  // Unquoted, YAML reads a number; ORB-SLAM3 would silently take the old style.
+  const std::string unquoted = WriteTemp("version_unquoted.yaml", kMinimalCamera + "File.version: 1.0\n");
+  EXPECT_EQ(LoadError(unquoted), unquoted + ": key 'File.version': expected a string");
   const std::string v1_no_type =
       WriteTemp("v1_no_type.yaml",
                 "%YAML:1.0\nFile.version: \"1.0\"\nCamera1.fx: 500\nCamera1.fy: 500\nCamera1.cx: 320\n"
