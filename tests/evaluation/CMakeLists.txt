@@ -19,8 +19,7 @@ FWSLAM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endforeach()
 
 fwslam_add_gtest(test_gps_csv
-  SOURCES test_gps_csv.cc ${PROJECT_SOURCE_DIR}/Examples/Tools/fw_geodetic/gps_csv.cc
-  LIBS fwslam_core GeographicLib::GeographicLib
+  SOURCES test_gps_csv.cc
+  LIBS fwslam_io GeographicLib::GeographicLib
   LABELS evaluation
   TIMEOUT 60)
-target_include_directories(test_gps_csv PRIVATE ${PROJECT_SOURCE_DIR}/Examples/Tools/fw_geodetic)

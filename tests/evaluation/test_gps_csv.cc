@@ -8,7 +8,7 @@
 #include <string>
 
 #include "fwslam/core/error.h"
-#include "gps_csv.h"
+#include "fwslam/io/gps_csv.h"
 
 namespace fwslam {
 namespace {

@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "fwslam/core/error.h"
-#include "gps_csv.h"
+#include "fwslam/io/gps_csv.h"
 
 namespace fwslam {
 namespace {

@@ -1,4 +1,4 @@
-#include "gps_csv.h"
+#include "fwslam/io/gps_csv.h"
 
 #include <algorithm>
 #include <array>

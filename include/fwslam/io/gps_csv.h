@@ -1,6 +1,6 @@
 #pragma once
-// Readers for fw_geodetic's two inputs: GPS logs (CSV with a header naming the
-// columns) and local ENU tracks (`t east north up`, the tool's own output).
+// Readers for GPS logs (CSV with a header naming the columns) and local ENU
+// tracks (`t east north up`, fw_geodetic's own output).
 //
 // GPS CSV: the first non-comment line is the header; a '#' line before it is
 // the header if it names two of the columns below (EuRoC's "#timestamp [ns],..."),
