@@ -41,6 +41,10 @@ endif()
 find_package(Threads REQUIRED)
 
 include(cmake/fwslam_helpers.cmake)
+if(FWSLAM_BUILD_TESTS)
+  # Before any add_subdirectory, so tests registered next to their tool count.
+  enable_testing()
+endif()
 
 # Our own SLAM-agnostic libraries (each its own target).
 foreach(lib bow)
@@ -67,6 +71,5 @@ target_link_libraries(fwslam INTERFACE ${FWSLAM_PRESENT_MODULES})
 add_subdirectory(Examples)
 
 if(FWSLAM_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
