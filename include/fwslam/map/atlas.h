@@ -1,0 +1,43 @@
+#pragma once
+// Atlas: the set of maps, one of them active. Tracking starts a new map when it
+// is lost and cannot relocalize; place recognition may later merge maps. All
+// maps draw ids from one IdSource, so ids are unique across the Atlas.
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "fwslam/map/map.h"
+
+namespace fwslam {
+
+class Atlas {
+ public:
+  /// Starts with one empty active map.
+  explicit Atlas(const MapOptions& options = {});
+
+  /// Creates an empty map, makes it active and returns it. Earlier maps stay.
+  std::shared_ptr<Map> CreateNewMap();
+  std::shared_ptr<Map> ActiveMap() const;
+  /// Throws Error for an unknown id.
+  void SetActiveMap(MapId id);
+  std::shared_ptr<Map> GetMap(MapId id) const;
+  /// By increasing id.
+  std::vector<std::shared_ptr<Map>> GetAllMaps() const;
+  size_t NumMaps() const;
+  /// Removes a map that is not active (e.g. merged into another); throws
+  /// Error for the active map or an unknown id.
+  void EraseMap(MapId id);
+  /// Total keyframes over all maps.
+  size_t NumKeyFrames() const;
+
+ private:
+  const MapOptions options_;
+  const std::shared_ptr<IdSource> ids_;
+  mutable std::mutex atlas_mutex_;
+  std::map<MapId, std::shared_ptr<Map>> maps_;  ///< Guarded by atlas_mutex_.
+  std::shared_ptr<Map> active_;                 ///< Guarded by atlas_mutex_.
+};
+
+}  // namespace fwslam

@@ -1,0 +1,123 @@
+#pragma once
+// Map: owns the keyframes and map points of one connected reconstruction.
+//
+// Ownership: the only owning references to KeyFrames and MapPoints are the
+// std::shared_ptrs in this Map's id-keyed containers (plus short-lived ones held
+// by callers and Tracking's Frames). Everything else refers weakly, so Erase*
+// really frees an entity once callers let go.
+//
+// Locking, outermost first (take them only in this order):
+//  1. update_mutex_ (UpdateMutex()): held by bundle adjustment while it writes
+//     poses and positions, and by whoever needs a consistent snapshot of them;
+//  2. graph_mutex_: serializes structural edits (observations, replacement,
+//     erasure), so two threads never re-parent the same spanning tree at once;
+//  3. map_mutex_: guards the containers;
+//  4. the entities' own mutexes (leaf locks, one at a time).
+// No method here calls back into user code while holding a lock.
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "fwslam/core/types.h"
+#include "fwslam/map/frame.h"
+#include "fwslam/map/ids.h"
+#include "fwslam/map/key_frame.h"
+#include "fwslam/map/map_point.h"
+
+namespace fwslam {
+
+struct MapOptions {
+  /// A point left with fewer observations than this after losing one (an
+  /// erased keyframe or a rejected match) is erased: monocular points need two
+  /// views to be constrained.
+  int min_point_observations = 2;
+  void Check() const;
+};
+
+class Map {
+ public:
+  Map(MapId id, std::shared_ptr<IdSource> ids, const MapOptions& options = {});
+  Map(const Map&) = delete;
+  Map& operator=(const Map&) = delete;
+
+  MapId Id() const { return id_; }
+  const MapOptions& Options() const { return options_; }
+
+  // ---- Creation (ids from the shared IdSource). ----
+  /// New keyframe sharing the frame's features; its pose is the frame's (which
+  /// must be set). Associations are not copied: add them with AddObservation.
+  std::shared_ptr<KeyFrame> CreateKeyFrame(const Frame& frame);
+  std::shared_ptr<MapPoint> CreateMapPoint(const Vec3& position_w,
+                                           const std::shared_ptr<KeyFrame>& reference);
+  /// Adopt entities from another map (map merging); throws on a duplicate id.
+  void AddKeyFrame(const std::shared_ptr<KeyFrame>& keyframe);
+  void AddMapPoint(const std::shared_ptr<MapPoint>& point);
+
+  // ---- Access (throw Error for an unknown id). ----
+  std::shared_ptr<KeyFrame> GetKeyFrame(KeyFrameId id) const;
+  std::shared_ptr<MapPoint> GetMapPoint(MapPointId id) const;
+  bool HasKeyFrame(KeyFrameId id) const;
+  bool HasMapPoint(MapPointId id) const;
+  /// By increasing id.
+  std::vector<std::shared_ptr<KeyFrame>> GetAllKeyFrames() const;
+  std::vector<std::shared_ptr<MapPoint>> GetAllMapPoints() const;
+  size_t NumKeyFrames() const;
+  size_t NumMapPoints() const;
+  /// The first keyframe added (the spanning-tree root); null for an empty map.
+  std::shared_ptr<KeyFrame> RootKeyFrame() const;
+  KeyFrameId MaxKeyFrameId() const;
+
+  // ---- Structural edits (graph_mutex_). ----
+  /// Links keypoint `index` of `keyframe` and `point` on both sides. A point
+  /// already seen elsewhere in that keyframe moves to `index`; a point
+  /// previously at `index` loses that observation.
+  void AddObservation(const std::shared_ptr<KeyFrame>& keyframe, size_t index,
+                      const std::shared_ptr<MapPoint>& point);
+  /// Unlinks keypoint `index` of `keyframe` from its point; the point is erased
+  /// if fewer than min_point_observations remain. Returns true if it was erased.
+  bool EraseObservation(const std::shared_ptr<KeyFrame>& keyframe, size_t index);
+  /// ORB-SLAM's MapPoint::SetBadFlag: marks the point bad, unlinks it from all
+  /// its keyframes and removes it from the map. No-op for an unknown id.
+  void EraseMapPoint(MapPointId id);
+  /// ORB-SLAM's MapPoint::Replace: `by` takes over every observation of `old`
+  /// (where a keyframe sees both, it keeps `by` and drops `old`), inherits
+  /// old's visible/found counts and recomputes its descriptor; `old` becomes
+  /// bad, ReplacedBy() returns `by`, and it is removed from the map.
+  void ReplaceMapPoint(const std::shared_ptr<MapPoint>& old, const std::shared_ptr<MapPoint>& by);
+  /// ORB-SLAM's KeyFrame::SetBadFlag: drops its covisibility edges and point
+  /// observations (erasing points left with too few), re-parents its children
+  /// in the spanning tree (each to its most covisible keyframe among the
+  /// parent and the already re-parented siblings, else to the parent), marks
+  /// it bad and removes it from the map. Returns false, changing nothing, for
+  /// the root, a protected keyframe or an unknown id.
+  bool EraseKeyFrame(KeyFrameId id);
+  /// Drops every entity.
+  void Clear();
+
+  /// See the lock order above.
+  std::mutex& UpdateMutex() { return update_mutex_; }
+
+ private:
+  /// Requires graph_mutex_ held.
+  void EraseMapPointLocked(const std::shared_ptr<MapPoint>& point,
+                           const std::shared_ptr<MapPoint>& replaced_by);
+  /// Requires graph_mutex_ held: unlinks one side of an observation and erases
+  /// the point if it becomes under-observed.
+  bool DropObservationLocked(const std::shared_ptr<MapPoint>& point, KeyFrameId keyframe);
+  void ReparentChildrenLocked(const std::shared_ptr<KeyFrame>& keyframe);
+
+  const MapId id_;
+  const std::shared_ptr<IdSource> ids_;
+  const MapOptions options_;
+
+  std::mutex update_mutex_;
+  std::mutex graph_mutex_;
+  mutable std::mutex map_mutex_;
+  std::map<KeyFrameId, std::shared_ptr<KeyFrame>> keyframes_;   ///< Guarded by map_mutex_.
+  std::map<MapPointId, std::shared_ptr<MapPoint>> map_points_;  ///< Guarded by map_mutex_.
+  std::shared_ptr<KeyFrame> root_;                              ///< Guarded by map_mutex_.
+};
+
+}  // namespace fwslam

@@ -1,0 +1,123 @@
+#pragma once
+// MapPoint: a 3D landmark, its observations in keyframes and what matching
+// needs to find it again (representative descriptor, mean viewing direction,
+// scale-invariance distance range).
+//
+// Ownership: the Map owns every MapPoint (std::shared_ptr). A point refers to
+// its observing keyframes weakly (std::weak_ptr), and keyframes refer to their
+// points weakly too, so there are no reference cycles and erasing a point from
+// the Map frees it once no Frame holds it.
+//
+// Changes that touch both a point and keyframes (adding / erasing an
+// observation, replacing a point, erasing it) are done by the Map
+// (Map::AddObservation, Map::EraseObservation, Map::ReplaceMapPoint,
+// Map::EraseMapPoint), which keeps both sides consistent. A point never calls
+// into the Map and never holds its own mutex while calling into a keyframe.
+
+#include <atomic>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "fwslam/core/types.h"
+#include "fwslam/map/feature_set.h"
+#include "fwslam/map/ids.h"
+
+namespace fwslam {
+
+class KeyFrame;
+
+class MapPoint {
+ public:
+  /// One observation: keypoint `index` of `keyframe`.
+  struct Observation {
+    std::weak_ptr<KeyFrame> keyframe;
+    size_t index = 0;
+  };
+
+  /// Use Map::CreateMapPoint. `reference` is the keyframe that created the point.
+  MapPoint(MapPointId id, const Vec3& position_w, const std::shared_ptr<KeyFrame>& reference);
+
+  MapPointId Id() const { return id_; }
+  /// The keyframe that created the point (LocalMapping's culling counts from it).
+  KeyFrameId FirstKeyFrameId() const { return first_keyframe_id_; }
+
+  // ---- Geometry (position_mutex_). ----
+  Vec3 Position() const;
+  void SetPosition(const Vec3& position_w);
+  /// Mean unit viewing direction (point minus camera centre) over the observations.
+  Vec3 Normal() const;
+  /// Distance range in which the point's descriptor stays valid: the range of
+  /// camera distances that keep it within the pyramid (scale invariance).
+  double MinDistance() const;
+  double MaxDistance() const;
+  /// Recomputes normal and distance range from the observations and position.
+  void UpdateNormalAndDepth();
+  /// Pyramid level at which a camera `distance` metres away should detect the
+  /// point: ceil(log(max_distance / distance) / log(scale factor)), clamped.
+  int PredictScale(double distance, const ScalePyramid& pyramid) const;
+
+  // ---- Observations and descriptor (features_mutex_). ----
+  std::map<KeyFrameId, Observation> Observations() const;
+  size_t NumObservations() const;
+  bool IsObservedBy(KeyFrameId keyframe) const;
+  /// Keypoint index of this point in `keyframe`, if observed there.
+  std::optional<size_t> IndexIn(KeyFrameId keyframe) const;
+  /// Null once every keyframe that could serve as reference is gone.
+  std::shared_ptr<KeyFrame> ReferenceKeyFrame() const;
+  /// Copy of the representative descriptor (1 x 32 CV_8U; empty before the
+  /// first ComputeDistinctiveDescriptor()).
+  cv::Mat Descriptor() const;
+  /// Picks, among the observations' descriptors, the one with the least median
+  /// Hamming distance to the others.
+  void ComputeDistinctiveDescriptor();
+
+  // ---- Tracking statistics (features_mutex_). ----
+  /// In the view frustum of a tracked frame (counted by Tracking).
+  void IncreaseVisible(int n = 1);
+  /// Matched in a tracked frame (counted by Tracking).
+  void IncreaseFound(int n = 1);
+  int Visible() const;
+  int Found() const;
+  /// Found / visible (1 before the point was ever visible).
+  double FoundRatio() const;
+
+  // ---- Life cycle. ----
+  /// True once erased from the Map or replaced.
+  bool IsBad() const { return bad_.load(); }
+  /// The point that replaced this one (follow the chain while IsBad()); null if none.
+  std::shared_ptr<MapPoint> ReplacedBy() const;
+
+ private:
+  friend class Map;
+  void AddObservation(const std::shared_ptr<KeyFrame>& keyframe, size_t index);
+  /// Removes the observation; picks a new reference keyframe if it was the reference.
+  void EraseObservation(KeyFrameId keyframe);
+  /// Marks bad and returns (and clears) the observations to unlink.
+  std::map<KeyFrameId, Observation> MarkBad(const std::shared_ptr<MapPoint>& replaced_by);
+
+  const MapPointId id_;
+  const KeyFrameId first_keyframe_id_;
+
+  mutable std::mutex position_mutex_;
+  Vec3 position_w_;                       ///< Guarded by position_mutex_.
+  Vec3 normal_ = Vec3::Zero();            ///< Guarded by position_mutex_.
+  double min_distance_ = 0;               ///< Guarded by position_mutex_.
+  double max_distance_ = 0;               ///< Guarded by position_mutex_.
+
+  mutable std::mutex features_mutex_;
+  std::map<KeyFrameId, Observation> observations_;  ///< Guarded by features_mutex_.
+  std::weak_ptr<KeyFrame> reference_;               ///< Guarded by features_mutex_.
+  cv::Mat descriptor_;                              ///< Guarded by features_mutex_.
+  int visible_ = 1;                                 ///< Guarded by features_mutex_.
+  int found_ = 1;                                   ///< Guarded by features_mutex_.
+  std::shared_ptr<MapPoint> replaced_by_;           ///< Guarded by features_mutex_.
+
+  std::atomic<bool> bad_{false};
+};
+
+}  // namespace fwslam

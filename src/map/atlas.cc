@@ -1,0 +1,67 @@
+#include "fwslam/map/atlas.h"
+
+#include <string>
+
+#include "fwslam/core/error.h"
+
+namespace fwslam {
+
+Atlas::Atlas(const MapOptions& options) : options_(options), ids_(std::make_shared<IdSource>()) {
+  options_.Check();
+  CreateNewMap();
+}
+
+std::shared_ptr<Map> Atlas::CreateNewMap() {
+  auto map = std::make_shared<Map>(ids_->NextMapId(), ids_, options_);
+  std::lock_guard<std::mutex> lock(atlas_mutex_);
+  maps_.emplace(map->Id(), map);
+  active_ = map;
+  return map;
+}
+
+std::shared_ptr<Map> Atlas::ActiveMap() const {
+  std::lock_guard<std::mutex> lock(atlas_mutex_);
+  return active_;
+}
+
+void Atlas::SetActiveMap(MapId id) {
+  std::lock_guard<std::mutex> lock(atlas_mutex_);
+  const auto it = maps_.find(id);
+  if (it == maps_.end()) throw Error("Atlas: no map " + std::to_string(id.value()));
+  active_ = it->second;
+}
+
+std::shared_ptr<Map> Atlas::GetMap(MapId id) const {
+  std::lock_guard<std::mutex> lock(atlas_mutex_);
+  const auto it = maps_.find(id);
+  if (it == maps_.end()) throw Error("Atlas: no map " + std::to_string(id.value()));
+  return it->second;
+}
+
+std::vector<std::shared_ptr<Map>> Atlas::GetAllMaps() const {
+  std::lock_guard<std::mutex> lock(atlas_mutex_);
+  std::vector<std::shared_ptr<Map>> maps;
+  for (const auto& [id, map] : maps_) maps.push_back(map);
+  return maps;
+}
+
+size_t Atlas::NumMaps() const {
+  std::lock_guard<std::mutex> lock(atlas_mutex_);
+  return maps_.size();
+}
+
+void Atlas::EraseMap(MapId id) {
+  std::lock_guard<std::mutex> lock(atlas_mutex_);
+  const auto it = maps_.find(id);
+  if (it == maps_.end()) throw Error("Atlas: no map " + std::to_string(id.value()));
+  if (it->second == active_) throw Error("Atlas: cannot erase the active map " + std::to_string(id.value()));
+  maps_.erase(it);
+}
+
+size_t Atlas::NumKeyFrames() const {
+  size_t total = 0;
+  for (const std::shared_ptr<Map>& map : GetAllMaps()) total += map->NumKeyFrames();
+  return total;
+}
+
+}  // namespace fwslam

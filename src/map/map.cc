@@ -1,0 +1,269 @@
+#include "fwslam/map/map.h"
+
+#include <set>
+#include <string>
+
+#include "fwslam/core/error.h"
+
+namespace fwslam {
+
+void MapOptions::Check() const {
+  if (min_point_observations < 1) throw Error("MapOptions: min_point_observations must be >= 1");
+}
+
+Map::Map(MapId id, std::shared_ptr<IdSource> ids, const MapOptions& options)
+    : id_(id), ids_(std::move(ids)), options_(options) {
+  if (!ids_) throw Error("Map: null IdSource");
+  options_.Check();
+}
+
+std::shared_ptr<KeyFrame> Map::CreateKeyFrame(const Frame& frame) {
+  if (!frame.HasPose()) {
+    throw Error("Map::CreateKeyFrame: frame " + std::to_string(frame.Id().value()) + " has no pose");
+  }
+  auto keyframe = std::make_shared<KeyFrame>(ids_->NextKeyFrameId(), frame);
+  AddKeyFrame(keyframe);
+  return keyframe;
+}
+
+std::shared_ptr<MapPoint> Map::CreateMapPoint(const Vec3& position_w,
+                                              const std::shared_ptr<KeyFrame>& reference) {
+  auto point = std::make_shared<MapPoint>(ids_->NextMapPointId(), position_w, reference);
+  AddMapPoint(point);
+  return point;
+}
+
+void Map::AddKeyFrame(const std::shared_ptr<KeyFrame>& keyframe) {
+  if (!keyframe) throw Error("Map::AddKeyFrame: null keyframe");
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  if (!keyframes_.emplace(keyframe->Id(), keyframe).second) {
+    throw Error("Map::AddKeyFrame: duplicate keyframe id " + std::to_string(keyframe->Id().value()));
+  }
+  if (!root_) root_ = keyframe;
+}
+
+void Map::AddMapPoint(const std::shared_ptr<MapPoint>& point) {
+  if (!point) throw Error("Map::AddMapPoint: null point");
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  if (!map_points_.emplace(point->Id(), point).second) {
+    throw Error("Map::AddMapPoint: duplicate map point id " + std::to_string(point->Id().value()));
+  }
+}
+
+std::shared_ptr<KeyFrame> Map::GetKeyFrame(KeyFrameId id) const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  const auto it = keyframes_.find(id);
+  if (it == keyframes_.end()) {
+    throw Error("Map " + std::to_string(id_.value()) + ": no keyframe " + std::to_string(id.value()));
+  }
+  return it->second;
+}
+
+std::shared_ptr<MapPoint> Map::GetMapPoint(MapPointId id) const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  const auto it = map_points_.find(id);
+  if (it == map_points_.end()) {
+    throw Error("Map " + std::to_string(id_.value()) + ": no map point " + std::to_string(id.value()));
+  }
+  return it->second;
+}
+
+bool Map::HasKeyFrame(KeyFrameId id) const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  return keyframes_.count(id) > 0;
+}
+
+bool Map::HasMapPoint(MapPointId id) const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  return map_points_.count(id) > 0;
+}
+
+std::vector<std::shared_ptr<KeyFrame>> Map::GetAllKeyFrames() const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  std::vector<std::shared_ptr<KeyFrame>> result;
+  result.reserve(keyframes_.size());
+  for (const auto& [id, keyframe] : keyframes_) result.push_back(keyframe);
+  return result;
+}
+
+std::vector<std::shared_ptr<MapPoint>> Map::GetAllMapPoints() const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  std::vector<std::shared_ptr<MapPoint>> result;
+  result.reserve(map_points_.size());
+  for (const auto& [id, point] : map_points_) result.push_back(point);
+  return result;
+}
+
+size_t Map::NumKeyFrames() const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  return keyframes_.size();
+}
+
+size_t Map::NumMapPoints() const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  return map_points_.size();
+}
+
+std::shared_ptr<KeyFrame> Map::RootKeyFrame() const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  return root_;
+}
+
+KeyFrameId Map::MaxKeyFrameId() const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  return keyframes_.empty() ? KeyFrameId() : keyframes_.rbegin()->first;
+}
+
+void Map::AddObservation(const std::shared_ptr<KeyFrame>& keyframe, size_t index,
+                         const std::shared_ptr<MapPoint>& point) {
+  if (!keyframe || !point) throw Error("Map::AddObservation: null keyframe or point");
+  if (index >= keyframe->NumFeatures()) {
+    throw Error("Map::AddObservation: keypoint " + std::to_string(index) + " out of range in keyframe " +
+                std::to_string(keyframe->Id().value()));
+  }
+  std::lock_guard<std::mutex> lock(graph_mutex_);
+  if (point->IsBad()) return;
+  const std::shared_ptr<MapPoint> previous = keyframe->GetMapPoint(index);
+  if (previous != point) {
+    if (previous) DropObservationLocked(previous, keyframe->Id());
+    if (const std::optional<size_t> old_index = point->IndexIn(keyframe->Id())) {
+      keyframe->ClearMapPointAt(*old_index);
+    }
+  }
+  keyframe->SetMapPointAt(index, point);
+  point->AddObservation(keyframe, index);
+}
+
+bool Map::EraseObservation(const std::shared_ptr<KeyFrame>& keyframe, size_t index) {
+  if (!keyframe) throw Error("Map::EraseObservation: null keyframe");
+  std::lock_guard<std::mutex> lock(graph_mutex_);
+  const std::shared_ptr<MapPoint> point = keyframe->GetMapPoint(index);
+  if (!point) return false;
+  keyframe->ClearMapPointAt(index);
+  return DropObservationLocked(point, keyframe->Id());
+}
+
+bool Map::DropObservationLocked(const std::shared_ptr<MapPoint>& point, KeyFrameId keyframe) {
+  if (point->IsBad()) return false;
+  point->EraseObservation(keyframe);
+  if (static_cast<int>(point->NumObservations()) >= options_.min_point_observations) return false;
+  EraseMapPointLocked(point, nullptr);
+  return true;
+}
+
+void Map::EraseMapPoint(MapPointId id) {
+  std::lock_guard<std::mutex> lock(graph_mutex_);
+  std::shared_ptr<MapPoint> point;
+  {
+    std::lock_guard<std::mutex> map_lock(map_mutex_);
+    const auto it = map_points_.find(id);
+    if (it == map_points_.end()) return;
+    point = it->second;
+  }
+  EraseMapPointLocked(point, nullptr);
+}
+
+void Map::EraseMapPointLocked(const std::shared_ptr<MapPoint>& point,
+                              const std::shared_ptr<MapPoint>& replaced_by) {
+  for (const auto& [keyframe_id, observation] : point->MarkBad(replaced_by)) {
+    const std::shared_ptr<KeyFrame> keyframe = observation.keyframe.lock();
+    if (keyframe && keyframe->GetMapPoint(observation.index) == point) {
+      keyframe->ClearMapPointAt(observation.index);
+    }
+  }
+  std::lock_guard<std::mutex> map_lock(map_mutex_);
+  map_points_.erase(point->Id());
+}
+
+void Map::ReplaceMapPoint(const std::shared_ptr<MapPoint>& old, const std::shared_ptr<MapPoint>& by) {
+  if (!old || !by) throw Error("Map::ReplaceMapPoint: null point");
+  if (old == by) return;
+  std::lock_guard<std::mutex> lock(graph_mutex_);
+  // Both must be live; a point erased meanwhile by another thread ends the merge.
+  if (old->IsBad() || by->IsBad()) return;
+  const int visible = old->Visible();
+  const int found = old->Found();
+  for (const auto& [keyframe_id, observation] : old->MarkBad(by)) {
+    const std::shared_ptr<KeyFrame> keyframe = observation.keyframe.lock();
+    if (!keyframe) continue;
+    if (by->IsObservedBy(keyframe_id)) {
+      if (keyframe->GetMapPoint(observation.index) == old) keyframe->ClearMapPointAt(observation.index);
+    } else {
+      keyframe->SetMapPointAt(observation.index, by);
+      by->AddObservation(keyframe, observation.index);
+    }
+  }
+  by->IncreaseVisible(visible);
+  by->IncreaseFound(found);
+  by->ComputeDistinctiveDescriptor();
+  std::lock_guard<std::mutex> map_lock(map_mutex_);
+  map_points_.erase(old->Id());
+}
+
+bool Map::EraseKeyFrame(KeyFrameId id) {
+  std::lock_guard<std::mutex> lock(graph_mutex_);
+  std::shared_ptr<KeyFrame> keyframe;
+  {
+    std::lock_guard<std::mutex> map_lock(map_mutex_);
+    const auto it = keyframes_.find(id);
+    if (it == keyframes_.end() || it->second == root_) return false;
+    keyframe = it->second;
+  }
+  if (keyframe->IsProtected() || !keyframe->GetParent()) return false;
+
+  for (const std::shared_ptr<KeyFrame>& other : keyframe->MarkBad()) other->EraseConnection(id);
+  for (const std::shared_ptr<MapPoint>& point : keyframe->TakeAllMapPoints()) {
+    DropObservationLocked(point, id);
+  }
+  ReparentChildrenLocked(keyframe);
+  keyframe->GetParent()->EraseChild(id);
+
+  std::lock_guard<std::mutex> map_lock(map_mutex_);
+  keyframes_.erase(id);
+  return true;
+}
+
+void Map::ReparentChildrenLocked(const std::shared_ptr<KeyFrame>& keyframe) {
+  const std::shared_ptr<KeyFrame> parent = keyframe->GetParent();
+  std::vector<std::shared_ptr<KeyFrame>> children = keyframe->GetChildren();
+  std::map<KeyFrameId, std::shared_ptr<KeyFrame>> candidates{{parent->Id(), parent}};
+  // Greedy: repeatedly attach the child with the strongest covisibility edge
+  // to any candidate; each re-parented child becomes a candidate itself, so a
+  // subtree's structure follows its covisibility.
+  while (!children.empty()) {
+    int best_weight = 0;
+    size_t best_child = 0;
+    std::shared_ptr<KeyFrame> best_parent;
+    for (size_t c = 0; c < children.size(); ++c) {
+      for (const auto& [other_id, weight] : children[c]->GetConnectionWeights()) {
+        const auto candidate = candidates.find(other_id);
+        if (candidate == candidates.end() || weight <= best_weight) continue;
+        best_weight = weight;
+        best_child = c;
+        best_parent = candidate->second;
+      }
+    }
+    if (!best_parent) break;
+    children[best_child]->ChangeParent(best_parent);
+    candidates.emplace(children[best_child]->Id(), children[best_child]);
+    children.erase(children.begin() + static_cast<long>(best_child));
+  }
+  for (const std::shared_ptr<KeyFrame>& child : children) child->ChangeParent(parent);
+}
+
+void Map::Clear() {
+  std::lock_guard<std::mutex> lock(graph_mutex_);
+  std::map<KeyFrameId, std::shared_ptr<KeyFrame>> keyframes;
+  std::map<MapPointId, std::shared_ptr<MapPoint>> points;
+  {
+    std::lock_guard<std::mutex> map_lock(map_mutex_);
+    keyframes.swap(keyframes_);
+    points.swap(map_points_);
+    root_.reset();
+  }
+  // Mark everything bad so Frames still holding points see it.
+  for (const auto& [id, point] : points) point->MarkBad(nullptr);
+  for (const auto& [id, keyframe] : keyframes) keyframe->MarkBad();
+}
+
+}  // namespace fwslam
