@@ -117,7 +117,16 @@ std::shared_ptr<KeyFrame> MapPoint::ReferenceKeyFrame() const {
 
 cv::Mat MapPoint::Descriptor() const {
   std::lock_guard<std::mutex> lock(features_mutex_);
-  return descriptor_.clone();
+  if (!has_descriptor_) return cv::Mat();
+  cv::Mat descriptor(1, kDescriptorBytes, CV_8U);
+  std::copy(descriptor_.begin(), descriptor_.end(), descriptor.ptr<uint8_t>(0));
+  return descriptor;
+}
+
+bool MapPoint::GetDescriptor(std::array<uint8_t, kDescriptorBytes>* out) const {
+  std::lock_guard<std::mutex> lock(features_mutex_);
+  if (has_descriptor_) *out = descriptor_;
+  return has_descriptor_;
 }
 
 void MapPoint::ComputeDistinctiveDescriptor() {
@@ -163,11 +172,9 @@ void MapPoint::ComputeDistinctiveDescriptor() {
       best = i;
     }
   }
-  cv::Mat descriptor(1, kDescriptorBytes, CV_8U);
-  std::copy(descriptors[best], descriptors[best] + kDescriptorBytes, descriptor.ptr<uint8_t>(0));
-
   std::lock_guard<std::mutex> lock(features_mutex_);
-  descriptor_ = descriptor;
+  std::copy(descriptors[best], descriptors[best] + kDescriptorBytes, descriptor_.begin());
+  has_descriptor_ = true;
 }
 
 void MapPoint::IncreaseVisible(int n) {

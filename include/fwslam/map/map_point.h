@@ -14,7 +14,9 @@
 // Map::EraseMapPoint), which keeps both sides consistent. A point never calls
 // into the Map and never holds its own mutex while calling into a keyframe.
 
+#include <array>
 #include <atomic>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -24,6 +26,7 @@
 #include <opencv2/core.hpp>
 
 #include "fwslam/core/types.h"
+#include "fwslam/features/descriptor.h"
 #include "fwslam/map/feature_set.h"
 #include "fwslam/map/ids.h"
 
@@ -72,6 +75,9 @@ class MapPoint {
   /// Copy of the representative descriptor (1 x 32 CV_8U; empty before the
   /// first ComputeDistinctiveDescriptor()).
   cv::Mat Descriptor() const;
+  /// The representative descriptor without allocating (what matchers use);
+  /// false, leaving `out` untouched, before the first ComputeDistinctiveDescriptor().
+  bool GetDescriptor(std::array<uint8_t, kDescriptorBytes>* out) const;
   /// Picks, among the observations' descriptors, the one with the least median
   /// Hamming distance to the others.
   void ComputeDistinctiveDescriptor();
@@ -112,7 +118,8 @@ class MapPoint {
   mutable std::mutex features_mutex_;
   std::map<KeyFrameId, Observation> observations_;  ///< Guarded by features_mutex_.
   std::weak_ptr<KeyFrame> reference_;               ///< Guarded by features_mutex_.
-  cv::Mat descriptor_;                              ///< Guarded by features_mutex_.
+  std::array<uint8_t, kDescriptorBytes> descriptor_{};  ///< Guarded by features_mutex_.
+  bool has_descriptor_ = false;                         ///< Guarded by features_mutex_.
   int visible_ = 1;                                 ///< Guarded by features_mutex_.
   int found_ = 1;                                   ///< Guarded by features_mutex_.
   std::shared_ptr<MapPoint> replaced_by_;           ///< Guarded by features_mutex_.

@@ -1,0 +1,4 @@
+fwslam_add_gtest(test_matching
+  SOURCES test_orb_matcher.cc
+  LIBS fwslam_matching
+  TIMEOUT 120)
