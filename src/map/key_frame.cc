@@ -68,6 +68,17 @@ int KeyFrame::TrackedMapPoints(int min_observations) const {
   return count;
 }
 
+double KeyFrame::SceneDepthQuantile(double q) const {
+  if (!(q >= 0 && q <= 1)) throw Error("KeyFrame::SceneDepthQuantile: q must be in [0, 1]");
+  const SE3 T_c_w = this->T_c_w();
+  std::vector<double> depths;
+  for (const std::shared_ptr<MapPoint>& point : GetMapPoints()) depths.push_back((T_c_w * point->Position()).z());
+  if (depths.empty()) return 0;
+  const auto k = static_cast<size_t>(q * static_cast<double>(depths.size() - 1));
+  std::nth_element(depths.begin(), depths.begin() + static_cast<long>(k), depths.end());
+  return depths[k];
+}
+
 void KeyFrame::SetMapPointAt(size_t i, const std::shared_ptr<MapPoint>& point) {
   std::lock_guard<std::mutex> lock(features_mutex_);
   map_points_.at(i) = point;

@@ -134,6 +134,21 @@ void Map::AddObservation(const std::shared_ptr<KeyFrame>& keyframe, size_t index
   point->AddObservation(keyframe, index);
 }
 
+int Map::AddObservations(const std::shared_ptr<KeyFrame>& keyframe, const Frame& frame) {
+  if (!keyframe || &keyframe->Features() != &frame.Features()) {
+    throw Error("Map::AddObservations: keyframe " + (keyframe ? std::to_string(keyframe->Id().value()) : "null") +
+                " was not made from frame " + std::to_string(frame.Id().value()));
+  }
+  int linked = 0;
+  for (size_t i = 0; i < frame.NumFeatures(); ++i) {
+    const std::shared_ptr<MapPoint>& point = frame.GetMapPoint(i);
+    if (!point || frame.IsOutlier(i) || point->IsBad()) continue;
+    AddObservation(keyframe, i, point);
+    ++linked;
+  }
+  return linked;
+}
+
 bool Map::EraseObservation(const std::shared_ptr<KeyFrame>& keyframe, size_t index) {
   if (!keyframe) throw Error("Map::EraseObservation: null keyframe");
   std::lock_guard<std::mutex> lock(graph_mutex_);

@@ -260,6 +260,38 @@ TEST(MapOwnership, ErasingAPointFreesItAndBadIdsThrow) {
   EXPECT_EQ(map->NumKeyFrames(), 0u);
 }
 
+TEST(MapKeyFrameInsertion, AddObservationsLinksTheFramesInliers) {
+  Atlas atlas;
+  const auto map = atlas.ActiveMap();
+  std::mt19937 rng(8);
+  const auto first = map->CreateKeyFrame(test::MakeGridFrame(0, 10, SE3::Identity(), rng));
+  std::vector<std::shared_ptr<MapPoint>> points;
+  for (size_t i = 0; i < 6; ++i) {
+    points.push_back(map->CreateMapPoint(Vec3(0, 0, 1.0 + static_cast<double>(i)), first));
+    map->AddObservation(first, i, points.back());
+  }
+  Frame frame = test::MakeGridFrame(1, 10, SE3::Identity(), rng);
+  for (size_t i = 0; i < 6; ++i) frame.SetMapPoint(i, points[i]);
+  frame.SetOutlier(2, true);
+  map->EraseMapPoint(points[4]->Id());  // Culled meanwhile: the frame still holds it, bad.
+  const auto keyframe = map->CreateKeyFrame(frame);
+  EXPECT_EQ(map->AddObservations(keyframe, frame), 4);
+  EXPECT_EQ(keyframe->GetMapPoint(2), nullptr);
+  EXPECT_EQ(keyframe->GetMapPoint(4), nullptr);
+  EXPECT_EQ(points[3]->IndexIn(keyframe->Id()), std::optional<size_t>(3));
+  EXPECT_EQ(points[0]->NumObservations(), 2u);
+  try {
+    map->AddObservations(first, frame);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "Map::AddObservations: keyframe 0 was not made from frame 1");
+  }
+  // Depths of the first keyframe's live points: 1, 2, 3, 4, 6 (5 was erased).
+  EXPECT_DOUBLE_EQ(first->SceneDepthQuantile(0.5), 3.0);
+  EXPECT_DOUBLE_EQ(first->SceneDepthQuantile(0.0), 1.0);
+  EXPECT_DOUBLE_EQ(first->SceneDepthQuantile(1.0), 6.0);
+}
+
 TEST(AtlasTest, MapsHaveUniqueIdsAndOneActive) {
   Atlas atlas;
   std::mt19937 rng(4);

@@ -69,6 +69,10 @@ class KeyFrame : public std::enable_shared_from_this<KeyFrame> {
   std::vector<std::shared_ptr<MapPoint>> GetMapPoints() const;
   /// Points (not bad) seen by at least `min_observations` keyframes.
   int TrackedMapPoints(int min_observations) const;
+  /// Depth (camera z, metres) of this keyframe's points at quantile q in [0, 1]
+  /// (0.5: median); 0 if it has no points. Used to normalize the initial map's
+  /// scale and to judge baselines before triangulation.
+  double SceneDepthQuantile(double q) const;
 
   // ---- Covisibility graph (connections_mutex_). ----
   /// Recounts, from this keyframe's points, the points shared with every other

@@ -15,6 +15,7 @@
 //  4. the entities' own mutexes (leaf locks, one at a time).
 // No method here calls back into user code while holding a lock.
 
+#include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -75,6 +76,10 @@ class Map {
   /// previously at `index` loses that observation.
   void AddObservation(const std::shared_ptr<KeyFrame>& keyframe, size_t index,
                       const std::shared_ptr<MapPoint>& point);
+  /// Tracking's keyframe insertion: links every inlier, non-bad map point of
+  /// `frame` to the same keypoint of `keyframe` (made from that frame, so the
+  /// indices agree). Returns the number linked.
+  int AddObservations(const std::shared_ptr<KeyFrame>& keyframe, const Frame& frame);
   /// Unlinks keypoint `index` of `keyframe` from its point; the point is erased
   /// if fewer than min_point_observations remain. Returns true if it was erased.
   bool EraseObservation(const std::shared_ptr<KeyFrame>& keyframe, size_t index);
@@ -99,6 +104,12 @@ class Map {
   /// See the lock order above.
   std::mutex& UpdateMutex() { return update_mutex_; }
 
+  /// Counter of large changes (loop correction, global BA, map merge): Tracking
+  /// compares it with the value it last saw to know its velocity/last-frame
+  /// poses are stale.
+  void InformBigChange() { big_changes_++; }
+  int BigChangeCount() const { return big_changes_.load(); }
+
  private:
   /// Requires graph_mutex_ held.
   void EraseMapPointLocked(const std::shared_ptr<MapPoint>& point,
@@ -112,6 +123,7 @@ class Map {
   const std::shared_ptr<IdSource> ids_;
   const MapOptions options_;
 
+  std::atomic<int> big_changes_{0};
   std::mutex update_mutex_;
   std::mutex graph_mutex_;
   mutable std::mutex map_mutex_;
