@@ -199,7 +199,9 @@ std::vector<std::shared_ptr<KeyFrame>> KeyFrame::GetCovisiblesWithWeight(int min
   std::vector<std::shared_ptr<KeyFrame>> result;
   for (const auto& [id, weight] : ordered_) {
     if (weight < min_weight) break;
-    if (auto keyframe = connections_.at(id).keyframe.lock()) result.push_back(std::move(keyframe));
+    // An edge to a keyframe erased since the last UpdateConnections() is skipped.
+    auto keyframe = connections_.at(id).keyframe.lock();
+    if (keyframe && !keyframe->IsBad()) result.push_back(std::move(keyframe));
   }
   return result;
 }

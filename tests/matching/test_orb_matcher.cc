@@ -278,6 +278,46 @@ TEST_F(MatcherFixture, FuseMergesDuplicatesAndAddsObservations) {
   }
 }
 
+TEST(FuseRule, TheBetterObservedPointSurvives) {
+  // One 3D point triangulated twice: E (seen by kf1, kf2, kf3) and P (seen by
+  // kf0 and kf3 at a second keypoint). Fusing P into kf1, where E sits, keeps E.
+  std::mt19937 rng(12);
+  const Vec3 X(0.2, -0.1, 6.0);
+  const cv::Mat descriptor = test::RandomDescriptor(rng);
+  Atlas atlas;
+  const auto map = atlas.ActiveMap();
+  std::vector<std::shared_ptr<KeyFrame>> kfs;
+  for (int k = 0; k < 4; ++k) {
+    const SE3 T_c_w = test::CameraPose(Vec3(0.2 * k, 0, 0));
+    const Vec2 px = test::TestIntrinsics().Project(T_c_w * X);
+    // Keypoint 0 at the projection; keypoint 1 a weaker look-alike 1 px away.
+    kfs.push_back(map->CreateKeyFrame(test::MakeFrame(
+        static_cast<uint64_t>(k), {test::MakeKeypoint(px.x(), px.y(), 0), test::MakeKeypoint(px.x() + 1, px.y(), 0)},
+        {test::FlipBits(descriptor, 3, rng), test::FlipBits(descriptor, 20, rng)}, T_c_w)));
+  }
+  auto e = map->CreateMapPoint(X, kfs[1]);
+  for (int k : {1, 2, 3}) map->AddObservation(kfs[static_cast<size_t>(k)], 0, e);
+  auto p = map->CreateMapPoint(X + Vec3(0.01, 0, 0), kfs[0]);
+  map->AddObservation(kfs[0], 0, p);
+  map->AddObservation(kfs[3], 1, p);
+  for (const auto& point : {e, p}) {
+    point->ComputeDistinctiveDescriptor();
+    point->UpdateNormalAndDepth();
+  }
+  EXPECT_EQ(ORBmatcher().Fuse(*map, kfs[1], {p}, 3.0), 1);
+  EXPECT_TRUE(p->IsBad());
+  EXPECT_EQ(p->ReplacedBy(), e);
+  EXPECT_EQ(e->NumObservations(), 4u);
+  EXPECT_EQ(e->IndexIn(kfs[0]->Id()), std::optional<size_t>(0));
+  EXPECT_EQ(e->IndexIn(kfs[3]->Id()), std::optional<size_t>(0));  // kf3 keeps its own match of E.
+  EXPECT_EQ(kfs[3]->GetMapPoint(1), nullptr);
+  EXPECT_EQ(map->NumMapPoints(), 1u);
+  // kf0 now shares E with every other keyframe.
+  kfs[0]->UpdateConnections(1);
+  EXPECT_EQ(kfs[0]->GetConnectionWeights(),
+            (std::vector<std::pair<KeyFrameId, int>>{{kfs[1]->Id(), 1}, {kfs[2]->Id(), 1}, {kfs[3]->Id(), 1}}));
+}
+
 TEST(TriangulationSearch, EpipolarMatchesArePreciseAndSkipMatchedKeypoints) {
   std::mt19937 rng(77);
   test::SceneOptions options;

@@ -83,7 +83,7 @@ class KeyFrame : public std::enable_shared_from_this<KeyFrame> {
   void UpdateConnections(int min_shared_points);
   /// Shared points with `other` (0 if not connected).
   int GetWeight(KeyFrameId other) const;
-  /// Connected keyframes, by decreasing weight (ties by increasing id).
+  /// Connected keyframes that are not bad, by decreasing weight (ties by increasing id).
   std::vector<std::shared_ptr<KeyFrame>> GetCovisibles() const;
   std::vector<std::shared_ptr<KeyFrame>> GetBestCovisibles(size_t n) const;
   std::vector<std::shared_ptr<KeyFrame>> GetCovisiblesWithWeight(int min_weight) const;

@@ -96,7 +96,8 @@ class Map {
   /// in the spanning tree (each to its most covisible keyframe among the
   /// parent and the already re-parented siblings, else to the parent), marks
   /// it bad and removes it from the map. Returns false, changing nothing, for
-  /// the root, a protected keyframe or an unknown id.
+  /// the root, a protected keyframe, one not yet in the spanning tree (no
+  /// parent: UpdateConnections() found no older covisible) or an unknown id.
   bool EraseKeyFrame(KeyFrameId id);
   /// Drops every entity.
   void Clear();
