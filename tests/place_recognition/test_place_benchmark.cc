@@ -1,0 +1,124 @@
+// Timing of the place-recognition calls at realistic sizes, printed (timings
+// on a shared machine are not asserted); what is asserted is that the answers
+// stay right at that size.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "fwslam/place_recognition/bow_matcher.h"
+#include "fwslam/place_recognition/key_frame_database.h"
+#include "place_test_helpers.h"
+
+namespace fwslam {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MedianMs(std::vector<double> samples) {
+  std::sort(samples.begin(), samples.end());
+  return samples[samples.size() / 2];
+}
+
+double ElapsedMs(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// 500 keyframes along a path through a world of features: keyframe k sees the
+// window [k * kStride, k * kStride + kSeen) of the world, so neighbours share
+// 60 % of their features; every 10th world feature is a map point, which makes
+// neighbours covisible.
+TEST(PlaceRecognitionBenchmark, DatabaseQueryWith500KeyFramesAndSearchByBoWWith2000Features) {
+  constexpr size_t kKeyFrames = 500;
+  constexpr size_t kSeen = 1000;
+  constexpr size_t kStride = 400;
+  constexpr size_t kPointEvery = 10;
+  const auto vocabulary = test::ProjectVocabulary();
+  std::mt19937 rng(5);
+  const std::vector<test::Feature> world =
+      test::RandomFeatures(kKeyFrames * kStride + kSeen, rng, &vocabulary->Vocabulary(), 8);
+
+  test::TestMap map;
+  KeyFrameDatabase database(vocabulary);
+  std::vector<std::shared_ptr<KeyFrame>> keyframes;
+  std::vector<std::shared_ptr<MapPoint>> points(world.size());
+  double add_ms = 0;
+  for (size_t k = 0; k < kKeyFrames; ++k) {
+    const size_t first = k * kStride;
+    const std::vector<test::Feature> seen =
+        test::PerturbAll(std::vector<test::Feature>(world.begin() + static_cast<long>(first),
+                                                    world.begin() + static_cast<long>(first + kSeen)),
+                         4, 0.f, rng);
+    const Frame frame = test::MakeFrame(k, seen);
+    const auto keyframe = map.map().CreateKeyFrame(frame);
+    for (size_t i = 0; i < kSeen; i += kPointEvery) {
+      std::shared_ptr<MapPoint>& point = points[first + i];
+      if (!point) point = map.map().CreateMapPoint(Vec3(0, 0, 5), keyframe);
+      map.map().AddObservation(keyframe, i, point);
+    }
+    keyframe->UpdateConnections(15);
+    keyframes.push_back(keyframe);
+    const auto start = Clock::now();
+    database.Add(keyframe);
+    add_ms += ElapsedMs(start);
+  }
+
+  // Query: a new view of keyframe 250's window.
+  const size_t target = 250;
+  const std::vector<test::Feature> query_features = test::PerturbAll(
+      std::vector<test::Feature>(world.begin() + static_cast<long>(target * kStride),
+                                 world.begin() + static_cast<long>(target * kStride + kSeen)),
+      8, 0.f, rng);
+  const Frame query = test::MakeFrame(10000, query_features);
+  std::vector<double> compute_ms, query_ms;
+  BowFeatures query_bow;
+  std::vector<PlaceCandidate> candidates;
+  for (int repeat = 0; repeat < 15; ++repeat) {
+    auto start = Clock::now();
+    query_bow = vocabulary->Compute(query.Features());
+    compute_ms.push_back(ElapsedMs(start));
+    start = Clock::now();
+    candidates = database.DetectRelocalizationCandidates(query_bow.bow);
+    query_ms.push_back(ElapsedMs(start));
+  }
+  ASSERT_FALSE(candidates.empty());
+  EXPECT_EQ(candidates[0].keyframe, keyframes[target]);
+  for (const PlaceCandidate& c : candidates) {
+    const uint64_t index = static_cast<uint64_t>(std::find(keyframes.begin(), keyframes.end(), c.keyframe) -
+                                                 keyframes.begin());
+    EXPECT_LE(std::max(index, uint64_t{target}) - std::min(index, uint64_t{target}), 2u);
+  }
+
+  // SearchByBoW with 2000 features on each side, all keyframe keypoints with points.
+  const std::vector<test::Feature> big = test::RandomFeatures(2000, rng, &vocabulary->Vocabulary(), 8);
+  const auto big_keyframe = map.AddKeyFrame(big);
+  const Frame big_frame = test::MakeFrame(10001, test::PerturbAll(big, 8, 15.f, rng));
+  const bow::FeatureVector kf_index = vocabulary->Compute(big_keyframe->Features()).features;
+  const bow::FeatureVector frame_index = vocabulary->Compute(big_frame.Features()).features;
+  const BowMatcher matcher;
+  std::vector<double> match_ms;
+  std::vector<BowMatch> matches;
+  for (int repeat = 0; repeat < 15; ++repeat) {
+    const auto start = Clock::now();
+    matches = matcher.SearchByBoW(*big_keyframe, kf_index, big_frame, frame_index);
+    match_ms.push_back(ElapsedMs(start));
+  }
+  size_t correct = 0;
+  for (const BowMatch& m : matches) correct += m.keyframe_index == m.frame_index;
+  EXPECT_EQ(correct, matches.size());
+  EXPECT_GT(matches.size(), 1700u);
+
+  std::printf("database of %zu keyframes x %zu features: Add %.3f ms/keyframe (BoW included), "
+              "DetectRelocalizationCandidates median %.3f ms (%zu candidates)\n",
+              kKeyFrames, kSeen, add_ms / kKeyFrames, MedianMs(query_ms), candidates.size());
+  std::printf("OrbVocabulary::Compute (%zu features) median %.3f ms\n", kSeen, MedianMs(compute_ms));
+  std::printf("SearchByBoW(KeyFrame, Frame) 2000 x 2000 features: median %.3f ms, %zu matches\n",
+              MedianMs(match_ms), matches.size());
+}
+
+}  // namespace
+}  // namespace fwslam
