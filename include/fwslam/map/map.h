@@ -14,6 +14,19 @@
 //  3. map_mutex_: guards the containers;
 //  4. the entities' own mutexes (leaf locks, one at a time).
 // No method here calls back into user code while holding a lock.
+//
+// Typical use:
+//   Tracking:     Frame frame(id, t, features, intrinsics, w, h);  // value, its own
+//                 matcher.SearchByProjection(frame, last_frame, 15); ... frame.SetPose(T);
+//                 auto kf = map->CreateKeyFrame(frame); map->AddObservations(kf, frame);
+//   LocalMapping: points: UpdateNormalAndDepth(), ComputeDistinctiveDescriptor();
+//                 kf->UpdateConnections(min_shared); new points: CreateMapPoint +
+//                 AddObservation; culling: EraseMapPoint / EraseKeyFrame; duplicates:
+//                 ORBmatcher::Fuse (which calls ReplaceMapPoint / AddObservation).
+//   BA / loops:   hold UpdateMutex() while writing SetPose / SetPosition.
+// Erased keyframes held by someone (e.g. Tracking's per-frame reference) stay
+// alive with their features (~120 kB at 2000 keypoints) and keep their parent
+// chain alive, so that T_c_w() can follow the corrected ancestors.
 
 #include <atomic>
 #include <map>
