@@ -1,0 +1,84 @@
+// fw_bench_features: ORB extraction time on a procedural textured image.
+//
+//   fw_bench_features [--repetitions N] [--threads T]
+//
+// Prints, for 1920x1080 with 2000 features and 640x480 with 1000, the median
+// and the 90th percentile of the extraction time over N repetitions (after one
+// warm-up call) and the keypoint count. --threads sets OpenCV's thread count
+// (0 = OpenCV's default).
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include <opencv2/core/utility.hpp>
+
+#include "fwslam/core/error.h"
+#include "fwslam/core/timer.h"
+#include "fwslam/features/orb_extractor.h"
+#include "procedural_image.h"
+
+namespace {
+
+struct Case {
+  cv::Size size;
+  int features;
+};
+
+void RunCase(const Case& c, int repetitions) {
+  const cv::Mat image = fwslam::testing::ProceduralTexture(c.size, 1);
+  fwslam::ORBextractorConfig config;
+  config.num_features = c.features;
+  fwslam::ORBextractor extractor(config);
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;
+  extractor.Extract(image, cv::Mat(), &keypoints, &descriptors);  // Warm-up.
+  std::vector<double> times;
+  for (int r = 0; r < repetitions; ++r) {
+    fwslam::Timer timer;
+    extractor.Extract(image, cv::Mat(), &keypoints, &descriptors);
+    times.push_back(timer.ElapsedMs());
+  }
+  std::sort(times.begin(), times.end());
+  const double p90 = times[static_cast<size_t>(0.9 * (times.size() - 1))];
+  std::printf("%dx%d  nFeatures=%d  keypoints=%zu  median=%.2f ms  p90=%.2f ms  (%d reps, %d threads)\n",
+              c.size.width, c.size.height, c.features, keypoints.size(), fwslam::Median(times), p90,
+              repetitions, cv::getNumThreads());
+}
+
+int ParsePositive(const std::string& flag, const char* value) {
+  char* end = nullptr;
+  const long parsed = std::strtol(value, &end, 10);
+  if (end == value || *end != '\0' || parsed < 0) throw fwslam::Error(flag + ": expected a non-negative integer");
+  return static_cast<int>(parsed);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    int repetitions = 50;
+    int threads = 0;
+    for (int i = 1; i < argc; ++i) {
+      const std::string flag = argv[i];
+      if (i + 1 >= argc) throw fwslam::Error(flag + ": missing value");
+      if (flag == "--repetitions") {
+        repetitions = std::max(1, ParsePositive(flag, argv[++i]));
+      } else if (flag == "--threads") {
+        threads = ParsePositive(flag, argv[++i]);
+      } else {
+        throw fwslam::Error("unknown option " + flag);
+      }
+    }
+    if (threads > 0) cv::setNumThreads(threads);
+    RunCase({{1920, 1080}, 2000}, repetitions);
+    RunCase({{640, 480}, 1000}, repetitions);
+    return 0;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "fw_bench_features: %s\n", error.what());
+    return 1;
+  }
+}
