@@ -1,0 +1,85 @@
+#pragma once
+// Two-view reconstruction for monocular initialization: relative pose and
+// triangulated points from 2D-2D matches, choosing between a homography
+// (planar scene) and a fundamental matrix (general scene).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "fwslam/core/types.h"
+#include "fwslam/geometry/camera_model.h"
+
+namespace fwslam {
+
+struct TwoViewReconstructionOptions {
+  int ransac_iterations = 200;       ///< Minimal 8-point samples tried per model.
+  double sigma_px = 1.0;             ///< Std of a keypoint position, pixels (sets the chi-square gates).
+  double min_parallax_deg = 1.0;     ///< Median parallax the triangulated points must reach.
+  int min_triangulated = 50;         ///< Fewest good points a reconstruction may have.
+  double min_good_fraction = 0.9;    ///< Good points needed, as a fraction of the model's inliers.
+  double homography_ratio = 0.45;    ///< R_H = S_H / (S_H + S_F) above this selects the homography.
+  /// A hypothesis wins clearly when every other has fewer than this fraction of its good points.
+  double max_runner_up_fraction = 0.7;
+  double max_reprojection_px = 2.0;  ///< Per view, in units of sigma_px (ORB-SLAM: 4 sigma^2 on the square).
+  /// Levenberg-Marquardt steps on (R, t) over the good points' Sampson error
+  /// when the fundamental model is chosen (the homography's DLT on all inliers
+  /// is already its least-squares fit); 0: off.
+  int refine_iterations = 10;
+  uint64_t seed = 1;                 ///< RANSAC seed: same seed and input, same result.
+  bool parallel = true;              ///< Estimate the two models concurrently (std::async).
+
+  void Check() const;
+};
+
+class TwoViewReconstruction {
+ public:
+  enum class Model { kNone, kHomography, kFundamental };
+
+  /// Why a reconstruction succeeded or was refused, and the figures behind it.
+  struct Summary {
+    bool success = false;
+    Model model = Model::kNone;
+    std::string message;            ///< One line: the refusal reason, or the chosen model.
+    double score_homography = 0.0;  ///< S_H.
+    double score_fundamental = 0.0; ///< S_F.
+    double ratio_homography = 0.0;  ///< R_H = S_H / (S_H + S_F).
+    int num_matches = 0;
+    int num_inliers = 0;            ///< Of the selected model.
+    int num_triangulated = 0;       ///< Good points of the chosen hypothesis.
+    int num_runner_up = 0;          ///< Good points of the best other hypothesis.
+    double parallax_deg = 0.0;      ///< Median parallax of the good points.
+  };
+
+  struct Result {
+    Mat3 R21 = Mat3::Identity();   ///< p_2 = R21 p_1 + t21.
+    Vec3 t21 = Vec3::Zero();       ///< Unit length: the scale is free.
+    std::vector<Vec3> points;      ///< Per keypoint of view 1: the point in view-1 coordinates.
+    std::vector<bool> triangulated;  ///< Per keypoint of view 1: a good triangulated match.
+    SE3 T_2_1() const;
+  };
+
+  /// `intrinsics`: the (virtual, undistorted) pinhole camera of both views.
+  TwoViewReconstruction(const PinholeIntrinsics& intrinsics, const TwoViewReconstructionOptions& options);
+
+  /// Keypoints are undistorted pixels; matches12[i1] = i2 or -1. Fills `result`
+  /// (sized to keypoints1) on success; on refusal returns success = false and
+  /// the reason, leaving `result` with no triangulated point.
+  Summary Reconstruct(const std::vector<cv::KeyPoint>& keypoints1, const std::vector<cv::KeyPoint>& keypoints2,
+                      const std::vector<int>& matches12, Result* result) const;
+
+ private:
+  struct Evaluation;
+
+  Evaluation Evaluate(const Mat3& R21, const Vec3& t21, const std::vector<Vec2>& x1, const std::vector<Vec2>& x2,
+                      const std::vector<bool>& inliers) const;
+  void RefinePose(const std::vector<Vec2>& x1, const std::vector<Vec2>& x2, const std::vector<bool>& use,
+                  Mat3* R21, Vec3* t21) const;
+
+  PinholeIntrinsics intrinsics_;
+  TwoViewReconstructionOptions options_;
+};
+
+}  // namespace fwslam

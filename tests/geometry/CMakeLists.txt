@@ -1,0 +1,4 @@
+fwslam_add_gtest(test_geometry
+  SOURCES test_two_view_reconstruction.cc
+  LIBS fwslam_geometry
+  TIMEOUT 120)
