@@ -96,14 +96,27 @@ ORBextractor::ORBextractor(const ORBextractorConfig& config) : config_(config) {
 }
 
 void ORBextractor::BuildPyramid(const cv::Mat& image) {
-  pyramid_.resize(scale_factors_.size());
-  pyramid_[0] = image;
+  // pyramid_ is sized and pyramid_[0] set by the caller: level 0 is read
+  // concurrently while this runs.
   for (size_t l = 1; l < pyramid_.size(); ++l) {
     const float scale = scale_factors_[l];
     const cv::Size size(cvRound(image.cols / scale), cvRound(image.rows / scale));
     // Each level from the previous with exact bilinear interpolation: what
     // cv::ORB does, so descriptors match cv::ORB's for the same keypoints.
     cv::resize(pyramid_[l - 1], pyramid_[l], size, 0, 0, cv::INTER_LINEAR_EXACT);
+  }
+}
+
+void ORBextractor::Distribute(int level, int budget) {
+  LevelScratch& scratch = scratch_[static_cast<size_t>(level)];
+  const cv::Mat& image = pyramid_[static_cast<size_t>(level)];
+  const cv::Rect2f region(static_cast<float>(kEdgeThreshold), static_cast<float>(kEdgeThreshold),
+                          static_cast<float>(image.cols - 2 * kEdgeThreshold),
+                          static_cast<float>(image.rows - 2 * kEdgeThreshold));
+  scratch.kept.clear();
+  if (region.width <= 0 || region.height <= 0) return;
+  for (int index : DistributeQuadtree(scratch.corners, region, budget)) {
+    scratch.kept.push_back(scratch.corners[static_cast<size_t>(index)]);
   }
 }
 
@@ -231,30 +244,32 @@ void ORBextractor::Extract(const cv::Mat& image, const cv::Mat& mask, std::vecto
   if (!mask.empty() && (mask.type() != CV_8UC1 || mask.size() != image.size()))
     throw Error("ORBextractor: mask must be CV_8UC1 of the image's size");
 
-  BuildPyramid(image);
   BuildInvalidIntegral(mask);
   const int levels = NumLevels();
-  cv::parallel_for_(cv::Range(0, levels), [&](const cv::Range& range) {
-    for (int l = range.start; l < range.end; ++l) DetectCorners(l);
+  auto detect = [&](int l) {
+    DetectCorners(l);
+    Distribute(l, features_per_level_[static_cast<size_t>(l)]);
+  };
+  // Level 0 needs no resizing: detect on it while the rest of the pyramid is built.
+  pyramid_.resize(scale_factors_.size());
+  pyramid_[0] = image;
+  cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& range) {
+    for (int task = range.start; task < range.end; ++task) {
+      if (task == 0) detect(0); else BuildPyramid(image);
+    }
+  });
+  cv::parallel_for_(cv::Range(1, levels), [&](const cv::Range& range) {
+    for (int l = range.start; l < range.end; ++l) detect(l);
   });
 
-  // Sequential: a level that cannot fill its budget hands the rest to the next
-  // (coarser) one, so the total stays close to num_features.
+  // A level that cannot fill its budget hands the rest to the next (coarser)
+  // one, so the total stays close to num_features; sequential, and only when a
+  // level falls short.
   int carry = 0;
   for (int l = 0; l < levels; ++l) {
-    LevelScratch& scratch = scratch_[static_cast<size_t>(l)];
-    const cv::Mat& level_image = pyramid_[static_cast<size_t>(l)];
     const int budget = features_per_level_[static_cast<size_t>(l)] + carry;
-    const cv::Rect2f region(static_cast<float>(kEdgeThreshold), static_cast<float>(kEdgeThreshold),
-                            static_cast<float>(level_image.cols - 2 * kEdgeThreshold),
-                            static_cast<float>(level_image.rows - 2 * kEdgeThreshold));
-    scratch.kept.clear();
-    if (region.width > 0 && region.height > 0) {
-      for (int index : DistributeQuadtree(scratch.corners, region, budget)) {
-        scratch.kept.push_back(scratch.corners[static_cast<size_t>(index)]);
-      }
-    }
-    carry = budget - static_cast<int>(scratch.kept.size());
+    if (carry > 0) Distribute(l, budget);
+    carry = budget - static_cast<int>(scratch_[static_cast<size_t>(l)].kept.size());
   }
 
   cv::parallel_for_(cv::Range(0, levels), [&](const cv::Range& range) {

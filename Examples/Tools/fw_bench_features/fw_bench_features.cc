@@ -3,13 +3,15 @@
 //   fw_bench_features [--repetitions N] [--threads T]
 //
 // Prints, for 1920x1080 with 2000 features and 640x480 with 1000, the median
-// and the 90th percentile of the extraction time over N repetitions (after one
-// warm-up call) and the keypoint count. --threads sets OpenCV's thread count
-// (0 = OpenCV's default).
+// and the 90th percentile of the wall-clock extraction time over N repetitions
+// (after one warm-up call), the median process CPU time (all threads; less
+// sensitive to other load on a shared machine) and the keypoint count.
+// --threads sets OpenCV's thread count (0 = OpenCV's default).
 
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <exception>
 #include <string>
 #include <vector>
@@ -22,6 +24,13 @@
 #include "procedural_image.h"
 
 namespace {
+
+// CPU time of the whole process (every thread), milliseconds.
+double ProcessCpuMs() {
+  timespec now{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
+  return now.tv_sec * 1e3 + now.tv_nsec * 1e-6;
+}
 
 struct Case {
   cv::Size size;
@@ -36,17 +45,19 @@ void RunCase(const Case& c, int repetitions) {
   std::vector<cv::KeyPoint> keypoints;
   cv::Mat descriptors;
   extractor.Extract(image, cv::Mat(), &keypoints, &descriptors);  // Warm-up.
-  std::vector<double> times;
+  std::vector<double> times, cpu_times;
   for (int r = 0; r < repetitions; ++r) {
+    const double cpu_start = ProcessCpuMs();
     fwslam::Timer timer;
     extractor.Extract(image, cv::Mat(), &keypoints, &descriptors);
     times.push_back(timer.ElapsedMs());
+    cpu_times.push_back(ProcessCpuMs() - cpu_start);
   }
   std::sort(times.begin(), times.end());
   const double p90 = times[static_cast<size_t>(0.9 * (times.size() - 1))];
-  std::printf("%dx%d  nFeatures=%d  keypoints=%zu  median=%.2f ms  p90=%.2f ms  (%d reps, %d threads)\n",
+  std::printf("%dx%d  nFeatures=%d  keypoints=%zu  median=%.2f ms  p90=%.2f ms  cpu=%.2f ms  (%d reps, %d threads)\n",
               c.size.width, c.size.height, c.features, keypoints.size(), fwslam::Median(times), p90,
-              repetitions, cv::getNumThreads());
+              fwslam::Median(cpu_times), repetitions, cv::getNumThreads());
 }
 
 int ParsePositive(const std::string& flag, const char* value) {

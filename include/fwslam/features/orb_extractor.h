@@ -74,7 +74,10 @@ class ORBextractor {
     cv::Mat descriptors;
   };
 
+  /// Levels 1.. of the pyramid (level 0 is the image itself).
   void BuildPyramid(const cv::Mat& image);
+  /// Quadtree selection of `budget` of the level's corners into its `kept`.
+  void Distribute(int level, int budget);
   void BuildInvalidIntegral(const cv::Mat& mask);
   /// True when the square of half-side `radius_level` (level pixels) around
   /// (x, y) at `level` touches a masked level-0 pixel.
