@@ -8,6 +8,7 @@
 #include "fwslam/features/feature_matching.h"
 #include "fwslam/features/orb_extractor.h"
 #include "fwslam/geometry/two_view_geometry.h"
+#include "fwslam/geometry/two_view_reconstruction.h"
 #include "procedural_image.h"
 
 namespace fwslam {
@@ -22,12 +23,12 @@ struct PlaneScene {
   Mat3 H21;  // x2 ~ H21 x1.
   cv::Mat image1, image2;
 
-  explicit PlaneScene(uint64_t seed) {
+  explicit PlaneScene(uint64_t seed, const Vec3& t_2_1 = Vec3(-0.15, 0.03, 0.05)) {
     // Plane n^T p_1 = d in view 1: tilted 20 degrees about x, 4 m away.
     const Vec3 n = Eigen::AngleAxisd(20.0 * M_PI / 180.0, Vec3::UnitX()) * Vec3::UnitZ();
     const double d = 4.0;
     T_2_1 = MakeSE3(Quat(Eigen::AngleAxisd(2.0 * M_PI / 180.0, Vec3(0.2, 1.0, 0.1).normalized())),
-                    Vec3(-0.15, 0.03, 0.05));
+                    t_2_1);
     // p_2 = R p_1 + t and n^T p_1 / d = 1 give p_2 = (R + t n^T / d) p_1.
     H21 = k.K() * (T_2_1.linear() + T_2_1.translation() * n.transpose() / d) * k.Kinv();
     image1 = testing::ProceduralTexture({640, 480}, seed);
@@ -150,6 +151,31 @@ TEST(SearchEpipolar, FindsCorrectMatchesAlongEpipolarLines) {
                                               extractor.LevelSigma2(), EpipolarMatchOptions(), usable1)) {
     EXPECT_TRUE(usable1[static_cast<size_t>(i1)]);
   }
+}
+
+// The monocular initialization chain on images: extract, match in windows,
+// reconstruct. The textured plane must give the homography and the true motion.
+TEST(InitializationPipeline, RecoversThePlaneMotionFromImages) {
+  const PlaneScene scene(23, Vec3(-0.3, 0.02, 0.0));
+  const Features f1 = Extract(scene.image1), f2 = Extract(scene.image2);
+  const KeypointGrid grid2(f2.keypoints, scene.image2.size());
+  std::vector<cv::Point2f> search(f1.keypoints.size());
+  for (size_t i = 0; i < search.size(); ++i) search[i] = f1.keypoints[i].pt;
+  std::vector<int> matches12;
+  SearchForInitialization(f1.keypoints, f1.descriptors, grid2, f2.descriptors, InitializationMatchOptions(),
+                          &search, &matches12);
+  const TwoViewReconstruction reconstruction(scene.k, TwoViewReconstructionOptions());
+  TwoViewReconstruction::Result result;
+  const auto summary = reconstruction.Reconstruct(f1.keypoints, f2.keypoints, matches12, &result);
+  ASSERT_TRUE(summary.success) << summary.message;
+  EXPECT_EQ(summary.model, TwoViewReconstruction::Model::kHomography);
+  const double rotation_error = LogSO3(result.R21.transpose() * scene.T_2_1.linear()).norm() * 180.0 / M_PI;
+  const double translation_error =
+      std::acos(std::clamp(result.t21.dot(scene.T_2_1.translation().normalized()), -1.0, 1.0)) * 180.0 / M_PI;
+  std::printf("pipeline: %s | R error %.3f deg, t error %.3f deg\n", summary.message.c_str(), rotation_error,
+              translation_error);
+  EXPECT_LT(rotation_error, 0.1);
+  EXPECT_LT(translation_error, 2.0);
 }
 
 TEST(ComputeF12, TrueCorrespondencesSatisfyTheConstraint) {

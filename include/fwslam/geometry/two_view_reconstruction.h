@@ -21,8 +21,9 @@ struct TwoViewReconstructionOptions {
   int min_triangulated = 50;         ///< Fewest good points a reconstruction may have.
   double min_good_fraction = 0.9;    ///< Good points needed, as a fraction of the model's inliers.
   double homography_ratio = 0.45;    ///< R_H = S_H / (S_H + S_F) above this selects the homography.
-  /// A hypothesis wins clearly when every other has fewer than this fraction of its good points.
-  double max_runner_up_fraction = 0.7;
+  /// A hypothesis wins clearly when every other has fewer than this fraction
+  /// of its good points (ORB-SLAM's homography rule).
+  double max_runner_up_fraction = 0.75;
   double max_reprojection_px = 2.0;  ///< Per view, in units of sigma_px (ORB-SLAM: 4 sigma^2 on the square).
   /// Levenberg-Marquardt steps on (R, t) over the good points' Sampson error
   /// when the fundamental model is chosen (the homography's DLT on all inliers
