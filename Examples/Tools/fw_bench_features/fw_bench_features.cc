@@ -1,12 +1,14 @@
 // fw_bench_features: ORB extraction time on a procedural textured image.
 //
-//   fw_bench_features [--repetitions N] [--threads T]
+//   fw_bench_features [--repetitions N] [--threads T] [--image PATH]
 //
 // Prints, for 1920x1080 with 2000 features and 640x480 with 1000, the median
 // and the 90th percentile of the wall-clock extraction time over N repetitions
 // (after one warm-up call), the median process CPU time (all threads; less
 // sensitive to other load on a shared machine) and the keypoint count.
-// --threads sets OpenCV's thread count (0 = OpenCV's default).
+// --threads sets OpenCV's thread count (0 = OpenCV's default). --image
+// replaces the procedural texture by an image file (read as grey, resized to
+// each case's size).
 
 #include <algorithm>
 #include <cstdio>
@@ -17,6 +19,8 @@
 #include <vector>
 
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "fwslam/core/error.h"
 #include "fwslam/core/timer.h"
@@ -37,8 +41,13 @@ struct Case {
   int features;
 };
 
-void RunCase(const Case& c, int repetitions) {
-  const cv::Mat image = fwslam::testing::ProceduralTexture(c.size, 1);
+void RunCase(const Case& c, int repetitions, const cv::Mat& source) {
+  cv::Mat image;
+  if (source.empty()) {
+    image = fwslam::testing::ProceduralTexture(c.size, 1);
+  } else {
+    cv::resize(source, image, c.size, 0, 0, cv::INTER_AREA);
+  }
   fwslam::ORBextractorConfig config;
   config.num_features = c.features;
   fwslam::ORBextractor extractor(config);
@@ -73,6 +82,7 @@ int main(int argc, char** argv) {
   try {
     int repetitions = 50;
     int threads = 0;
+    std::string image_path;
     for (int i = 1; i < argc; ++i) {
       const std::string flag = argv[i];
       if (i + 1 >= argc) throw fwslam::Error(flag + ": missing value");
@@ -80,13 +90,20 @@ int main(int argc, char** argv) {
         repetitions = std::max(1, ParsePositive(flag, argv[++i]));
       } else if (flag == "--threads") {
         threads = ParsePositive(flag, argv[++i]);
+      } else if (flag == "--image") {
+        image_path = argv[++i];
       } else {
         throw fwslam::Error("unknown option " + flag);
       }
     }
     if (threads > 0) cv::setNumThreads(threads);
-    RunCase({{1920, 1080}, 2000}, repetitions);
-    RunCase({{640, 480}, 1000}, repetitions);
+    cv::Mat source;
+    if (!image_path.empty()) {
+      source = cv::imread(image_path, cv::IMREAD_GRAYSCALE);
+      if (source.empty()) throw fwslam::Error(image_path + ": cannot read the image");
+    }
+    RunCase({{1920, 1080}, 2000}, repetitions, source);
+    RunCase({{640, 480}, 1000}, repetitions, source);
     return 0;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "fw_bench_features: %s\n", error.what());
