@@ -43,16 +43,17 @@ std::shared_ptr<const BowFeatures> KeyFrameDatabase::Add(const std::shared_ptr<K
                 std::to_string(keyframe->NumFeatures()) + " keypoints but its direct index has " +
                 std::to_string(bow.features.feature_count()));
   }
+  // inverted_file_'s size is fixed at construction: checking it needs no lock.
+  for (const bow::BowEntry& entry : bow.bow) {
+    if (entry.word >= vocabulary_->WordCount()) {
+      throw Error("KeyFrameDatabase::Add: word " + std::to_string(entry.word) + " outside the vocabulary's " +
+                  std::to_string(vocabulary_->WordCount()) + " words");
+    }
+  }
   auto stored = std::make_shared<const BowFeatures>(std::move(bow));
   const KeyFrameId id = keyframe->Id();
   std::lock_guard<std::mutex> lock(mutex_);
   EraseLocked(id);
-  for (const bow::BowEntry& entry : stored->bow) {
-    if (entry.word >= inverted_file_.size()) {
-      throw Error("KeyFrameDatabase::Add: word " + std::to_string(entry.word) + " outside the vocabulary's " +
-                  std::to_string(inverted_file_.size()) + " words");
-    }
-  }
   for (const bow::BowEntry& entry : stored->bow) inverted_file_[entry.word].push_back(id);
   entries_[id] = Entry{keyframe, stored};
   return stored;
@@ -93,6 +94,12 @@ std::shared_ptr<const BowFeatures> KeyFrameDatabase::GetBow(KeyFrameId id) const
   std::lock_guard<std::mutex> lock(mutex_);
   const auto it = entries_.find(id);
   return it == entries_.end() ? nullptr : it->second.bow;
+}
+
+std::shared_ptr<const BowFeatures> KeyFrameDatabase::GetOrComputeBow(const KeyFrame& keyframe) const {
+  std::shared_ptr<const BowFeatures> stored = GetBow(keyframe.Id());
+  if (stored) return stored;
+  return std::make_shared<const BowFeatures>(vocabulary_->Compute(keyframe.Features()));
 }
 
 std::vector<KeyFrameDatabase::Scored> KeyFrameDatabase::ScoreSharingKeyFrames(

@@ -105,7 +105,7 @@ TEST_F(KeyFrameDatabaseTest, CovisibilityGroupBeatsASingleBetterKeyFrame) {
   double group_sum = 0;
   double best_in_group = 0;
   for (const auto& keyframe : group) {
-    const double s = BowScore(query_bow, database_.GetBow(keyframe->Id())->bow);
+    const double s = bow::Score(query_bow, database_.GetBow(keyframe->Id())->bow);
     group_sum += s;
     best_in_group = std::max(best_in_group, s);
   }
@@ -190,6 +190,31 @@ TEST_F(KeyFrameDatabaseTest, LoopCandidatesExcludeConnectedKeyFrames) {
     EXPECT_EQ(std::string(e.what()), "KeyFrameDatabase::DetectLoopCandidates: keyframe " +
                                          std::to_string(absent->Id().value()) + " is not in the database");
   }
+}
+
+TEST_F(KeyFrameDatabaseTest, StoredBowIsTheFramesAndIsComputedForKeyFramesNotAdded) {
+  const std::vector<test::Feature> place = Place();
+  const auto keyframe = map_.AddKeyFrame(place);
+  const BowFeatures computed = vocabulary_->Compute(keyframe->Features());
+  // Not added: computed on demand, not stored.
+  const auto on_demand = database_.GetOrComputeBow(*keyframe);
+  EXPECT_TRUE(on_demand->bow == computed.bow);
+  EXPECT_TRUE(on_demand->features == computed.features);
+  EXPECT_FALSE(database_.Contains(keyframe->Id()));
+  // Added with the BoW its frame already had: that one is stored and served.
+  const auto stored = database_.Add(keyframe, computed);
+  EXPECT_EQ(database_.GetBow(keyframe->Id()), stored);
+  EXPECT_EQ(database_.GetOrComputeBow(*keyframe), stored);
+  // A BoW of another image is refused, and the entry is left as it was.
+  const BowFeatures other = vocabulary_->Compute(test::MakeFrame(5, Place(100)).Features());
+  try {
+    database_.Add(keyframe, other);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "KeyFrameDatabase::Add: keyframe " + std::to_string(keyframe->Id().value()) +
+                                         " has 600 keypoints but its direct index has 100");
+  }
+  EXPECT_EQ(database_.GetBow(keyframe->Id()), stored);
 }
 
 TEST(KeyFrameDatabaseOptions, CheckNamesTheOption) {

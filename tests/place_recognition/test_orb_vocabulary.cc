@@ -1,8 +1,8 @@
 #include "fwslam/place_recognition/orb_vocabulary.h"
 
-#include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <string>
 
@@ -70,7 +70,7 @@ TEST(OrbVocabulary, ComputeMatchesBowAndIndexesEveryKeypoint) {
   const BowFeatures bow = vocabulary->Compute(frame.Features());
   EXPECT_EQ(bow.features.feature_count(), 800u);
   EXPECT_FALSE(bow.bow.empty());
-  EXPECT_NEAR(BowScore(bow.bow, bow.bow), 1.0, 1e-5);
+  EXPECT_NEAR(bow::Score(bow.bow, bow.bow), 1.0, 1e-5);
   // Same result as calling bow directly.
   EXPECT_TRUE(bow.bow == vocabulary->Vocabulary().Transform(bow::DescriptorView{
                              frame.Features().Descriptors().ptr<uint8_t>(0), 800}));

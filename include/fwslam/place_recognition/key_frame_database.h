@@ -82,6 +82,9 @@ class KeyFrameDatabase {
   bool Contains(KeyFrameId id) const;
   /// The stored BoW of a keyframe (needed by SearchByBoW); null if not added.
   std::shared_ptr<const BowFeatures> GetBow(KeyFrameId id) const;
+  /// The stored BoW, or one computed now (not stored) for a keyframe not added
+  /// yet, e.g. Tracking's newest keyframe still queued for LocalMapping.
+  std::shared_ptr<const BowFeatures> GetOrComputeBow(const KeyFrame& keyframe) const;
 
   /// Relocalization: keyframes that look like a frame with BoW `query`, best
   /// group first. Empty when no keyframe shares a word.

@@ -60,7 +60,4 @@ class OrbVocabulary {
   OrbVocabularyOptions options_;
 };
 
-/// Similarity of two BoW vectors in [0, 1] (L1 score; 1 for identical histograms).
-inline double BowScore(const bow::BowVector& a, const bow::BowVector& b) { return bow::Score(a, b); }
-
 }  // namespace fwslam

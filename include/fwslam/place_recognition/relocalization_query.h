@@ -3,6 +3,18 @@
 // from the KeyFrameDatabase, then SearchByBoW against each, keeping the
 // candidates with enough matches. Tracking does the geometric half (PnP
 // RANSAC, motion-only BA, projection search, acceptance) on what this returns.
+//
+// Typical use (Tracking; `vocabulary` and `database` shared with LocalMapping):
+//   const BowFeatures frame_bow = vocabulary->Compute(frame.Features());
+//   for (const RelocalizationCandidate& c : QueryRelocalization(*database, frame, frame_bow)) {
+//     // c.matches[i]: c.place.keyframe's keypoint keyframe_index (map point
+//     // `point`) <-> frame keypoint frame_index: 2D-3D pairs for PnP RANSAC.
+//   }
+// Reference-keyframe tracking uses the matcher directly, with ratio 0.7:
+//   BowMatcher(ref_options).SearchByBoW(*ref, database->GetOrComputeBow(*ref)->features,
+//                                        frame, frame_bow.features);
+// LocalMapping: database->Add(keyframe, frame_bow) (or Add(keyframe) to
+// compute it), and database->Erase(id) next to Map::EraseKeyFrame(id).
 
 #include <vector>
 
