@@ -3,30 +3,19 @@
 // stay right at that size.
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "fwslam/core/timer.h"
 #include "fwslam/place_recognition/bow_matcher.h"
 #include "fwslam/place_recognition/key_frame_database.h"
 #include "place_test_helpers.h"
 
 namespace fwslam {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double MedianMs(std::vector<double> samples) {
-  std::sort(samples.begin(), samples.end());
-  return samples[samples.size() / 2];
-}
-
-double ElapsedMs(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 // 500 keyframes along a path through a world of features: keyframe k sees the
 // window [k * kStride, k * kStride + kSeen) of the world, so neighbours share
@@ -47,6 +36,7 @@ TEST(PlaceRecognitionBenchmark, DatabaseQueryWith500KeyFramesAndSearchByBoWWith2
   std::vector<std::shared_ptr<KeyFrame>> keyframes;
   std::vector<std::shared_ptr<MapPoint>> points(world.size());
   double add_ms = 0;
+  double keyframe_compute_ms = 0;
   for (size_t k = 0; k < kKeyFrames; ++k) {
     const size_t first = k * kStride;
     const std::vector<test::Feature> seen =
@@ -62,9 +52,12 @@ TEST(PlaceRecognitionBenchmark, DatabaseQueryWith500KeyFramesAndSearchByBoWWith2
     }
     keyframe->UpdateConnections(15);
     keyframes.push_back(keyframe);
-    const auto start = Clock::now();
-    database.Add(keyframe);
-    add_ms += ElapsedMs(start);
+    Timer timer;
+    BowFeatures bow = vocabulary->Compute(keyframe->Features());
+    keyframe_compute_ms += timer.ElapsedMs();
+    timer.Restart();
+    database.Add(keyframe, std::move(bow));
+    add_ms += timer.ElapsedMs();
   }
 
   // Query: a new view of keyframe 250's window.
@@ -78,12 +71,12 @@ TEST(PlaceRecognitionBenchmark, DatabaseQueryWith500KeyFramesAndSearchByBoWWith2
   BowFeatures query_bow;
   std::vector<PlaceCandidate> candidates;
   for (int repeat = 0; repeat < 15; ++repeat) {
-    auto start = Clock::now();
+    Timer timer;
     query_bow = vocabulary->Compute(query.Features());
-    compute_ms.push_back(ElapsedMs(start));
-    start = Clock::now();
+    compute_ms.push_back(timer.ElapsedMs());
+    timer.Restart();
     candidates = database.DetectRelocalizationCandidates(query_bow.bow);
-    query_ms.push_back(ElapsedMs(start));
+    query_ms.push_back(timer.ElapsedMs());
   }
   ASSERT_FALSE(candidates.empty());
   EXPECT_EQ(candidates[0].keyframe, keyframes[target]);
@@ -103,21 +96,22 @@ TEST(PlaceRecognitionBenchmark, DatabaseQueryWith500KeyFramesAndSearchByBoWWith2
   std::vector<double> match_ms;
   std::vector<BowMatch> matches;
   for (int repeat = 0; repeat < 15; ++repeat) {
-    const auto start = Clock::now();
+    const Timer timer;
     matches = matcher.SearchByBoW(*big_keyframe, kf_index, big_frame, frame_index);
-    match_ms.push_back(ElapsedMs(start));
+    match_ms.push_back(timer.ElapsedMs());
   }
   size_t correct = 0;
   for (const BowMatch& m : matches) correct += m.keyframe_index == m.frame_index;
   EXPECT_EQ(correct, matches.size());
   EXPECT_GT(matches.size(), 1700u);
 
-  std::printf("database of %zu keyframes x %zu features: Add %.3f ms/keyframe (BoW included), "
+  std::printf("database of %zu keyframes x %zu features: BoW %.3f ms + Add %.3f ms per keyframe (mean), "
               "DetectRelocalizationCandidates median %.3f ms (%zu candidates)\n",
-              kKeyFrames, kSeen, add_ms / kKeyFrames, MedianMs(query_ms), candidates.size());
-  std::printf("OrbVocabulary::Compute (%zu features) median %.3f ms\n", kSeen, MedianMs(compute_ms));
+              kKeyFrames, kSeen, keyframe_compute_ms / kKeyFrames, add_ms / kKeyFrames, Median(query_ms),
+              candidates.size());
+  std::printf("OrbVocabulary::Compute (%zu features) median %.3f ms\n", kSeen, Median(compute_ms));
   std::printf("SearchByBoW(KeyFrame, Frame) 2000 x 2000 features: median %.3f ms, %zu matches\n",
-              MedianMs(match_ms), matches.size());
+              Median(match_ms), matches.size());
 }
 
 }  // namespace
