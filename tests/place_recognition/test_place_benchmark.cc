@@ -35,8 +35,7 @@ TEST(PlaceRecognitionBenchmark, DatabaseQueryWith500KeyFramesAndSearchByBoWWith2
   KeyFrameDatabase database(vocabulary);
   std::vector<std::shared_ptr<KeyFrame>> keyframes;
   std::vector<std::shared_ptr<MapPoint>> points(world.size());
-  double add_ms = 0;
-  double keyframe_compute_ms = 0;
+  std::vector<double> add_ms, keyframe_compute_ms;
   for (size_t k = 0; k < kKeyFrames; ++k) {
     const size_t first = k * kStride;
     const std::vector<test::Feature> seen =
@@ -54,10 +53,10 @@ TEST(PlaceRecognitionBenchmark, DatabaseQueryWith500KeyFramesAndSearchByBoWWith2
     keyframes.push_back(keyframe);
     Timer timer;
     BowFeatures bow = vocabulary->Compute(keyframe->Features());
-    keyframe_compute_ms += timer.ElapsedMs();
+    keyframe_compute_ms.push_back(timer.ElapsedMs());
     timer.Restart();
     database.Add(keyframe, std::move(bow));
-    add_ms += timer.ElapsedMs();
+    add_ms.push_back(timer.ElapsedMs());
   }
 
   // Query: a new view of keyframe 250's window.
@@ -105,9 +104,9 @@ TEST(PlaceRecognitionBenchmark, DatabaseQueryWith500KeyFramesAndSearchByBoWWith2
   EXPECT_EQ(correct, matches.size());
   EXPECT_GT(matches.size(), 1700u);
 
-  std::printf("database of %zu keyframes x %zu features: BoW %.3f ms + Add %.3f ms per keyframe (mean), "
+  std::printf("database of %zu keyframes x %zu features: BoW %.3f ms + Add %.3f ms per keyframe (median), "
               "DetectRelocalizationCandidates median %.3f ms (%zu candidates)\n",
-              kKeyFrames, kSeen, keyframe_compute_ms / kKeyFrames, add_ms / kKeyFrames, Median(query_ms),
+              kKeyFrames, kSeen, Median(keyframe_compute_ms), Median(add_ms), Median(query_ms),
               candidates.size());
   std::printf("OrbVocabulary::Compute (%zu features) median %.3f ms\n", kSeen, Median(compute_ms));
   std::printf("SearchByBoW(KeyFrame, Frame) 2000 x 2000 features: median %.3f ms, %zu matches\n",
