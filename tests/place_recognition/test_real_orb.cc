@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "fwslam/core/timer.h"
 #include "fwslam/features/orb_extractor.h"
 #include "fwslam/place_recognition/key_frame_database.h"
 #include "fwslam/place_recognition/relocalization_query.h"
@@ -90,12 +91,14 @@ TEST(RealOrbPlaceRecognition, RotatedShiftedBrighterViewFindsItsKeyFrameWithGeom
   cv::warpAffine(images[kTarget], view, warp, images[kTarget].size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
   view.convertTo(view, CV_8U, 1.0, kBrightness);
   const Frame frame = FrameOf(1000, Extract(extractor, view), extractor);
+  const Timer timer;
   const BowFeatures frame_bow = vocabulary->Compute(frame.Features());
+  const std::vector<RelocalizationCandidate> candidates = QueryRelocalization(database, frame, frame_bow);
+  const double query_ms = timer.ElapsedMs();
 
   const std::vector<PlaceCandidate> places = database.DetectRelocalizationCandidates(frame_bow.bow);
   ASSERT_FALSE(places.empty());
   EXPECT_EQ(places[0].keyframe, keyframes[kTarget]);
-  const std::vector<RelocalizationCandidate> candidates = QueryRelocalization(database, frame, frame_bow);
   ASSERT_FALSE(candidates.empty());
   ASSERT_EQ(candidates[0].place.keyframe, keyframes[kTarget]);
 
@@ -112,8 +115,10 @@ TEST(RealOrbPlaceRecognition, RotatedShiftedBrighterViewFindsItsKeyFrameWithGeom
     right += std::hypot(wx - b.pt.x, wy - b.pt.y) <= tolerance;
   }
   const double precision = static_cast<double>(right) / static_cast<double>(matches.size());
-  std::printf("real ORB, %d keyframes: top score %.3f (next %.3f), %zu BoW matches, %.1f %% geometrically right\n",
-              kImages, places[0].score, places.size() > 1 ? places[1].score : 0.0, matches.size(), 100 * precision);
+  std::printf("real ORB, %d keyframes, %zu query keypoints: top score %.3f (next %.3f), %zu BoW matches, "
+              "%.1f %% geometrically right; BoW + QueryRelocalization %.2f ms\n",
+              kImages, frame.NumFeatures(), places[0].score, places.size() > 1 ? places[1].score : 0.0,
+              matches.size(), 100 * precision, query_ms);
   EXPECT_GE(matches.size(), 200u);
   EXPECT_GE(precision, 0.95);
 }
