@@ -115,6 +115,26 @@ TEST_F(KeyFrameDatabaseTest, CovisibilityGroupBeatsASingleBetterKeyFrame) {
   EXPECT_LT(score_a, 0.75 * group_sum);
 }
 
+// A query showing half of place A and half of place B: both places come
+// back, best group first; the unrelated ones do not.
+TEST_F(KeyFrameDatabaseTest, TwoEquallyGoodPlacesAreBothReturnedByGroupScore) {
+  const std::vector<test::Feature> a = Place();
+  const std::vector<test::Feature> b = Place();
+  const auto kf_a = map_.AddKeyFrame(View(a));
+  const auto kf_b = map_.AddKeyFrame(View(b));
+  database_.Add(kf_a);
+  database_.Add(kf_b);
+  for (int p = 0; p < 10; ++p) database_.Add(map_.AddKeyFrame(View(Place())));
+  std::vector<test::Feature> query(a.begin(), a.begin() + kPlaceFeatures / 2);
+  query.insert(query.end(), b.begin() + kPlaceFeatures / 2, b.end());
+  const std::vector<PlaceCandidate> candidates = database_.DetectRelocalizationCandidates(BowOf(View(query)));
+  ASSERT_EQ(candidates.size(), 2u);
+  EXPECT_TRUE((candidates[0].keyframe == kf_a && candidates[1].keyframe == kf_b) ||
+              (candidates[0].keyframe == kf_b && candidates[1].keyframe == kf_a));
+  EXPECT_GE(candidates[0].group_score, candidates[1].group_score);
+  EXPECT_GE(candidates[1].group_score, 0.75 * candidates[0].group_score);
+}
+
 TEST_F(KeyFrameDatabaseTest, ErasedKeyFramesNeverComeBack) {
   std::vector<std::vector<test::Feature>> places;
   std::vector<std::shared_ptr<KeyFrame>> keyframes;
