@@ -1,0 +1,4 @@
+fwslam_add_gtest(test_optimization
+  SOURCES test_reprojection_error.cc test_pose_optimization.cc test_bundle_adjustment.cc
+  LIBS fwslam_optimization
+  TIMEOUT 120)
