@@ -195,6 +195,10 @@ BundleAdjustmentResult BundleAdjustment(const BundleAdjustmentProblem& problem,
     ceres::Solver::Summary ceres_summary;
     solver_options.max_num_iterations = max_iterations;
     ceres::Solve(solver_options, &ceres_problem, &ceres_summary);
+    summary.preprocessor_ms += 1e3 * ceres_summary.preprocessor_time_in_seconds;
+    summary.evaluation_ms += 1e3 * (ceres_summary.residual_evaluation_time_in_seconds +
+                                    ceres_summary.jacobian_evaluation_time_in_seconds);
+    summary.linear_solver_ms += 1e3 * ceres_summary.linear_solver_time_in_seconds;
     summary.iterations += static_cast<int>(ceres_summary.iterations.size()) - 1;
     summary.successful_iterations += ceres_summary.num_successful_steps;
     summary.final_cost = ceres_summary.final_cost;

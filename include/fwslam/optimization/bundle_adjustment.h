@@ -77,6 +77,9 @@ struct BundleAdjustmentSummary {
   int iterations = 0;          ///< LM iterations over both stages.
   int successful_iterations = 0;
   double solve_ms = 0.0;       ///< Wall time of the whole call.
+  double preprocessor_ms = 0.0;     ///< Ceres' preprocessing (ordering, structure), both stages.
+  double evaluation_ms = 0.0;       ///< Ceres' residual and Jacobian evaluation, both stages.
+  double linear_solver_ms = 0.0;    ///< Ceres' linear solves (Schur elimination + reduced system).
   std::string linear_solver;   ///< e.g. "SPARSE_SCHUR (SUITE_SPARSE)".
   std::string termination;     ///< Ceres' message of the last solve.
   bool aborted = false;        ///< Stopped by the abort flag.

@@ -1,0 +1,3 @@
+fwslam_add_tool(fw_bench_optimization
+  SOURCES main.cc
+  LIBS fwslam_optimization)
