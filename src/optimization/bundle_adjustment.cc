@@ -1,5 +1,6 @@
 #include "fwslam/optimization/bundle_adjustment.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -127,7 +128,9 @@ BundleAdjustmentResult BundleAdjustment(const BundleAdjustmentProblem& problem,
   for (size_t p = 0; p < points.size(); ++p) points[p] = problem.points[p].p_w;
 
   const std::unique_ptr<ceres::Manifold> manifold = MakePoseManifold();
-  ceres::HuberLoss huber(std::sqrt(options.chi2_threshold));
+  // One loss shared by every residual; the refine stage swaps the Huber kernel
+  // for the plain square in O(1) instead of re-adding the residuals.
+  ceres::LossFunctionWrapper loss(new ceres::HuberLoss(std::sqrt(options.chi2_threshold)), ceres::TAKE_OWNERSHIP);
   std::vector<std::unique_ptr<ceres::CostFunction>> costs;
   costs.reserve(num_obs);
 
@@ -136,6 +139,7 @@ BundleAdjustmentResult BundleAdjustment(const BundleAdjustmentProblem& problem,
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.enable_fast_removal = options.refine_iterations > 0;
+  problem_options.disable_all_safety_checks = true;  // CheckProblem validated the input.
   ceres::Problem ceres_problem(problem_options);
 
   // Points first (Schur group 0), then poses (group 1). Fixed blocks are
@@ -172,7 +176,7 @@ BundleAdjustmentResult BundleAdjustment(const BundleAdjustmentProblem& problem,
     }
     costs.push_back(std::make_unique<ReprojectionError>(problem.intrinsics, obs.pixel, obs.information,
                                                         options.min_depth));
-    residual_ids[i] = ceres_problem.AddResidualBlock(costs.back().get(), &huber, pose, point);
+    residual_ids[i] = ceres_problem.AddResidualBlock(costs.back().get(), &loss, pose, point);
   }
   summary.num_residuals = static_cast<int>(num_obs);
 
@@ -205,13 +209,14 @@ BundleAdjustmentResult BundleAdjustment(const BundleAdjustmentProblem& problem,
     summary.termination = ceres_summary.message;
     return ceres_summary.initial_cost;
   };
+  std::vector<SE3> current_poses(poses.size());
   auto classify = [&]() {
+    for (size_t k = 0; k < poses.size(); ++k) current_poses[k] = FromPoseBlock(poses[k]);
     result.outliers.assign(num_obs, false);
     for (size_t i = 0; i < num_obs; ++i) {
       const BAObservation& obs = problem.observations[i];
-      const ReprojectionCheck check = CheckReprojection(
-          problem.intrinsics, FromPoseBlock(poses[obs.keyframe]), points[obs.point], obs.pixel,
-          obs.information);
+      const ReprojectionCheck check = CheckReprojection(problem.intrinsics, current_poses[obs.keyframe],
+                                                        points[obs.point], obs.pixel, obs.information);
       result.outliers[i] = !(check.depth > options.min_depth) || check.chi2 > options.chi2_threshold;
     }
   };
@@ -220,22 +225,15 @@ BundleAdjustmentResult BundleAdjustment(const BundleAdjustmentProblem& problem,
     summary.initial_cost = solve(options.max_iterations);
   }
   classify();
+  const int num_outliers = static_cast<int>(std::count(result.outliers.begin(), result.outliers.end(), true));
   summary.aborted = abort_callback.Aborted();
-  if (has_free_blocks && options.refine_iterations > 0 && !summary.aborted) {
+  // Without outliers every residual is inside the Huber threshold, where the
+  // kernel is the plain square: the refine stage would solve the same problem.
+  if (has_free_blocks && options.refine_iterations > 0 && !summary.aborted && num_outliers > 0) {
     for (size_t i = 0; i < num_obs; ++i) {
       if (result.outliers[i]) ceres_problem.RemoveResidualBlock(residual_ids[i]);
     }
-    if (!options.robust_in_refine) {
-      // Re-adding without the loss is cheaper than rebuilding the problem.
-      for (size_t i = 0; i < num_obs; ++i) {
-        if (result.outliers[i]) continue;
-        const BAObservation& obs = problem.observations[i];
-        ceres_problem.RemoveResidualBlock(residual_ids[i]);
-        residual_ids[i] = ceres_problem.AddResidualBlock(costs[i].get(), nullptr,
-                                                         poses[obs.keyframe].data(),
-                                                         points[obs.point].data());
-      }
-    }
+    if (!options.robust_in_refine) loss.Reset(nullptr, ceres::TAKE_OWNERSHIP);
     solve(options.refine_iterations);
     classify();
     summary.aborted = abort_callback.Aborted();

@@ -85,34 +85,44 @@ PoseOptimizationResult PoseOptimization(const PoseOptimizationProblem& problem,
     prior_cost = MakeRotationPriorCost(problem.rotation_prior.R_c_w, problem.rotation_prior.information);
   }
   const std::unique_ptr<ceres::Manifold> manifold = MakePoseManifold();
-  ceres::HuberLoss huber(std::sqrt(options.chi2_threshold));
-
+  // One problem for all rounds: observations leave and re-enter it as their
+  // classification changes, and the kernel is switched off in O(1) for the
+  // final round.
+  ceres::LossFunctionWrapper loss(new ceres::HuberLoss(std::sqrt(options.chi2_threshold)), ceres::TAKE_OWNERSHIP);
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.enable_fast_removal = true;
+  problem_options.disable_all_safety_checks = true;  // CheckProblem validated the input.
+  ceres::Problem ceres_problem(problem_options);
+
+  PoseOptimizationResult result;
+  result.inliers.assign(n, true);
+  result.num_inliers = static_cast<int>(n);
+  PoseBlock pose = ToPoseBlock(problem.T_c_w);
+  ceres_problem.AddParameterBlock(pose.data(), kPoseBlockSize, manifold.get());
+  std::vector<ceres::ResidualBlockId> residual_ids(n, nullptr);
+  if (prior_cost) ceres_problem.AddResidualBlock(prior_cost.get(), nullptr, pose.data());
 
   ceres::Solver::Options solver_options = internal::QuietSolverOptions();
   solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // 6 unknowns.
   solver_options.max_num_iterations = options.iterations_per_round;
   solver_options.num_threads = options.num_threads;
 
-  PoseOptimizationResult result;
-  result.inliers.assign(n, true);
-  result.num_inliers = static_cast<int>(n);
-  PoseBlock pose = ToPoseBlock(problem.T_c_w);
-
   for (int round = 0; round < options.num_rounds; ++round) {
     if (result.num_inliers < options.min_inliers) break;
-    const bool robust = round + 1 < options.num_rounds || options.robust_in_final_round;
-    ceres::Problem ceres_problem(problem_options);
-    ceres_problem.AddParameterBlock(pose.data(), kPoseBlockSize, manifold.get());
     for (size_t i = 0; i < n; ++i) {
-      if (result.inliers[i]) {
-        ceres_problem.AddResidualBlock(costs[i].get(), robust ? &huber : nullptr, pose.data());
+      if (result.inliers[i] && residual_ids[i] == nullptr) {
+        residual_ids[i] = ceres_problem.AddResidualBlock(costs[i].get(), &loss, pose.data());
+      } else if (!result.inliers[i] && residual_ids[i] != nullptr) {
+        ceres_problem.RemoveResidualBlock(residual_ids[i]);
+        residual_ids[i] = nullptr;
       }
     }
-    if (prior_cost) ceres_problem.AddResidualBlock(prior_cost.get(), nullptr, pose.data());
+    if (round + 1 == options.num_rounds && !options.robust_in_final_round) {
+      loss.Reset(nullptr, ceres::TAKE_OWNERSHIP);
+    }
 
     ceres::Solver::Summary summary;
     ceres::Solve(solver_options, &ceres_problem, &summary);

@@ -253,27 +253,31 @@ TEST(BundleAdjustment, AbortFlagSetBeforehandStopsAtOnceAndKeepsInput) {
 }
 
 // LocalMapping raises the flag from another thread when a keyframe arrives.
+// The flag is raised a third of the way into the time a full solve takes, so
+// the check holds on a loaded machine too.
 TEST(BundleAdjustment, AbortFlagFromAnotherThreadStopsARunningSolve) {
   const SyntheticScene scene = LocalScene(10, 1500, 0.0, 53);
   const BundleAdjustmentProblem problem = Perturbed(scene, 2, 0.5, 0.05, 0.05, 9);
   BundleAdjustmentOptions options;
-  options.max_iterations = 1000;  // With zero tolerances it would run them all (seconds).
+  options.max_iterations = 1000;  // Zero tolerances: it runs until the cost stops changing at all.
   options.function_tolerance = 0.0;
   options.gradient_tolerance = 0.0;
   options.parameter_tolerance = 0.0;
+  const BundleAdjustmentResult full = BundleAdjustment(problem, options);
+  ASSERT_FALSE(full.summary.aborted);
+  ASSERT_GE(full.summary.iterations, 10);
+
   std::atomic<bool> abort{false};
   options.abort = &abort;
-  const Timer timer;
   auto future = std::async(std::launch::async, [&] { return BundleAdjustment(problem, options); });
-  // Long enough for some iterations even on a loaded machine, far shorter
-  // than the 1000 iterations would take.
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int>(full.summary.solve_ms * 1e3 / 3)));
   abort = true;
   const BundleAdjustmentResult result = future.get();
-  std::printf("stopped after %d iterations, %.0f ms\n", result.summary.iterations, timer.ElapsedMs());
+  std::printf("full solve: %d iterations in %.0f ms; aborted after %d iterations\n", full.summary.iterations,
+              full.summary.solve_ms, result.summary.iterations);
   EXPECT_TRUE(result.summary.aborted);
   EXPECT_GT(result.summary.iterations, 0);
-  EXPECT_LT(result.summary.iterations, options.max_iterations);
+  EXPECT_LT(result.summary.iterations, full.summary.iterations);
   // The progress made before the stop is kept.
   EXPECT_LT(result.rms_pixel_error, 1.0);
 }

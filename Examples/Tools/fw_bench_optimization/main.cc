@@ -8,6 +8,9 @@
 // oldest fifth of the keyframes fixed, poses off by 0.5 deg / 5 cm and points
 // by 5 cm, 5 % outliers; DENSE_SCHUR and SPARSE_SCHUR (SuiteSparse).
 
+#include <time.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -25,6 +28,14 @@ namespace fwslam {
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
+
+// Process CPU time, ms: on a loaded shared machine it is a steadier figure
+// than wall time for single-threaded solves (it sums the threads otherwise).
+double CpuMs() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
 
 struct BenchOptions {
   int repeats = 20;
@@ -63,7 +74,7 @@ SyntheticSceneOptions SceneOptions(int num_keyframes, int num_points, double out
 
 void BenchMotionOnly(const BenchOptions& bench) {
   std::printf("Motion-only pose optimization (4 rounds x 10 iterations, 10 %% outliers)\n");
-  std::printf("%8s %8s %10s %10s %8s %8s %10s\n", "obs", "threads", "median_ms", "mean_ms", "iters",
+  std::printf("%8s %8s %10s %10s %10s %8s %8s %10s\n", "obs", "threads", "median_ms", "min_ms", "cpu_ms", "iters",
               "inliers", "rot_deg");
   for (int num_obs : {300, 700, 1500}) {
     const SyntheticScene scene = MakeSyntheticScene(SceneOptions(1, num_obs, 0.1, 7));
@@ -73,17 +84,18 @@ void BenchMotionOnly(const BenchOptions& bench) {
     for (int threads : {1, 2}) {
       PoseOptimizationOptions options;
       options.num_threads = threads;
-      std::vector<double> ms;
+      std::vector<double> ms, cpu;
       PoseOptimizationResult result;
       for (int r = 0; r < bench.repeats; ++r) {
         const Timer timer;
+        const double cpu_start = CpuMs();
         result = PoseOptimization(problem, options);
+        cpu.push_back(CpuMs() - cpu_start);
         ms.push_back(timer.ElapsedMs());
       }
-      double mean = 0;
-      for (double m : ms) mean += m / ms.size();
-      std::printf("%8zu %8d %10.3f %10.3f %8d %8d %10.4f\n", problem.observations.size(), threads, Median(ms),
-                  mean, result.iterations, result.num_inliers,
+      std::printf("%8zu %8d %10.3f %10.3f %10.3f %8d %8d %10.4f\n", problem.observations.size(), threads,
+                  Median(ms), *std::min_element(ms.begin(), ms.end()), Median(cpu), result.iterations,
+                  result.num_inliers,
                   RotationErrorDeg(result.T_c_w.rotation(), scene.T_c_w[0].rotation()));
     }
   }
@@ -109,8 +121,9 @@ BundleAdjustmentProblem PerturbedLocalBA(const SyntheticScene& scene, std::uint6
 
 void BenchBundleAdjustment(const BenchOptions& bench) {
   std::printf("\nLocal bundle adjustment (10 iterations + 5 refine iterations, 5 %% outliers)\n");
-  std::printf("%4s %6s %7s %-28s %7s %10s %10s %6s %8s\n", "kfs", "points", "threads", "linear_solver",
-              "obs", "median_ms", "mean_ms", "iters", "rms_px");
+  std::printf("%4s %6s %7s %-28s %7s %10s %8s %8s %8s %8s %8s %6s %7s\n", "kfs", "points", "threads",
+              "linear_solver", "obs", "median_ms", "min_ms", "cpu_ms", "prep_ms", "eval_ms", "linsol", "iters",
+              "rms_px");
   const std::vector<std::pair<int, int>> sizes =
       bench.quick ? std::vector<std::pair<int, int>>{{10, 2000}}
                   : std::vector<std::pair<int, int>>{{10, 2000}, {10, 5000}, {20, 2000}, {20, 5000}};
@@ -123,17 +136,19 @@ void BenchBundleAdjustment(const BenchOptions& bench) {
         BundleAdjustmentOptions options;
         options.linear_solver = solver;
         options.num_threads = threads;
-        std::vector<double> ms;
+        std::vector<double> ms, cpu;
         BundleAdjustmentResult result;
         for (int r = 0; r < repeats; ++r) {
+          const double cpu_start = CpuMs();
           result = BundleAdjustment(problem, options);
+          cpu.push_back(CpuMs() - cpu_start);
           ms.push_back(result.summary.solve_ms);
         }
-        double mean = 0;
-        for (double m : ms) mean += m / ms.size();
-        std::printf("%4d %6d %7d %-28s %7zu %10.2f %10.2f %6d %8.3f\n", num_keyframes, num_points, threads,
-                    result.summary.linear_solver.c_str(), problem.observations.size(), Median(ms), mean,
-                    result.summary.iterations, result.rms_pixel_error);
+        const BundleAdjustmentSummary& s = result.summary;
+        std::printf("%4d %6d %7d %-28s %7zu %10.2f %8.2f %8.2f %8.2f %8.2f %8.2f %6d %7.3f\n", num_keyframes,
+                    num_points, threads, s.linear_solver.c_str(), problem.observations.size(), Median(ms),
+                    *std::min_element(ms.begin(), ms.end()), Median(cpu), s.preprocessor_ms, s.evaluation_ms,
+                    s.linear_solver_ms, s.iterations, result.rms_pixel_error);
       }
     }
   }

@@ -14,9 +14,11 @@
 // camera system is small (<= dense_schur_max_free_keyframes free poses) and
 // SPARSE_SCHUR with SuiteSparse beyond (Eigen's sparse Cholesky if Ceres lacks
 // SuiteSparse). After the solve every observation is classified (chi2 >
-// chi2_threshold or depth <= min_depth: outlier); with refine_iterations > 0
-// the outliers are removed and the inliers re-solved, like ORB-SLAM's second
-// local-BA stage. The caller erases the reported outliers from the map.
+// chi2_threshold or depth <= min_depth: outlier); when there are outliers and
+// refine_iterations > 0 they are removed and the inliers re-solved without the
+// kernel, like ORB-SLAM's second local-BA stage (with no outliers every
+// residual is already inside the kernel's quadratic zone, so the stage is
+// skipped). The caller erases the reported outliers from the map.
 
 #include <atomic>
 #include <string>
