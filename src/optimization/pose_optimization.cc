@@ -133,13 +133,20 @@ PoseOptimizationResult PoseOptimization(const PoseOptimizationProblem& problem,
     // Classify every observation at the new pose; outliers may re-enter.
     const SE3 T_c_w = FromPoseBlock(pose);
     result.num_inliers = 0;
+    bool changed = false;
     for (size_t i = 0; i < n; ++i) {
       const PoseObservation& obs = problem.observations[i];
       const ReprojectionCheck check =
           CheckReprojection(problem.intrinsics, T_c_w, obs.p_w, obs.pixel, obs.information);
-      result.inliers[i] = check.depth > options.min_depth && check.chi2 <= options.chi2_threshold;
-      result.num_inliers += result.inliers[i] ? 1 : 0;
+      const bool inlier = check.depth > options.min_depth && check.chi2 <= options.chi2_threshold;
+      changed |= inlier != result.inliers[i];
+      result.inliers[i] = inlier;
+      result.num_inliers += inlier ? 1 : 0;
     }
+    // A converged round that changed no flag makes the remaining rounds
+    // no-ops: the same residuals, all inside the kernel's quadratic zone
+    // (chi2 <= threshold), so dropping the kernel changes nothing either.
+    if (!changed && summary.termination_type == ceres::CONVERGENCE) break;
   }
 
   result.T_c_w = FromPoseBlock(pose);

@@ -62,6 +62,7 @@ TEST(PoseOptimization, RecoversPerturbedPose) {
     EXPECT_LT(RotationErrorDeg(result.T_c_w.rotation(), optimum.T_c_w.rotation()), 1e-4);
     EXPECT_LT(CentreError(result.T_c_w, optimum.T_c_w), 1e-5);
     EXPECT_EQ(result.num_inliers, static_cast<int>(problem.observations.size()));
+    EXPECT_LE(result.rounds, 2);  // Nothing to reclassify: the scheme stops early.
     // 0.5 px per axis: the RMS of the 2-D error is close to 0.5 * sqrt(2).
     EXPECT_NEAR(result.rms_pixel_error, 0.5 * std::sqrt(2.0), 0.05);
   }

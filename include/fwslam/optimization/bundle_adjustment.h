@@ -56,7 +56,10 @@ struct BundleAdjustmentProblem {
 enum class BALinearSolver { kAuto, kDenseSchur, kSparseSchur };
 
 struct BundleAdjustmentOptions {
-  int max_iterations = 10;        ///< LM iterations of the first solve.
+  /// LM iterations of the first (robust) solve. 5 + 5 matched 20 + 20 in
+  /// accuracy on the benchmark's local BA (fw_bench_optimization); a full BA
+  /// of the initial map can afford 20.
+  int max_iterations = 5;
   int refine_iterations = 5;      ///< LM iterations after removing outliers; 0 skips the stage.
   bool robust_in_refine = false;  ///< Keep the Huber kernel in the refine stage.
   double chi2_threshold = 5.991;  ///< Chi-square 2 dof, 95 %: inlier bound on information*|e|^2.

@@ -8,7 +8,9 @@
 //      depth <= min_depth: outlier; otherwise inlier, so outliers can re-enter)
 // which converges to a consistent inlier set even when the initial pose (from
 // the motion model) is off; the final round may drop the kernel, as the
-// remaining residuals are all within the threshold. chi2 = information * |e|^2
+// remaining residuals are all within the threshold. A converged round that
+// changes no classification ends the scheme early: the later rounds would
+// solve the same problem again. chi2 = information * |e|^2
 // is chi-square with 2 dof for information = 1/sigma^2 of the keypoint's
 // pyramid level, so 5.991 keeps 95 % of the true matches.
 //
@@ -62,7 +64,7 @@ struct PoseOptimizationResult {
   std::vector<bool> inliers;  ///< Per observation, after the last round.
   int num_inliers = 0;
   bool success = false;       ///< num_inliers >= min_inliers.
-  int rounds = 0;             ///< Rounds actually solved.
+  int rounds = 0;             ///< Rounds actually solved (fewer when the inlier set settles).
   int iterations = 0;         ///< Solver iterations summed over rounds.
   double final_cost = 0.0;    ///< Ceres cost (0.5 sum rho) of the last round.
   double inlier_chi2 = 0.0;   ///< Sum of chi2 over the final inliers.
