@@ -340,3 +340,21 @@ TEST(BundleAdjustment, RejectsBadInputWithOneLineErrors) {
 
 }  // namespace
 }  // namespace fwslam
+
+namespace fwslam {
+namespace {
+
+TEST(BundleAdjustment, EmptyProblemReturnsItsInput) {
+  BundleAdjustmentProblem problem;
+  problem.intrinsics = PinholeIntrinsics{500.0, 500.0, 319.5, 239.5};
+  problem.keyframes.push_back({MakeSE3(Quat::Identity(), Vec3(1, 0, 0)), false});
+  problem.points.push_back({Vec3(0, 0, 5), false});
+  const BundleAdjustmentResult result = BundleAdjustment(problem);
+  EXPECT_EQ(result.summary.iterations, 0);
+  EXPECT_TRUE(result.outliers.empty());
+  EXPECT_TRUE(result.T_c_w[0].isApprox(problem.keyframes[0].T_c_w, 0.0));
+  EXPECT_EQ(result.p_w[0], Vec3(0, 0, 5));
+}
+
+}  // namespace
+}  // namespace fwslam

@@ -207,3 +207,27 @@ TEST(PoseOptimization, RejectsBadInputWithOneLineErrors) {
 
 }  // namespace
 }  // namespace fwslam
+
+namespace fwslam {
+namespace {
+
+// With no matches at all, the rotation prior alone sets the rotation and the
+// translation stays where it was.
+TEST(PoseOptimization, PriorOnlyProblemTakesThePriorRotation) {
+  PoseOptimizationProblem problem;
+  problem.intrinsics = PinholeIntrinsics{500.0, 500.0, 319.5, 239.5};
+  problem.T_c_w = MakeSE3(Quat::Identity(), Vec3(1, 2, 3));
+  problem.rotation_prior.enabled = true;
+  problem.rotation_prior.R_c_w = ExpSO3(Vec3(0.02, -0.01, 0.03));
+  problem.rotation_prior.information = 1e4;
+  PoseOptimizationOptions options;
+  options.min_inliers = 0;
+  const PoseOptimizationResult result = PoseOptimization(problem, options);
+  EXPECT_TRUE(result.success);
+  EXPECT_EQ(result.num_inliers, 0);
+  EXPECT_LT(RotationErrorDeg(result.T_c_w.rotation(), problem.rotation_prior.R_c_w), 1e-6);
+  EXPECT_LT((result.T_c_w.translation() - Vec3(1, 2, 3)).norm(), 1e-12);
+}
+
+}  // namespace
+}  // namespace fwslam

@@ -73,9 +73,11 @@ SyntheticSceneOptions SceneOptions(int num_keyframes, int num_points, double out
 }
 
 void BenchMotionOnly(const BenchOptions& bench) {
-  std::printf("Motion-only pose optimization (4 rounds x 10 iterations, 10 %% outliers)\n");
-  std::printf("%8s %8s %10s %10s %10s %8s %8s %10s\n", "obs", "threads", "median_ms", "min_ms", "cpu_ms", "iters",
-              "inliers", "rot_deg");
+  const PoseOptimizationOptions defaults;
+  std::printf("Motion-only pose optimization (up to %d rounds x %d iterations, 10 %% outliers)\n",
+              defaults.num_rounds, defaults.iterations_per_round);
+  std::printf("%8s %8s %10s %10s %10s %7s %6s %8s %10s\n", "obs", "threads", "median_ms", "min_ms", "cpu_ms",
+              "rounds", "iters", "inliers", "rot_deg");
   for (int num_obs : {300, 700, 1500}) {
     const SyntheticScene scene = MakeSyntheticScene(SceneOptions(1, num_obs, 0.1, 7));
     std::mt19937_64 rng(3);
@@ -93,9 +95,9 @@ void BenchMotionOnly(const BenchOptions& bench) {
         cpu.push_back(CpuMs() - cpu_start);
         ms.push_back(timer.ElapsedMs());
       }
-      std::printf("%8zu %8d %10.3f %10.3f %10.3f %8d %8d %10.4f\n", problem.observations.size(), threads,
-                  Median(ms), *std::min_element(ms.begin(), ms.end()), Median(cpu), result.iterations,
-                  result.num_inliers,
+      std::printf("%8zu %8d %10.3f %10.3f %10.3f %7d %6d %8d %10.4f\n", problem.observations.size(), threads,
+                  Median(ms), *std::min_element(ms.begin(), ms.end()), Median(cpu), result.rounds,
+                  result.iterations, result.num_inliers,
                   RotationErrorDeg(result.T_c_w.rotation(), scene.T_c_w[0].rotation()));
     }
   }
@@ -120,7 +122,9 @@ BundleAdjustmentProblem PerturbedLocalBA(const SyntheticScene& scene, std::uint6
 }
 
 void BenchBundleAdjustment(const BenchOptions& bench) {
-  std::printf("\nLocal bundle adjustment (10 iterations + 5 refine iterations, 5 %% outliers)\n");
+  const BundleAdjustmentOptions defaults;
+  std::printf("\nLocal bundle adjustment (%d iterations + %d refine iterations, 5 %% outliers)\n",
+              defaults.max_iterations, defaults.refine_iterations);
   std::printf("%4s %6s %7s %-28s %7s %10s %8s %8s %8s %8s %8s %6s %7s\n", "kfs", "points", "threads",
               "linear_solver", "obs", "median_ms", "min_ms", "cpu_ms", "prep_ms", "eval_ms", "linsol", "iters",
               "rms_px");
