@@ -77,6 +77,12 @@ std::string ConfigureLinearSolver(const BundleAdjustmentOptions& options, int nu
     solver_options->linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
     return "DENSE_NORMAL_CHOLESKY";
   }
+  if (num_free_keyframes == 0 && sparse_available) {
+    // Structure only: the normal equations are block diagonal (3x3 per point).
+    solver_options->linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    solver_options->sparse_linear_algebra_library_type = SparseLibrary();
+    return "SPARSE_NORMAL_CHOLESKY";
+  }
   bool sparse = false;
   switch (options.linear_solver) {
     case BALinearSolver::kAuto:
@@ -183,7 +189,8 @@ BundleAdjustmentResult BundleAdjustment(const BundleAdjustmentProblem& problem,
   ceres::Solver::Options solver_options = internal::QuietSolverOptions();
   summary.linear_solver =
       ConfigureLinearSolver(options, summary.num_free_keyframes, summary.num_free_points, &solver_options);
-  if (solver_options.linear_solver_type != ceres::DENSE_NORMAL_CHOLESKY) {
+  if (solver_options.linear_solver_type == ceres::DENSE_SCHUR ||
+      solver_options.linear_solver_type == ceres::SPARSE_SCHUR) {
     solver_options.linear_solver_ordering = ordering;
   }
   solver_options.max_num_iterations = options.max_iterations;

@@ -356,5 +356,47 @@ TEST(BundleAdjustment, EmptyProblemReturnsItsInput) {
   EXPECT_EQ(result.p_w[0], Vec3(0, 0, 5));
 }
 
+// Points refined against fixed poses (e.g. after a loop correction).
+TEST(BundleAdjustment, StructureOnlyRecoversPoints) {
+  const SyntheticScene scene = LocalScene(6, 300, 0.0, 59);
+  BundleAdjustmentProblem problem = Perturbed(scene, 6, 0.0, 0.0, 0.2, 11);
+  const BundleAdjustmentResult result = BundleAdjustment(problem);
+  const BundleAdjustmentResult optimum = OptimumFromTruth(scene, problem, {});
+  EXPECT_EQ(result.summary.linear_solver, "SPARSE_NORMAL_CHOLESKY");
+  EXPECT_EQ(result.summary.num_free_keyframes, 0);
+  // Points seen by one keyframe only have no depth constraint; skip them.
+  std::vector<int> num_views(scene.p_w.size(), 0);
+  for (const BAObservation& obs : problem.observations) ++num_views[obs.point];
+  std::vector<double> vs_optimum;
+  for (size_t p = 0; p < scene.p_w.size(); ++p) {
+    if (num_views[p] >= 2) vs_optimum.push_back((result.p_w[p] - optimum.p_w[p]).norm());
+  }
+  ASSERT_GT(vs_optimum.size(), 250u);
+  // The solver stops on the relative cost change, before the flattest points
+  // (two close views, 15 m away) have settled to the last millimetre.
+  std::printf("vs optimum: median %.4f mm, worst %.2f mm; cost %.3f vs %.3f\n", Median(vs_optimum) * 1e3,
+              *std::max_element(vs_optimum.begin(), vs_optimum.end()) * 1e3, result.summary.final_cost,
+              optimum.summary.final_cost);
+  EXPECT_LT(Median(vs_optimum), 1e-4);
+  EXPECT_LT(*std::max_element(vs_optimum.begin(), vs_optimum.end()), 0.01);
+  EXPECT_NEAR(result.summary.final_cost, optimum.summary.final_cost, 1e-4 * optimum.summary.final_cost);
+}
+
+// Two threads parallelise Jacobians and the Schur elimination; the solution
+// matches the single-threaded one to rounding.
+TEST(BundleAdjustment, TwoThreadsMatchOneThread) {
+  const SyntheticScene scene = LocalScene(6, 400, 0.05, 61);
+  const BundleAdjustmentProblem problem = Perturbed(scene, 2, 0.5, 0.05, 0.05, 12);
+  BundleAdjustmentOptions options;
+  const BundleAdjustmentResult one = BundleAdjustment(problem, options);
+  options.num_threads = 2;
+  const BundleAdjustmentResult two = BundleAdjustment(problem, options);
+  EXPECT_EQ(one.outliers, two.outliers);
+  for (size_t k = 0; k < scene.T_c_w.size(); ++k) {
+    EXPECT_LT((one.T_c_w[k].matrix() - two.T_c_w[k].matrix()).norm(), 1e-8);
+  }
+  for (size_t p = 0; p < scene.p_w.size(); ++p) EXPECT_LT((one.p_w[p] - two.p_w[p]).norm(), 1e-7);
+}
+
 }  // namespace
 }  // namespace fwslam
