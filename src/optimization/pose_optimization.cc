@@ -73,7 +73,7 @@ PoseOptimizationResult PoseOptimization(const PoseOptimizationProblem& problem,
   CheckProblem(problem);
   const size_t n = problem.observations.size();
 
-  // Cost functions are built once and shared by the per-round problems.
+  // Cost functions live here; the problem only borrows them.
   std::vector<std::unique_ptr<ceres::CostFunction>> costs;
   costs.reserve(n);
   for (const PoseObservation& obs : problem.observations) {
