@@ -104,7 +104,9 @@ struct BundleAdjustmentResult {
 
 /// Throws Error on bad options or input: an observation's keyframe or point
 /// index out of range, non-positive information, non-finite values, a point at
-/// depth <= 0 in an observing keyframe, or no fixed keyframe.
+/// depth <= 0 in an observing keyframe (the projection is undefined there;
+/// callers drop such observations first, they could only be outliers), or no
+/// fixed keyframe while points are free.
 BundleAdjustmentResult BundleAdjustment(const BundleAdjustmentProblem& problem,
                                         const BundleAdjustmentOptions& options = {});
 

@@ -72,7 +72,9 @@ struct PoseOptimizationResult {
 };
 
 /// Throws Error on bad options or input (non-positive focal length or
-/// information, non-finite values, a point at depth <= 0 in the initial pose).
+/// information, non-finite values, a point at depth <= 0 in the initial pose:
+/// matches found by projection are always in front). Expected outcomes (too
+/// few inliers) are reported in the result, never thrown.
 PoseOptimizationResult PoseOptimization(const PoseOptimizationProblem& problem,
                                         const PoseOptimizationOptions& options = {});
 
