@@ -6,7 +6,9 @@
 // Motion-only: 300-1500 observations (10 % gross outliers, the prediction off
 // by 1 deg / 10 cm). Local BA: 10 and 20 keyframes with 2000-5000 points, the
 // oldest fifth of the keyframes fixed, poses off by 0.5 deg / 5 cm and points
-// by 5 cm, 5 % outliers; DENSE_SCHUR and SPARSE_SCHUR (SuiteSparse).
+// by 5 cm, 5 % outliers; DENSE_SCHUR and SPARSE_SCHUR (SuiteSparse); keyframes
+// 0.5 m apart (points seen by ~8-14 keyframes, the worst case) and 2 m apart.
+// cpu_ms is process CPU time, the steadier figure on a shared machine.
 
 #include <time.h>
 
@@ -59,8 +61,10 @@ BenchOptions ParseArgs(int argc, char** argv) {
 }
 
 // The 1280x720 camera of the rendered flights.
-SyntheticSceneOptions SceneOptions(int num_keyframes, int num_points, double outliers, std::uint64_t seed) {
+SyntheticSceneOptions SceneOptions(int num_keyframes, int num_points, double outliers, std::uint64_t seed,
+                                   double keyframe_spacing = 0.5) {
   SyntheticSceneOptions options;
+  options.keyframe_spacing = keyframe_spacing;
   options.intrinsics = PinholeIntrinsics{900.0, 900.0, 639.5, 359.5};
   options.width = 1280;
   options.height = 720;
@@ -125,15 +129,25 @@ void BenchBundleAdjustment(const BenchOptions& bench) {
   const BundleAdjustmentOptions defaults;
   std::printf("\nLocal bundle adjustment (%d iterations + %d refine iterations, 5 %% outliers)\n",
               defaults.max_iterations, defaults.refine_iterations);
-  std::printf("%4s %6s %7s %-28s %7s %10s %8s %8s %8s %8s %8s %6s %7s\n", "kfs", "points", "threads",
-              "linear_solver", "obs", "median_ms", "min_ms", "cpu_ms", "prep_ms", "eval_ms", "linsol", "iters",
-              "rms_px");
-  const std::vector<std::pair<int, int>> sizes =
-      bench.quick ? std::vector<std::pair<int, int>>{{10, 2000}}
-                  : std::vector<std::pair<int, int>>{{10, 2000}, {10, 5000}, {20, 2000}, {20, 5000}};
+  std::printf("(spacing: metres between keyframes; 0.5 m makes most points visible in every keyframe)\n");
+  std::printf("%4s %6s %7s %7s %-28s %7s %10s %8s %8s %8s %8s %8s %6s %7s\n", "kfs", "points", "spacing",
+              "threads", "linear_solver", "obs", "median_ms", "min_ms", "cpu_ms", "prep_ms", "eval_ms", "linsol",
+              "iters", "rms_px");
+  struct Size {
+    int keyframes;
+    int points;
+    double spacing;
+  };
+  const std::vector<Size> sizes =
+      bench.quick ? std::vector<Size>{{10, 2000, 0.5}}
+                  : std::vector<Size>{{10, 2000, 0.5}, {10, 5000, 0.5}, {20, 2000, 0.5}, {20, 5000, 0.5},
+                                      {20, 5000, 2.0}};
   const int repeats = std::max(1, bench.repeats / 4);
-  for (const auto& [num_keyframes, num_points] : sizes) {
-    const SyntheticScene scene = MakeSyntheticScene(SceneOptions(num_keyframes, num_points, 0.05, 11));
+  for (const Size& size : sizes) {
+    const int num_keyframes = size.keyframes;
+    const int num_points = size.points;
+    const SyntheticScene scene =
+        MakeSyntheticScene(SceneOptions(num_keyframes, num_points, 0.05, 11, size.spacing));
     const BundleAdjustmentProblem problem = PerturbedLocalBA(scene, 5);
     for (BALinearSolver solver : {BALinearSolver::kDenseSchur, BALinearSolver::kSparseSchur}) {
       for (int threads : {1, 2}) {
@@ -149,8 +163,8 @@ void BenchBundleAdjustment(const BenchOptions& bench) {
           ms.push_back(result.summary.solve_ms);
         }
         const BundleAdjustmentSummary& s = result.summary;
-        std::printf("%4d %6d %7d %-28s %7zu %10.2f %8.2f %8.2f %8.2f %8.2f %8.2f %6d %7.3f\n", num_keyframes,
-                    num_points, threads, s.linear_solver.c_str(), problem.observations.size(), Median(ms),
+        std::printf("%4d %6d %7.1f %7d %-28s %7zu %10.2f %8.2f %8.2f %8.2f %8.2f %8.2f %6d %7.3f\n",
+                    num_keyframes, num_points, size.spacing, threads, s.linear_solver.c_str(), problem.observations.size(), Median(ms),
                     *std::min_element(ms.begin(), ms.end()), Median(cpu), s.preprocessor_ms, s.evaluation_ms,
                     s.linear_solver_ms, s.iterations, result.rms_pixel_error);
       }
