@@ -19,6 +19,13 @@
 // kernel, like ORB-SLAM's second local-BA stage (with no outliers every
 // residual is already inside the kernel's quadratic zone, so the stage is
 // skipped). The caller erases the reported outliers from the map.
+//
+// Use from LocalMapping: keyframes = the local window (free) plus the
+// keyframes that see local points but are not in the window (fixed); points =
+// the local map points; one observation per (keyframe, point) measurement.
+// Pass options.abort = &abort_ba_ (set when a new keyframe is queued) and,
+// in deterministic mode, num_threads = 1. Write result.T_c_w / result.p_w
+// back under the map mutex and erase result.outlier_indices.
 
 #include <atomic>
 #include <string>

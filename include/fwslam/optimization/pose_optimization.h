@@ -17,6 +17,12 @@
 // The optional rotation prior (the stabilizer's measured inter-frame rotation
 // composed with the previous pose) adds r = sqrt(w) Log(R_c_w R_prior^T); it
 // fixes the rotation/translation ambiguity of few or distant points.
+//
+// Use from Tracking: one PoseObservation per matched keypoint (its undistorted
+// pixel, 1/sigma^2 of its level, the map point's position), T_c_w from the
+// motion model; write back result.T_c_w and mark the matches with
+// !result.inliers[i] as outliers. Reentrant: no shared state, so it may run
+// while LocalMapping runs a BundleAdjustment in another thread.
 
 #include <vector>
 
