@@ -23,6 +23,11 @@ add_compile_options(-Wall -Wextra)
 if(FWSLAM_SANITIZE)
   add_compile_options(-fsanitize=${FWSLAM_SANITIZE} -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=${FWSLAM_SANITIZE})
+  if(FWSLAM_SANITIZE MATCHES "address")
+    # Under ASan Eigen stops assuming malloc alignment; Eigen objects allocated
+    # in the uninstrumented libceres and freed in our code then look corrupted.
+    add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endif()
 endif()
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio video
