@@ -110,6 +110,7 @@ SequenceSummary RenderSequence(const SynthOptions& options, const std::string& o
   const Timer timer;
   options.Check();
   const SynthRenderer renderer(options);
+  const double scene_seconds = timer.ElapsedMs() * 1e-3;
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(out_dir) / "images", ec);
   if (ec) ThrowInputError(out_dir, "cannot create the sequence folder (" + ec.message() + ")");
@@ -119,6 +120,7 @@ SequenceSummary RenderSequence(const SynthOptions& options, const std::string& o
 
   SequenceSummary summary;
   summary.num_frames = n;
+  summary.scene_seconds = scene_seconds;
   summary.path_length_m = trajectory.PathLength();
   std::vector<double> flap_hz(n, 0.0), gains(n, 1.0);
   std::vector<int> subexposures(n, 1);
@@ -129,10 +131,14 @@ SequenceSummary RenderSequence(const SynthOptions& options, const std::string& o
   const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, kPngCompression};
   for (int i = 0; i < n; ++i) {
     const double t = renderer.FrameTime(i);
+    Timer frame_timer;
     const cv::Mat image = renderer.RenderFrame(i, &subexposures[i]);
+    summary.frame_ms += frame_timer.ElapsedMs() / n;
+    frame_timer.Restart();
     char name[32];
     std::snprintf(name, sizeof(name), "images/%06d.png", i);
     if (!cv::imwrite(dir + name, image, png)) ThrowInputError(dir + name, "cannot write image");
+    summary.write_ms += frame_timer.ElapsedMs() / n;
     std::fprintf(times.get(), "%.9f\n", t);
     std::fprintf(rgb.get(), "%.9f %s\n", t, name);
     truth[i] = {t, trajectory.TruePose(t)};

@@ -126,8 +126,17 @@ MipTexture MakeMipTexture(const cv::Mat& level0, double texel_m) {
 
 SynthScene::SynthScene(const SynthOptions& options, const SynthTrajectory& trajectory) {
   options.Check();
-  BuildGround(options, trajectory);
-  BuildObjects(options, trajectory);
+  // Ground extent: the path's bounding box plus the margin.
+  Vec2 lo, hi;
+  trajectory.HorizontalBounds(&lo, &hi);
+  lo -= Vec2::Constant(options.ground_margin_m);
+  hi += Vec2::Constant(options.ground_margin_m);
+  ground_origin_ = lo;
+  ground_size_ = cv::Size(static_cast<int>(std::ceil((hi.x() - lo.x()) / options.ground_texel_m)) + 1,
+                          static_cast<int>(std::ceil((hi.y() - lo.y()) / options.ground_texel_m)) + 1);
+  // Objects first: their sun shadows are baked into the ground texture.
+  BuildObjects(options);
+  BuildGround(options);
   if (options.illumination != "none") {
     SynthRandom random(options.seed, kCloudStream);
     // Periodic noise: a tiled random grid resized by an integer factor is periodic.
@@ -152,15 +161,10 @@ SynthScene::SynthScene(const SynthOptions& options, const SynthTrajectory& traje
   }
 }
 
-void SynthScene::BuildGround(const SynthOptions& options, const SynthTrajectory& trajectory) {
-  Vec2 lo, hi;
-  trajectory.HorizontalBounds(&lo, &hi);
-  lo -= Vec2::Constant(options.ground_margin_m);
-  hi += Vec2::Constant(options.ground_margin_m);
+void SynthScene::BuildGround(const SynthOptions& options) {
   const double texel = options.ground_texel_m;
-  const cv::Size size(static_cast<int>(std::ceil((hi.x() - lo.x()) / texel)) + 1,
-                      static_cast<int>(std::ceil((hi.y() - lo.y()) / texel)) + 1);
-  ground_origin_ = lo;
+  const cv::Size size = ground_size_;
+  const Vec2 lo = ground_origin_;
   std::vector<cv::Mat> photos;
   for (const std::string& path : options.textures) {
     cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
@@ -169,6 +173,7 @@ void SynthScene::BuildGround(const SynthOptions& options, const SynthTrajectory&
   }
   SynthRandom random(options.seed, kGroundStream);
   cv::Mat level0 = MakeGroundTexture(size, texel, photos, &random);
+  BakeShadows(&level0, texel);
   for (const SynthMarker& marker : options.markers) {
     if (marker.center_w.z() != 0.0 || marker.normal_w.normalized() != Vec3::UnitZ()) continue;
     constexpr int kShift = 8;
@@ -181,7 +186,50 @@ void SynthScene::BuildGround(const SynthOptions& options, const SynthTrajectory&
   ground_ = MakeMipTexture(level0, texel);
 }
 
-void SynthScene::BuildObjects(const SynthOptions& options, const SynthTrajectory& trajectory) {
+void SynthScene::BakeShadows(cv::Mat* ground, double texel) const {
+  // Each object's shadow: the convex hull of its vertices projected along the
+  // sun direction onto z = 0, darkened to the ambient share with a soft edge.
+  constexpr double kPenumbraTexels = 1.5;  // Gaussian sigma of the shadow edge.
+  const double lit = Shade(Vec3::UnitZ()), ambient = Shade(-Vec3::UnitZ());
+  const float keep = static_cast<float>(ambient / lit);
+  std::vector<cv::Point2f> projected;
+  std::vector<cv::Point2f> hull;
+  for (const SceneObject& object : objects_) {
+    projected.clear();
+    for (const SceneFace& f : object.faces) {
+      for (const Vec2& q : f.polygon) {
+        const Vec3 p = f.origin + f.u_axis * q.x() + f.v_axis * q.y();
+        const Vec3 s = p - kSunDirection * (p.z() / kSunDirection.z());
+        projected.emplace_back(static_cast<float>((s.x() - ground_origin_.x()) / texel),
+                               static_cast<float>((s.y() - ground_origin_.y()) / texel));
+      }
+    }
+    if (object.faces.size() == 1) continue;  // test markers cast none
+    cv::convexHull(projected, hull);
+    const int pad = static_cast<int>(4 * kPenumbraTexels) + 2;
+    const cv::Rect box = (cv::boundingRect(hull) + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) &
+                         cv::Rect(0, 0, ground->cols, ground->rows);
+    if (box.empty()) continue;
+    cv::Mat mask(box.size(), CV_8U, cv::Scalar(0));
+    std::vector<cv::Point> fixed;
+    for (const cv::Point2f& p : hull) {
+      fixed.emplace_back(static_cast<int>(std::lround((p.x - box.x) * 16)), static_cast<int>(std::lround((p.y - box.y) * 16)));
+    }
+    cv::fillConvexPoly(mask, fixed.data(), static_cast<int>(fixed.size()), cv::Scalar(255), cv::LINE_AA, 4);
+    cv::GaussianBlur(mask, mask, cv::Size(), kPenumbraTexels);
+    for (int y = 0; y < box.height; ++y) {
+      const uchar* m = mask.ptr<uchar>(y);
+      cv::Vec3b* g = ground->ptr<cv::Vec3b>(box.y + y) + box.x;
+      for (int x = 0; x < box.width; ++x) {
+        if (m[x] == 0) continue;
+        const float k = 1.0f - (1.0f - keep) * m[x] * (1.0f / 255.0f);
+        for (int c = 0; c < 3; ++c) g[x][c] = cv::saturate_cast<uchar>(g[x][c] * k);
+      }
+    }
+  }
+}
+
+void SynthScene::BuildObjects(const SynthOptions& options) {
   SynthRandom tex_random(options.seed, kTextureStream);
   TextureIds ids;
   std::vector<cv::Mat> photos;
@@ -212,7 +260,7 @@ void SynthScene::BuildObjects(const SynthOptions& options, const SynthTrajectory
   // Objects: rejection sampling over the textured ground, no overlaps.
   SynthRandom random(options.seed, kObjectStream);
   const Vec2 lo = ground_origin_ + Vec2::Constant(5.0);
-  const Vec2 hi = ground_origin_ + Vec2(ground_.levels[0].cols, ground_.levels[0].rows) * ground_.texel_m -
+  const Vec2 hi = ground_origin_ + Vec2(ground_size_.width, ground_size_.height) * options.ground_texel_m -
                   Vec2::Constant(5.0);
   const double area = (hi - lo).prod();
   const double max_height = options.altitude_m - options.altitude_wave_m - options.object_clearance_m;
@@ -233,7 +281,6 @@ void SynthScene::BuildObjects(const SynthOptions& options, const SynthTrajectory
     occupied[{cx, cy}].push_back({c, r});
     return true;
   };
-  (void)trajectory;
   const int buildings = static_cast<int>(options.building_density * area / 1000.0);
   const int trees = static_cast<int>(options.tree_density * area / 1000.0);
   const int poles = static_cast<int>(options.pole_density * area / 1000.0);

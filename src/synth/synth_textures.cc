@@ -151,6 +151,39 @@ cv::Mat MakeGroundTexture(cv::Size size, double texel_m, const std::vector<cv::M
       resized.copyTo(ground(cv::Rect(x, y, w, h)));
     }
   }
+  // Dirt paths: random walks a metre or so wide.
+  const int paths = 1 + static_cast<int>(area_m2 / 8000.0);
+  for (int i = 0; i < paths; ++i) {
+    double x = random->Uniform(0, size.width), y = random->Uniform(0, size.height), a = random->Uniform(0, 2 * kPi);
+    const cv::Vec3b colour = Jitter(cv::Vec3b(110, 140, 160), 0.1, random);
+    const int thickness = std::max(1, static_cast<int>(random->Uniform(0.8, 1.6) * m));
+    const int segments = random->Int(20, 60);
+    for (int k = 0; k < segments; ++k) {
+      a += random->Uniform(-0.35, 0.35);
+      const double step = 3.0 * m;
+      cv::line(ground, Fixed(x, y), Fixed(x + step * std::cos(a), y + step * std::sin(a)), ToScalar(colour), thickness,
+               cv::LINE_AA, kShift);
+      x += step * std::cos(a), y += step * std::sin(a);
+    }
+  }
+  // Bushes in clumps: dark blobs of several sizes.
+  const std::vector<cv::Vec3b> bush_palette = {{30, 70, 40}, {40, 90, 50}, {35, 80, 60}, {25, 60, 35}};
+  const int clumps = static_cast<int>(area_m2 / 500.0);
+  for (int i = 0; i < clumps; ++i) {
+    const double cx = random->Uniform(0, size.width), cy = random->Uniform(0, size.height);
+    const int count = random->Int(3, 12);
+    for (int k = 0; k < count; ++k) {
+      const double r = random->Uniform(0.3, 1.2) * m;
+      const cv::Vec3b colour = Jitter(bush_palette[random->Int(0, 3)], 0.15, random);
+      cv::ellipse(ground, Fixed(cx + random->Uniform(-4, 4) * m, cy + random->Uniform(-4, 4) * m),
+                  cv::Size(static_cast<int>(r * kShiftScale), static_cast<int>(r * random->Uniform(0.6, 1.0) * kShiftScale)),
+                  random->Uniform(0, 180), 0, 360, ToScalar(colour), cv::FILLED, cv::LINE_AA, kShift);
+    }
+  }
+  // Scattered detail at many scales: stones, tufts, bare patches, debris.
+  const std::vector<cv::Vec3b> detail_palette = {{45, 95, 55},  {65, 125, 75}, {90, 140, 150}, {60, 85, 110},
+                                                 {125, 130, 130}, {150, 170, 180}, {35, 60, 45}};
+  ScatterShapes(&ground, static_cast<int>(area_m2 / 2.5), 0.15 * m, 2.0 * m, detail_palette, random);
   // Roads: asphalt bands with dashed centre lines and edge lines.
   const int roads = 2 + static_cast<int>(area_m2 / 60000.0);
   for (int i = 0; i < roads; ++i) {
@@ -164,16 +197,22 @@ cv::Mat MakeGroundTexture(cv::Size size, double texel_m, const std::vector<cv::M
       FillRotatedRect(&ground, cx - dy * offset * width, cy + dx * offset * width, len, 0.15 * m, a,
                       cv::Vec3b(215, 215, 215));
     }
+    // Patches and cracks on the asphalt.
+    const std::vector<cv::Vec3b> patch_palette = {{70, 70, 74}, {105, 105, 108}, {60, 62, 66}};
+    for (int k = 0; k < static_cast<int>(len / m / 4.0); ++k) {
+      const double s = random->Uniform(-len / 2, len / 2), o = random->Uniform(-0.4, 0.4) * width;
+      FillRotatedRect(&ground, cx + dx * s - dy * o, cy + dy * s + dx * o, random->Uniform(0.3, 2.0) * m,
+                      random->Uniform(0.2, 1.0) * m, a + random->Uniform(-0.5, 0.5),
+                      Jitter(patch_palette[random->Int(0, 2)], 0.1, random));
+    }
     const double dash = 3.0 * m, period = 8.0 * m;
     for (double s = -len / 2; s < len / 2; s += period) {
       FillRotatedRect(&ground, cx + dx * s, cy + dy * s, dash, 0.15 * m, a, cv::Vec3b(225, 225, 225));
     }
   }
-  // Detail at many scales: bushes, stones, patches, paths.
-  const std::vector<cv::Vec3b> detail_palette = {{35, 80, 45}, {50, 110, 60}, {150, 150, 150}, {170, 190, 200},
-                                                 {60, 80, 100}, {110, 120, 125}, {30, 50, 40}};
-  ScatterShapes(&ground, static_cast<int>(area_m2 / 3.0), 0.25 * m, 3.0 * m, detail_palette, random);
-  ModulateLuminance(&ground, 8.0 * m, std::max(2.0, 0.15 * m), 0.06, random);
+  ModulateLuminance(&ground, 8.0 * m, 2.0 * m, 0.06, random);
+  // Grass-scale grain: stronger fine octaves.
+  ModulateLuminance(&ground, 1.0 * m, 2.0, 0.08, random);
   return ground;
 }
 

@@ -97,9 +97,11 @@ int main(int argc, char** argv) {
     if (!have_preset) throw fwslam::Error(std::string("fw_synth: --preset is required; ") + kUsage);
     if (out.empty()) throw fwslam::Error(std::string("fw_synth: --out is required; ") + kUsage);
     const fwslam::SequenceSummary summary = fwslam::RenderSequence(options, out);
-    std::printf("fw_synth: %d frames %dx%d, path %.1f m, mean flapping %.2f Hz, %.2f renders/frame -> %s in %.1f s\n",
-                summary.num_frames, options.width, options.height, summary.path_length_m, summary.mean_flap_hz,
-                summary.mean_subexposures, out.c_str(), summary.render_seconds);
+    std::printf("fw_synth: %d frames %dx%d, path %.1f m, mean flapping %.2f Hz -> %s\n", summary.num_frames,
+                options.width, options.height, summary.path_length_m, summary.mean_flap_hz, out.c_str());
+    std::printf("fw_synth: took %.1f s (scene %.1f s, %.1f ms/frame rendering with %.2f sub-exposures, %.1f ms/frame "
+                "PNG)\n", summary.render_seconds, summary.scene_seconds, summary.frame_ms, summary.mean_subexposures,
+                summary.write_ms);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());

@@ -20,6 +20,9 @@ namespace fwslam {
 struct SequenceSummary {
   int num_frames = 0;
   double render_seconds = 0;      ///< Wall time of the whole call, s.
+  double scene_seconds = 0;       ///< Building scene, textures and maps, s.
+  double frame_ms = 0;            ///< Mean rendering time per frame, ms.
+  double write_ms = 0;            ///< Mean PNG writing time per frame, ms.
   double path_length_m = 0;
   double mean_flap_hz = 0;        ///< Mean of the per-frame true flapping frequency (0 without jitter).
   double mean_subexposures = 0;   ///< Renders averaged per frame.

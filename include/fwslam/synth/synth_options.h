@@ -58,7 +58,7 @@ struct SynthOptions {
 
   // --- Exposure, blur, illumination, noise ---
   bool blur = true;                  ///< false: one instantaneous render per frame (--no-blur).
-  double exposure_ms = 5.0;          ///< Exposure time, ms (motion blur integrates over it).
+  double exposure_ms = 3.0;          ///< Exposure time, ms (motion blur integrates over it).
   double blur_step_px = 1.0;         ///< Max image motion between sub-exposure renders, px.
   int max_subexposures = 10;         ///< Cap on sub-exposure renders per frame.
   std::string illumination = "none"; ///< none | outdoor | dark-alternating.

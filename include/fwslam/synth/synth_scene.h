@@ -62,11 +62,13 @@ class SynthScene {
   cv::Vec3f SkyColour(const Vec3& direction_w) const;
 
  private:
-  void BuildGround(const SynthOptions& options, const SynthTrajectory& trajectory);
-  void BuildObjects(const SynthOptions& options, const SynthTrajectory& trajectory);
+  void BuildObjects(const SynthOptions& options);
+  void BuildGround(const SynthOptions& options);
+  void BakeShadows(cv::Mat* ground, double texel_m) const;
 
   MipTexture ground_;
   Vec2 ground_origin_ = Vec2::Zero();
+  cv::Size ground_size_;
   std::vector<MipTexture> textures_;
   std::vector<SceneObject> objects_;
   cv::Mat clouds_;               // CV_32F, periodic, values in [0, 1] = shadow strength.
