@@ -14,8 +14,12 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr int kGridStepPx = 8;          // Spacing of the per-pixel ground quantities' coarse grid, px.
 constexpr int kCanvasPadPx = 8;         // Canvas margin beyond the distorted field of view (covers blur shifts), px.
 constexpr double kNearPlaneM = 0.25;    // Faces are clipped at this depth, m.
-constexpr double kMipBias = 0.25;       // Added to a face's mip level before rounding (favours blur over aliasing).
-constexpr double kMajorAxisWeight = 0.6;  // Ground mip level: weight of the footprint's major axis (vs minor).
+// Mip level = log2 of the pixel footprint in texels (geometric mean of its
+// axes) plus a bias. The Gaussian pyramid is already band-limited below its
+// sample spacing, so one level finer than the footprint matches a 4x4
+// supersampled reference best (test FarGroundDoesNotAlias) without aliasing.
+constexpr double kGroundMipBias = -1.0;  // Trilinear (two levels blended).
+constexpr double kFaceMipBias = -0.5;    // Nearest level per face (rounded).
 constexpr uint64_t kIlluminationStream = 301;
 constexpr int kShift = 4;               // Sub-pixel bits of the polygon masks.
 constexpr double kJumpRampS = 0.15;     // Auto-exposure step duration, s.
@@ -193,7 +197,7 @@ void SynthRenderer::ComputeGroundMaps(const SE3& T_w_c, double t, GroundMaps* ma
         const double a = ju.head<2>().squaredNorm(), b = ju.head<2>().dot(jv.head<2>()), cc = jv.head<2>().squaredNorm();
         const double mean = 0.5 * (a + cc), spread = std::sqrt(0.25 * (a - cc) * (a - cc) + b * b);
         const double s_max = std::sqrt(mean + spread), s_min = std::sqrt(std::max(mean - spread, 1e-12));
-        const double lam = kMajorAxisWeight * std::log2(s_max) + (1 - kMajorAxisWeight) * std::log2(s_min);
+        const double lam = 0.5 * std::log2(s_max * s_min) + kGroundMipBias;
         level.at<float>(j, i) = std::clamp(static_cast<float>(lam), 0.0f, max_level);
         const double haze = 1.0 - std::exp(-depth * d.norm() / options_.visibility_m);
         multiplier.at<float>(j, i) = static_cast<float>(scene_->CloudShade(X.x(), X.y(), t) * (1.0 - haze));
@@ -333,7 +337,7 @@ void SynthRenderer::DrawObjects(const SE3& T_w_c, double t, cv::Mat* canvas) con
       const MipTexture& texture = scene_->Textures()[face.texture];
       const double area_px = std::max(PolygonArea(pixels), 1e-6);
       const double area_texels = PolygonArea(face_points) / (texture.texel_m * texture.texel_m);
-      const double lam = 0.5 * std::log2(std::max(area_texels / area_px, 1e-12)) + kMipBias;
+      const double lam = 0.5 * std::log2(std::max(area_texels / area_px, 1e-12)) + kFaceMipBias;
       const int L = std::clamp(static_cast<int>(std::floor(lam + 0.5)), 0, static_cast<int>(texture.levels.size()) - 1);
       const double texel = texture.texel_m * std::ldexp(1.0, L);
       Mat3 B;
