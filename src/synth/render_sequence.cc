@@ -168,24 +168,30 @@ SequenceSummary RenderSequence(const SynthOptions& options, const std::string& o
   meta << "width" << options.width << "height" << options.height << "fps" << options.fps << "num_frames" << n
        << "duration_s" << trajectory.Duration() << "path_length_m" << trajectory.PathLength() << "speed_mps"
        << trajectory.Speed() << "altitude_m" << options.altitude_m << "altitude_wave_m" << options.altitude_wave_m
-       << "camera_pitch_deg" << options.camera_pitch_deg;
+       << "camera_pitch_deg" << options.camera_pitch_deg << "altitude_wave_period_s" << options.altitude_wave_period_s
+       << "focal_ratio" << options.focal_ratio;
   meta << "camera" << "{" << "fx" << k.fx << "fy" << k.fy << "cx" << k.cx << "cy" << k.cy << "k1" << options.k1
        << "k2" << options.k2 << "p1" << options.p1 << "p2" << options.p2 << "k3" << options.k3 << "}";
   meta << "jitter_enabled" << static_cast<int>(options.jitter) << "jitter_composition" << kJitterComposition
-       << "flap_hz_min" << options.flap_hz_min << "flap_hz_max" << options.flap_hz_max << "flap_frequency_mean_hz"
+       << "flap_hz_min" << options.flap_hz_min << "flap_hz_max" << options.flap_hz_max << "flap_drift_period_s"
+       << options.flap_drift_period_s << "flap_frequency_mean_hz"
        << summary.mean_flap_hz << "flap_frequency_hz" << flap_hz << "flap_pitch_deg" << options.flap_pitch_deg
        << "flap_yaw_deg" << options.flap_yaw_deg << "flap_roll_deg" << options.flap_roll_deg << "flap_heave_m"
        << options.flap_heave_m << "flap_harmonic_ratio" << options.flap_harmonic_ratio << "vibration_hz"
        << (options.jitter ? trajectory.VibrationFrequencies() : std::vector<double>()) << "vibration_deg"
-       << options.vibration_deg << "vibration_m" << options.vibration_m;
-  meta << "blur_enabled" << static_cast<int>(options.blur) << "exposure_ms" << options.exposure_ms
+       << options.vibration_deg << "vibration_m" << options.vibration_m << "vibration_hz_min" << options.vibration_hz_min
+       << "vibration_hz_max" << options.vibration_hz_max;
+  meta << "blur_enabled" << static_cast<int>(options.blur) << "exposure_ms" << options.exposure_ms << "blur_step_px"
+       << options.blur_step_px << "max_subexposures" << options.max_subexposures
        << "subexposures" << subexposures << "illumination" << options.illumination << "exposure_gain" << gains
        << "noise_read_dn" << options.noise_read_dn << "noise_shot_gain" << options.noise_shot_gain << "vignetting"
        << options.vignetting << "visibility_m" << options.visibility_m;
   meta << "textures" << "[";
   for (const std::string& texture : options.textures) meta << texture;
   meta << "]";
-  meta << "ground_texel_m" << options.ground_texel_m << "num_objects"
+  meta << "ground_texel_m" << options.ground_texel_m << "ground_margin_m" << options.ground_margin_m
+       << "building_density" << options.building_density << "tree_density" << options.tree_density << "pole_density"
+       << options.pole_density << "object_clearance_m" << options.object_clearance_m << "num_objects"
        << static_cast<int>(renderer.Scene().Objects().size());
   meta << "gps" << "{" << "rate_hz" << options.gps_rate_hz << "origin_latitude" << options.gps_origin_lat_deg
        << "origin_longitude" << options.gps_origin_lon_deg << "origin_altitude" << options.gps_origin_alt_m

@@ -134,9 +134,14 @@ SynthScene::SynthScene(const SynthOptions& options, const SynthTrajectory& traje
   ground_origin_ = lo;
   ground_size_ = cv::Size(static_cast<int>(std::ceil((hi.x() - lo.x()) / options.ground_texel_m)) + 1,
                           static_cast<int>(std::ceil((hi.y() - lo.y()) / options.ground_texel_m)) + 1);
+  std::vector<cv::Mat> photos;
+  for (const std::string& path : options.textures) {
+    photos.push_back(cv::imread(path, cv::IMREAD_COLOR));
+    if (photos.back().empty()) throw Error("fw_synth options: cannot read texture '" + path + "'");
+  }
   // Objects first: their sun shadows are baked into the ground texture.
-  BuildObjects(options);
-  BuildGround(options);
+  BuildObjects(options, photos);
+  BuildGround(options, photos);
   if (options.illumination != "none") {
     SynthRandom random(options.seed, kCloudStream);
     // Periodic noise: a tiled random grid resized by an integer factor is periodic.
@@ -161,16 +166,10 @@ SynthScene::SynthScene(const SynthOptions& options, const SynthTrajectory& traje
   }
 }
 
-void SynthScene::BuildGround(const SynthOptions& options) {
+void SynthScene::BuildGround(const SynthOptions& options, const std::vector<cv::Mat>& photos) {
   const double texel = options.ground_texel_m;
   const cv::Size size = ground_size_;
   const Vec2 lo = ground_origin_;
-  std::vector<cv::Mat> photos;
-  for (const std::string& path : options.textures) {
-    cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
-    if (image.empty()) throw Error("fw_synth options: cannot read texture '" + path + "'");
-    photos.push_back(image);
-  }
   SynthRandom random(options.seed, kGroundStream);
   cv::Mat level0 = MakeGroundTexture(size, texel, photos, &random);
   BakeShadows(&level0, texel);
@@ -229,11 +228,9 @@ void SynthScene::BakeShadows(cv::Mat* ground, double texel) const {
   }
 }
 
-void SynthScene::BuildObjects(const SynthOptions& options) {
+void SynthScene::BuildObjects(const SynthOptions& options, const std::vector<cv::Mat>& photos) {
   SynthRandom tex_random(options.seed, kTextureStream);
   TextureIds ids;
-  std::vector<cv::Mat> photos;
-  for (const std::string& path : options.textures) photos.push_back(cv::imread(path, cv::IMREAD_COLOR));
   ids.facade = static_cast<int>(textures_.size());
   for (int i = 0; i < kFacadeVariants; ++i) {
     if (!photos.empty() && i % 2 == 1) {

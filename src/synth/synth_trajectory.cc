@@ -99,7 +99,7 @@ SynthTrajectory::SynthTrajectory(const SynthOptions& options) : options_(options
   flap_mean_hz_ = 0.5 * (options_.flap_hz_min + options_.flap_hz_max);
   flap_half_range_hz_ = 0.5 * (options_.flap_hz_max - options_.flap_hz_min);
   drift_omega_[0] = 2 * kPi / options_.flap_drift_period_s;
-  drift_omega_[1] = 2 * kPi / (0.43 * options_.flap_drift_period_s);
+  drift_omega_[1] = 2 * kPi / (0.5 * options_.flap_drift_period_s);
   drift_weight_[0] = 0.65, drift_weight_[1] = 0.35;
   drift_phase_[0] = random.Uniform(0, 2 * kPi);
   drift_phase_[1] = random.Uniform(0, 2 * kPi);

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "fwslam/core/error.h"
 #include "fwslam/synth/synth_renderer.h"
 
 namespace fwslam {
@@ -149,6 +150,32 @@ TEST(SynthRender, FarGroundDoesNotAlias) {
   cv::Scalar mean, stddev;
   cv::meanStdDev(reference(far), mean, stddev);
   EXPECT_GT(stddev[1], 12.0);
+}
+
+// --texture images are used (ground fields, facades); a file that is not an
+// image is rejected with the options' message.
+TEST(SynthRender, UsesTextureImages) {
+  const std::string dir = std::string(FWSLAM_TEST_DATA_DIR);
+  cv::Mat photo(64, 96, CV_8UC3);
+  cv::randu(photo, cv::Scalar::all(0), cv::Scalar::all(255));
+  cv::imwrite(dir + "/synth_texture.png", photo);
+  SynthOptions o = SmallOptions();
+  const cv::Mat plain = SynthRenderer(o).RenderFrame(3);
+  o.textures = {dir + "/synth_texture.png"};
+  const cv::Mat textured = SynthRenderer(o).RenderFrame(3);
+  EXPECT_GT(cv::norm(plain, textured, cv::NORM_L1) / plain.total(), 1.0);
+  {
+    std::FILE* f = std::fopen((dir + "/synth_not_an_image.png").c_str(), "w");
+    std::fputs("not a png", f);
+    std::fclose(f);
+  }
+  o.textures = {dir + "/synth_not_an_image.png"};
+  try {
+    SynthRenderer renderer(o);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "fw_synth options: cannot read texture '" + dir + "/synth_not_an_image.png'");
+  }
 }
 
 TEST(SynthRender, DarkAlternatingIlluminationDimsFrames) {

@@ -119,7 +119,9 @@ TEST(SynthTrajectory, JitterSpectrumPeaksAtFlappingFrequency) {
       const double power = c[0] * c[0] + c[1] * c[1];
       if (power > best_power) best_power = power, best = k;
     }
-    EXPECT_NEAR(best * o.fps / n, mean_hz, 0.1) << hz;
+    // Within 0.25 Hz: the drift spreads the line over +-0.2 Hz, and at 10 Hz
+    // the second harmonic aliases (30 - 20 Hz) onto the fundamental.
+    EXPECT_NEAR(best * o.fps / n, mean_hz, 0.25) << hz;
     EXPECT_NEAR(mean_hz, hz, 0.2);
   }
 }

@@ -45,7 +45,7 @@ struct SynthOptions {
   bool jitter = true;                ///< false: no flapping and no motor vibration (--no-jitter).
   double flap_hz_min = 6.0;          ///< Flapping frequency drifts inside [min, max], Hz (--flap-hz A:B).
   double flap_hz_max = 10.0;
-  double flap_drift_period_s = 9.0;  ///< Slowest period of the frequency drift, s.
+  double flap_drift_period_s = 15.0; ///< Slowest period of the frequency drift, s (a second one is half as long).
   double flap_pitch_deg = 3.0;       ///< Pitch amplitude (about camera x), deg.
   double flap_yaw_deg = 0.6;         ///< Yaw amplitude (about camera y), deg.
   double flap_roll_deg = 1.0;        ///< Roll amplitude (about camera z), deg.

@@ -62,8 +62,9 @@ class SynthScene {
   cv::Vec3f SkyColour(const Vec3& direction_w) const;
 
  private:
-  void BuildObjects(const SynthOptions& options);
-  void BuildGround(const SynthOptions& options);
+  // `photos` are the decoded --texture images.
+  void BuildObjects(const SynthOptions& options, const std::vector<cv::Mat>& photos);
+  void BuildGround(const SynthOptions& options, const std::vector<cv::Mat>& photos);
   void BakeShadows(cv::Mat* ground, double texel_m) const;
 
   MipTexture ground_;
