@@ -3,6 +3,4 @@ file(GLOB FWSLAM_SYNTH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
 fwslam_add_module(synth
   SOURCES ${FWSLAM_SYNTH_SOURCES}
   PUBLIC_LIBS fwslam_core fwslam_geometry fwslam_io opencv_core opencv_imgproc opencv_imgcodecs
-  PRIVATE_LIBS ${GeographicLib_LIBRARIES})
-# The find module defines no imported target, only these variables.
-target_include_directories(fwslam_synth PRIVATE ${GeographicLib_INCLUDE_DIRS})
+  PRIVATE_LIBS GeographicLib::GeographicLib)
