@@ -66,6 +66,7 @@ void SynthOptions::Check() const {
   Require(altitude_wave_m >= 0 && altitude_wave_m < altitude_m / 2,
           "altitude_wave_m must be in [0, altitude / 2)");
   Require(altitude_wave_period_s > 0, "altitude_wave_period_s must be positive");
+  Require(max_bank_deg > 1 && max_bank_deg < 80, "max_bank_deg must be in (1, 80)");
   Require(std::isfinite(flap_hz_min) && std::isfinite(flap_hz_max) && flap_hz_min > 0,
           "flapping frequency must be positive");
   Require(flap_hz_min <= flap_hz_max, "flap-hz A:B needs A <= B");

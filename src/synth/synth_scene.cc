@@ -157,7 +157,7 @@ SynthScene::SynthScene(const SynthOptions& options, const SynthTrajectory& traje
     for (int y = 0; y < kCloudTexels; ++y) {
       for (int x = 0; x < kCloudTexels; ++x) {
         const float v = field.at<float>(y, x);
-        const float s = std::clamp((v - 0.1f) / 0.35f, 0.0f, 1.0f);
+        const float s = std::clamp((v - 0.1f) / 0.2f, 0.0f, 1.0f);  // soft-edged shadow from noise > 0.1
         clouds_.at<float>(y, x) = static_cast<float>(kCloudShadowDepth) * s * s * (3 - 2 * s);
       }
     }

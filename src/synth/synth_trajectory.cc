@@ -48,6 +48,19 @@ SynthTrajectory::SynthTrajectory(const SynthOptions& options) : options_(options
   } else if (preset == "circle") {
     circle_ = true;
   }
+  // Coordinated turn: bank = atan(v^2 kappa / g), so the bank limit caps the
+  // curvature. A turn is widened about its centre (the smootherstep's peak
+  // slope is 15/8); a circle too short for a full turn flies part of one.
+  max_curvature_ = kGravity * std::tan(options_.max_bank_deg * kDeg) / (speed_ * speed_);
+  if (circle_) {
+    circle_curvature_ = std::min(2 * kPi / length_, max_curvature_);
+  } else if (turn_ > 0) {
+    const double needed = turn_ * 15.0 / 8.0 / (max_curvature_ * length_);
+    if (needed > turn_width_) {
+      turn_start_ += 0.5 * (turn_width_ - needed);
+      turn_width_ = needed;
+    }
+  }
 
   // Body (x forward, y left, z up) to camera (x right, y down, z forward),
   // optical axis pitched down by camera_pitch_deg.
@@ -126,13 +139,13 @@ SynthTrajectory::SynthTrajectory(const SynthOptions& options) : options_(options
 }
 
 double SynthTrajectory::Heading(double s) const {
+  if (circle_) return circle_curvature_ * s;
   const double u = s / length_;
-  if (circle_) return 2 * kPi * u;
   return turn_ * SmootherStep((u - turn_start_) / turn_width_);
 }
 
 double SynthTrajectory::Curvature(double s) const {
-  if (circle_) return 2 * kPi / length_;
+  if (circle_) return circle_curvature_;
   const double u = s / length_;
   return turn_ * SmootherStepDerivative((u - turn_start_) / turn_width_) / (turn_width_ * length_);
 }

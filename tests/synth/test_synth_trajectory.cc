@@ -51,6 +51,27 @@ TEST(SynthTrajectory, PresetsHaveTheirShapeSpeedAndAltitude) {
   EXPECT_LT((circle.SmoothPose(10.0).translation() - circle.SmoothPose(0.0).translation()).head<2>().norm(), 1e-6);
 }
 
+// Short flights keep turns flyable: the coordinated-turn bank stays below
+// max_bank_deg (yaw rate <= g tan(bank) / v); a 3 s circle flies part of one.
+TEST(SynthTrajectory, ShortFlightsRespectTheBankLimit) {
+  for (const std::string preset : {"slight", "sharp", "circle"}) {
+    const SynthTrajectory trajectory(Options(preset, 3.0));
+    const double limit = 9.81 * std::tan(30.0 * kPi / 180) / trajectory.Speed();
+    double max_rate = 0;
+    for (double t = 0; t < 3.0; t += 0.01) {
+      auto heading = [&](double tt) {
+        const Vec3 v = trajectory.SmoothPose(tt + 1e-4).translation() - trajectory.SmoothPose(tt - 1e-4).translation();
+        return std::atan2(v.y(), v.x());
+      };
+      max_rate = std::max(max_rate, std::abs(std::remainder(heading(t + 0.005) - heading(t - 0.005), 2 * kPi)) / 0.01);
+    }
+    EXPECT_LT(max_rate, limit * 1.001) << preset;
+    EXPECT_GT(max_rate, limit * 0.3) << preset;  // still a real turn
+  }
+  const SynthTrajectory circle(Options("circle", 3.0));
+  EXPECT_NEAR(TotalHeadingChange(circle), 9.81 * std::tan(30.0 * kPi / 180) / circle.Speed() * 3.0, 1e-3);
+}
+
 TEST(SynthTrajectory, CameraLooksForwardAndDown) {
   SynthOptions o = Options("straight", 5.0);
   o.altitude_wave_m = 0;  // level flight: no climb pitch

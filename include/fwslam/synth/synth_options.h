@@ -40,6 +40,8 @@ struct SynthOptions {
   double altitude_m = 25.0;          ///< Mean altitude above the ground, m.
   double altitude_wave_m = 1.0;      ///< Amplitude of a slow altitude undulation, m.
   double altitude_wave_period_s = 12.0;  ///< Period of that undulation, s.
+  double max_bank_deg = 30.0;        ///< Turns are widened so the coordinated-turn bank stays below this, deg
+                                     ///< (a short circle flies part of a circle of the smallest such radius).
 
   // --- Flapping-wing jitter (camera frame: x right, y down, z forward) ---
   bool jitter = true;                ///< false: no flapping and no motor vibration (--no-jitter).

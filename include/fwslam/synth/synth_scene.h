@@ -73,7 +73,7 @@ class SynthScene {
   std::vector<MipTexture> textures_;
   std::vector<SceneObject> objects_;
   cv::Mat clouds_;               // CV_32F, periodic, values in [0, 1] = shadow strength.
-  double cloud_texel_m_ = 4.0;
+  double cloud_texel_m_ = 1.5;  // Cloud field sample spacing, m (clouds ~50 m across).
   Vec2 wind_mps_ = Vec2::Zero();
 };
 

@@ -66,8 +66,9 @@ class SynthTrajectory {
   SynthOptions options_;
   double duration_ = 0, speed_ = 0, length_ = 0, path_length_ = 0;
   // Heading profile psi(u) = turn_ * smootherstep((u - turn_start_) / turn_width_), u = s / length_,
-  // or a full circle.
+  // or circle_curvature_ * s.
   bool circle_ = false;
+  double circle_curvature_ = 0, max_curvature_ = 0;  // 1/m
   double turn_ = 0, turn_start_ = 0, turn_width_ = 1;
   // Horizontal positions on a fine arc-length grid (Hermite-interpolated).
   double grid_s0_ = 0, grid_ds_ = 0;
