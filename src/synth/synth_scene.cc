@@ -23,6 +23,7 @@ constexpr double kFoliageTexelM = 0.035;
 constexpr double kBarkTexelM = 0.02;
 constexpr double kPoleTexelM = 0.02;
 constexpr int kFacadeVariants = 6, kRoofVariants = 4, kFoliageVariants = 3;
+constexpr double kGableFraction = 0.4;     // Share of buildings with a pitched roof.
 constexpr double kMarkerClearanceM = 4.0;  // No object within this distance of a test marker, m.
 constexpr double kCloudShadowDepth = 0.45;  // Darkest cloud shadow removes this fraction of light.
 constexpr int kCloudTexels = 256;          // Period of the cloud field, texels.
@@ -47,6 +48,44 @@ void AddQuadWall(const Vec3& top_left, const Vec3& right, const Vec3& normal, do
   face.texture_offset = offset;
   face.shade = Shade(normal);
   object->faces.push_back(face);
+}
+
+// A convex planar polygon given counter-clockwise as seen from outside; the
+// face frame (and so the texture direction) starts at its first edge.
+void AddPolygon(const std::vector<Vec3>& points, int texture, const Vec2& offset, SceneObject* object) {
+  SceneFace face;
+  face.origin = points[0];
+  face.u_axis = (points[1] - points[0]).normalized();
+  face.normal = (points[1] - points[0]).cross(points[2] - points[0]).normalized();
+  face.v_axis = face.normal.cross(face.u_axis);
+  for (const Vec3& p : points) face.polygon.emplace_back((p - face.origin).dot(face.u_axis), (p - face.origin).dot(face.v_axis));
+  face.texture = texture;
+  face.texture_offset = offset;
+  face.shade = Shade(face.normal);
+  object->faces.push_back(face);
+}
+
+// A tree crown: a regular n-gon frustum widening from r0 (at z0) to r1 (at
+// z1), then a straight part up to z2 and a pyramid cap `apex` high.
+void AddCrown(const Vec2& c, double r0, double r1, int n, double angle, double z0, double z1, double z2, double apex,
+              int texture, SynthRandom* random, SceneObject* object) {
+  auto ring = [&](double r, double z) {
+    std::vector<Vec3> points(n);
+    for (int k = 0; k < n; ++k) {
+      const double a = angle + 2 * kPi * k / n;
+      points[k] = Vec3(c.x() + r * std::cos(a), c.y() + r * std::sin(a), z);
+    }
+    return points;
+  };
+  const std::vector<Vec3> bottom = ring(r0, z0), middle = ring(r1, z1), top = ring(r1, z2);
+  const Vec3 tip(c.x(), c.y(), z2 + apex);
+  for (int k = 0; k < n; ++k) {
+    const int k1 = (k + 1) % n;
+    const Vec2 offset(random->Uniform(0, 8), random->Uniform(0, 8));
+    AddPolygon({bottom[k], bottom[k1], middle[k1], middle[k]}, texture, offset, object);
+    AddPolygon({middle[k], middle[k1], top[k1], top[k]}, texture, offset, object);
+    AddPolygon({top[k], top[k1], tip}, texture, offset, object);
+  }
 }
 
 // A vertical prism with a regular n-gon (radius r, first vertex at `angle`)
@@ -284,7 +323,9 @@ void SynthScene::BuildObjects(const SynthOptions& options, const std::vector<cv:
   for (int i = 0; i < buildings; ++i) {
     const Vec2 c(random.Uniform(lo.x(), hi.x()), random.Uniform(lo.y(), hi.y()));
     const double w = random.Uniform(6, 22), d = random.Uniform(6, 16);
-    const double h = std::min(max_height, random.Uniform(4, 16)), yaw = random.Uniform(0, kPi);
+    const bool gable = random.Uniform() < kGableFraction;
+    const double ridge = gable ? random.Uniform(0.2, 0.4) * std::min(w, d) : 0.0;
+    const double h = std::min(max_height - ridge, random.Uniform(4, 16)), yaw = random.Uniform(0, kPi);
     const int wall = ids.facade + random.Int(0, kFacadeVariants - 1), roof = ids.roof + random.Int(0, kRoofVariants - 1);
     if (!fits(c, 0.5 * std::hypot(w, d))) continue;
     SceneObject object;
@@ -301,16 +342,31 @@ void SynthScene::BuildObjects(const SynthOptions& options, const std::vector<cv:
       AddQuadWall(corners[k] + Vec3(0, 0, h), right, normal, len, h, wall,
                   Vec2(random.Uniform(0, 12), random.Uniform(0, 3)), &object);
     }
-    SceneFace top;
-    top.origin = corners[0] + Vec3(0, 0, h);
-    top.u_axis = ax;
-    top.v_axis = ay;
-    top.normal = Vec3::UnitZ();
-    top.polygon = {{0, 0}, {w, 0}, {w, d}, {0, d}};
-    top.texture = roof;
-    top.texture_offset = Vec2(random.Uniform(0, 8), random.Uniform(0, 8));
-    top.shade = Shade(top.normal);
-    object.faces.push_back(top);
+    const Vec3 up(0, 0, h);
+    if (gable) {
+      // Ridge along the longer side, gable ends in the wall texture.
+      const int s0 = w >= d ? 0 : 1;
+      Vec3 q[4];
+      for (int k = 0; k < 4; ++k) q[k] = corners[(s0 + k) % 4] + up;
+      const Vec3 ridge_up(0, 0, ridge);
+      const Vec3 r0 = 0.5 * (q[0] + q[3]) + ridge_up, r1 = 0.5 * (q[1] + q[2]) + ridge_up;
+      const Vec2 offset(random.Uniform(0, 8), random.Uniform(0, 8));
+      AddPolygon({q[0], q[1], r1, r0}, roof, offset, &object);
+      AddPolygon({q[2], q[3], r0, r1}, roof, offset, &object);
+      AddPolygon({q[3], q[0], r0}, wall, offset, &object);
+      AddPolygon({q[1], q[2], r1}, wall, offset, &object);
+    } else {
+      SceneFace top;
+      top.origin = corners[0] + up;
+      top.u_axis = ax;
+      top.v_axis = ay;
+      top.normal = Vec3::UnitZ();
+      top.polygon = {{0, 0}, {w, 0}, {w, d}, {0, d}};
+      top.texture = roof;
+      top.texture_offset = Vec2(random.Uniform(0, 8), random.Uniform(0, 8));
+      top.shade = Shade(top.normal);
+      object.faces.push_back(top);
+    }
     FinishBounds(&object);
     objects_.push_back(object);
   }
@@ -323,7 +379,8 @@ void SynthScene::BuildObjects(const SynthOptions& options, const std::vector<cv:
     if (crown_h <= 0.5 || !fits(c, crown_r)) continue;
     SceneObject object;
     AddPrism(c, 0.22, 4, angle, 0.0, trunk_h, 0.0, ids.bark, ids.bark, &random, &object);
-    AddPrism(c, crown_r, 6, angle, trunk_h, trunk_h + crown_h, 0.6 * crown_r, foliage, foliage, &random, &object);
+    AddCrown(c, 0.55 * crown_r, crown_r, 6, angle, trunk_h, trunk_h + 0.35 * crown_h, trunk_h + crown_h, 0.6 * crown_r,
+             foliage, &random, &object);
     FinishBounds(&object);
     objects_.push_back(object);
   }
