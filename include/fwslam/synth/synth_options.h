@@ -2,6 +2,15 @@
 // Options of the synthetic flapping-wing sequence renderer (fw_synth). Every
 // quantity has its unit in the comment; defaults give a 640x360, 30 fps
 // sequence shaped like the paper's FW-01..04 flights (Table II).
+//
+// Presets (the base path starts at the world origin heading east, 25 m up):
+//   straight  FW-01: straight line.
+//   slight    FW-02: a 35 deg left turn over the middle 60 % of the flight.
+//   sharp     FW-03: a 110 deg left turn over the middle 30 % of the flight.
+//   circle    FW-04: one full left circle over the flight.
+// Shapes scale with the duration (the turn happens within any --seconds), at
+// the preset's Table II speed; turns are widened when the coordinated-turn
+// bank would exceed max_bank_deg, so a short circle flies part of a circle.
 
 #include <cstdint>
 #include <string>

@@ -25,6 +25,8 @@ namespace fwslam {
 /// point at the image centre, the options' distortion.
 PinholeRadTanCamera MakeSynthCamera(const SynthOptions& options);
 
+/// All rendering calls are const and keep no state, so one renderer may be
+/// shared by several threads rendering different frames.
 class SynthRenderer {
  public:
   /// Checks the options and builds camera, trajectory and scene.
