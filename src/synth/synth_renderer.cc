@@ -23,6 +23,8 @@ constexpr double kFaceMipBias = -0.5;    // Nearest level per face (rounded).
 constexpr uint64_t kIlluminationStream = 301;
 constexpr int kShift = 4;               // Sub-pixel bits of the polygon masks.
 constexpr double kJumpRampS = 0.15;     // Auto-exposure step duration, s.
+constexpr double kExposureDrift = 0.1;  // Outdoor: slow exposure drift amplitude, fraction...
+constexpr double kExposureDriftPeriodS = 11.0;  // ...and its period, s.
 
 double SmoothStep01(double x) {
   x = std::clamp(x, 0.0, 1.0);
@@ -158,7 +160,7 @@ SynthRenderer::SynthRenderer(const SynthOptions& options)
 
 double SynthRenderer::ExposureGain(double t) const {
   if (options_.illumination == "outdoor") {
-    double gain = 1.0 + 0.1 * std::sin(2 * kPi * t / 11.0 + illumination_phase_);
+    double gain = 1.0 + kExposureDrift * std::sin(2 * kPi * t / kExposureDriftPeriodS + illumination_phase_);
     for (const auto& [time, step] : exposure_jumps_) gain *= 1.0 + step * SmoothStep01((t - time) / kJumpRampS);
     return gain;
   }
@@ -167,7 +169,8 @@ double SynthRenderer::ExposureGain(double t) const {
     constexpr double kPeriodS = 4.0, kRampS = 0.3, kDarkGain = 0.3;
     const double phase = std::fmod(t + illumination_phase_ / (2 * kPi) * kPeriodS, kPeriodS);
     const double into_dark = SmoothStep01((phase - 0.5 * kPeriodS) / kRampS) - SmoothStep01((phase - kPeriodS + kRampS) / kRampS);
-    return (1.0 - (1.0 - kDarkGain) * into_dark) * (1.0 + 0.05 * std::sin(2 * kPi * t / 7.0));
+    return (1.0 - (1.0 - kDarkGain) * into_dark) *
+           (1.0 + 0.5 * kExposureDrift * std::sin(2 * kPi * t / kExposureDriftPeriodS));
   }
   return 1.0;
 }

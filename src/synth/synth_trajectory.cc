@@ -13,6 +13,9 @@ constexpr double kDeg = kPi / 180.0;
 constexpr double kGravity = 9.81;        // m/s^2, for the coordinated-turn bank angle.
 constexpr double kGridStepM = 0.05;      // Arc-length step of the position grid, m.
 constexpr double kGridMarginS = 2.0;     // Path extends this long before 0 and after the end, s.
+constexpr double kSlowDriftWeight = 0.65;      // Share of the frequency drift in the slow sine (rest: half period).
+constexpr double kStrokeVariation = 0.1;       // Slow stroke-to-stroke amplitude variation, fraction.
+constexpr double kStrokeVariationPeriod = 1.7; // Its period in units of flap_drift_period_s.
 constexpr uint64_t kJitterStream = 101;  // SynthRandom streams of this file.
 constexpr uint64_t kPathStream = 102;
 
@@ -113,7 +116,7 @@ SynthTrajectory::SynthTrajectory(const SynthOptions& options) : options_(options
   flap_half_range_hz_ = 0.5 * (options_.flap_hz_max - options_.flap_hz_min);
   drift_omega_[0] = 2 * kPi / options_.flap_drift_period_s;
   drift_omega_[1] = 2 * kPi / (0.5 * options_.flap_drift_period_s);
-  drift_weight_[0] = 0.65, drift_weight_[1] = 0.35;
+  drift_weight_[0] = kSlowDriftWeight, drift_weight_[1] = 1.0 - kSlowDriftWeight;
   drift_phase_[0] = random.Uniform(0, 2 * kPi);
   drift_phase_[1] = random.Uniform(0, 2 * kPi);
   flap_phase0_ = random.Uniform(0, 2 * kPi);
@@ -121,7 +124,7 @@ SynthTrajectory::SynthTrajectory(const SynthOptions& options) : options_(options
   yaw_phase_ = random.Uniform(0, 2 * kPi);
   roll_phase_ = random.Uniform(0, 2 * kPi);
   heave_phase_ = 0.5 * kPi + random.Uniform(-0.3, 0.3);  // Heave lags pitch by about a quarter cycle.
-  amplitude_omega_ = 2 * kPi / (1.7 * options_.flap_drift_period_s);
+  amplitude_omega_ = 2 * kPi / (kStrokeVariationPeriod * options_.flap_drift_period_s);
   amplitude_phase_ = random.Uniform(0, 2 * kPi);
   constexpr int kVibrationComponents = 2;
   for (int i = 0; i < kVibrationComponents; ++i) {
@@ -206,8 +209,8 @@ JitterSample SynthTrajectory::Jitter(double t) const {
   JitterSample j;
   if (!options_.jitter) return j;
   const double phase = FlapPhase(t);
-  // Stroke-to-stroke amplitude varies slowly (+-10 %), as on a real flapper.
-  const double gain = 1.0 + 0.1 * std::sin(amplitude_omega_ * t + amplitude_phase_);
+  // Stroke-to-stroke amplitude varies slowly, as on a real flapper.
+  const double gain = 1.0 + kStrokeVariation * std::sin(amplitude_omega_ * t + amplitude_phase_);
   const double h = options_.flap_harmonic_ratio;
   j.flap_rotation = gain * kDeg * Vec3(
       options_.flap_pitch_deg * (std::sin(phase) + h * std::sin(2 * phase + harmonic_phase_)),
