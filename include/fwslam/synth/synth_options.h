@@ -2,6 +2,15 @@
 // Options of the synthetic flapping-wing sequence renderer (fw_synth). Every
 // quantity has its unit in the comment; defaults give a 640x360, 30 fps
 // sequence shaped like the paper's FW-01..04 flights (Table II).
+//
+// Presets (the base path starts at the world origin heading east, 25 m up):
+//   straight  FW-01: straight line.
+//   slight    FW-02: a 35 deg left turn over the middle 60 % of the flight.
+//   sharp     FW-03: a 110 deg left turn over the middle 30 % of the flight.
+//   circle    FW-04: one full left circle over the flight.
+// Shapes scale with the duration (the turn happens within any --seconds), at
+// the preset's Table II speed; turns are widened when the coordinated-turn
+// bank would exceed max_bank_deg, so a short circle flies part of a circle.
 
 #include <cstdint>
 #include <string>
@@ -40,12 +49,14 @@ struct SynthOptions {
   double altitude_m = 25.0;          ///< Mean altitude above the ground, m.
   double altitude_wave_m = 1.0;      ///< Amplitude of a slow altitude undulation, m.
   double altitude_wave_period_s = 12.0;  ///< Period of that undulation, s.
+  double max_bank_deg = 30.0;        ///< Turns are widened so the coordinated-turn bank stays below this, deg
+                                     ///< (a short circle flies part of a circle of the smallest such radius).
 
   // --- Flapping-wing jitter (camera frame: x right, y down, z forward) ---
   bool jitter = true;                ///< false: no flapping and no motor vibration (--no-jitter).
   double flap_hz_min = 6.0;          ///< Flapping frequency drifts inside [min, max], Hz (--flap-hz A:B).
   double flap_hz_max = 10.0;
-  double flap_drift_period_s = 9.0;  ///< Slowest period of the frequency drift, s.
+  double flap_drift_period_s = 15.0; ///< Slowest period of the frequency drift, s (a second one is half as long).
   double flap_pitch_deg = 3.0;       ///< Pitch amplitude (about camera x), deg.
   double flap_yaw_deg = 0.6;         ///< Yaw amplitude (about camera y), deg.
   double flap_roll_deg = 1.0;        ///< Roll amplitude (about camera z), deg.
@@ -58,7 +69,7 @@ struct SynthOptions {
 
   // --- Exposure, blur, illumination, noise ---
   bool blur = true;                  ///< false: one instantaneous render per frame (--no-blur).
-  double exposure_ms = 5.0;          ///< Exposure time, ms (motion blur integrates over it).
+  double exposure_ms = 3.0;          ///< Exposure time, ms (motion blur integrates over it).
   double blur_step_px = 1.0;         ///< Max image motion between sub-exposure renders, px.
   int max_subexposures = 10;         ///< Cap on sub-exposure renders per frame.
   std::string illumination = "none"; ///< none | outdoor | dark-alternating.
