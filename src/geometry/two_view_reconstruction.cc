@@ -18,7 +18,6 @@ namespace fwslam {
 namespace {
 
 constexpr int kMinimalSampleSize = 8;  // Eight-point algorithm (also plenty for the 4-point homography).
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 struct ModelFit {
   Mat3 M = Mat3::Zero();

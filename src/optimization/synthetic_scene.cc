@@ -7,7 +7,6 @@
 namespace fwslam {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
 
 Vec3 GaussianVec3(double sigma, std::mt19937_64* rng) {
   std::normal_distribution<double> normal(0.0, sigma);

@@ -21,7 +21,6 @@
 namespace fwslam {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
 constexpr double kPixelNoise = 0.5;
 
 SyntheticScene LocalScene(int num_keyframes, int num_points, double outliers, std::uint64_t seed) {

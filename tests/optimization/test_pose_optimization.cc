@@ -15,7 +15,6 @@
 namespace fwslam {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
 
 // One keyframe seeing points 5-15 m away with 0.5 px noise, in a 1920x1080
 // camera (f = 1400 px, the SLAM's target resolution). The noise alone leaves a

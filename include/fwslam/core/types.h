@@ -24,6 +24,9 @@ using Mat3 = Eigen::Matrix3d;
 using Mat4 = Eigen::Matrix4d;
 using Quat = Eigen::Quaterniond;
 
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
 /// A rigid-body transform; see the naming convention above.
 using SE3 = Eigen::Isometry3d;
 
