@@ -1,0 +1,46 @@
+#pragma once
+// Renders the undistorted image of a virtual pinhole camera that shares the
+// real camera's centre and intrinsics but is rotated by R_real_virtual, with
+// ONE cv::remap that both undistorts the lens and applies K R K^-1.
+//
+// The exact per-pixel map (BuildVirtualCameraMaps) costs a lens projection per
+// pixel, too slow at 1920x1080 per frame. The map is smooth (a near-identity
+// homography composed with a low-order distortion polynomial), so it is
+// evaluated exactly on a coarse grid and interpolated bilinearly in between;
+// the bilinear error is about step^2/8 times the map's second derivative,
+// well below 0.05 px for a 16 px step on real lenses (tested).
+
+#include <memory>
+
+#include <opencv2/core.hpp>
+
+#include "fwslam/geometry/camera_model.h"
+
+namespace fwslam {
+
+struct VirtualCameraWarperConfig {
+  int grid_step_px = 16;      ///< Coarse map grid spacing, output pixels.
+  int mask_erosion_px = 3;    ///< Valid-pixel mask kept this far inside the warped border, pixels.
+  void Check() const;
+};
+
+class VirtualCameraWarper {
+ public:
+  VirtualCameraWarper(const CameraModel& camera, const VirtualCameraWarperConfig& config);
+
+  /// Dense maps for cv::remap (CV_32F, output size = camera size) and the
+  /// CV_8U mask (255 = valid) for the given rotation.
+  void BuildMaps(const Mat3& R_real_virtual, cv::Mat* map_x, cv::Mat* map_y, cv::Mat* mask) const;
+  /// Warps `image` (grey or colour, the real camera's size) into `out`.
+  void Warp(const cv::Mat& image, const Mat3& R_real_virtual, cv::Mat* out, cv::Mat* mask) const;
+
+  const PinholeIntrinsics& Intrinsics() const { return camera_->Intrinsics(); }
+
+ private:
+  std::unique_ptr<CameraModel> camera_;
+  VirtualCameraWarperConfig config_;
+  int grid_cols_ = 0;
+  int grid_rows_ = 0;
+};
+
+}  // namespace fwslam

@@ -1,0 +1,8 @@
+add_library(fwslam_preprocess_testing STATIC synthetic_rotation.cc)
+target_include_directories(fwslam_preprocess_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fwslam_preprocess_testing PUBLIC fwslam_geometry opencv_imgproc)
+
+fwslam_add_gtest(test_preprocess_stabilizer
+  SOURCES test_video_stabilizer.cc
+  LIBS fwslam_preprocess fwslam_preprocess_testing
+  LABELS preprocess)
