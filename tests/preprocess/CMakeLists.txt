@@ -6,3 +6,8 @@ fwslam_add_gtest(test_preprocess_stabilizer
   SOURCES test_video_stabilizer.cc
   LIBS fwslam_preprocess fwslam_preprocess_testing
   LABELS preprocess)
+
+fwslam_add_gtest(test_preprocess_settings
+  SOURCES test_preprocess_settings.cc
+  LIBS fwslam_io fwslam_preprocess
+  LABELS preprocess)

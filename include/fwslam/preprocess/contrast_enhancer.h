@@ -2,16 +2,23 @@
 // Local adaptive contrast enhancement (paper Sec. III.C, Eqs. 9-12).
 //
 // Local block mean u_B (Eq. 9) and variance sigma_B^2 (Eq. 10) from box
-// filters, so the cost does not depend on the block size. They vary slowly
-// over a block, so they are computed on an image downscaled by
-// statistics_downscale and interpolated back (bilinear). The gain (Eq. 11) is
+// filters, so the cost does not depend on the block size. The gain (Eq. 11) is
 //   alpha = gain * max(global_std, min_reference_std) / max(local_std, min_local_std),
 // i.e. each block's contrast is pulled toward the frame's (at least
 // min_reference_std, so a dark low-contrast frame is lifted too), kept in
 // [1, beta]: it never reduces contrast and is cut off at beta (Eq. 11).
-// Then L_E = u_B + alpha (L - u_B), and a guided filter (Eq. 12,
-// cv::ximgproc::guidedFilter, the enhanced image normalised to [0, 1] as its
-// own guide) removes the amplified noise while keeping edges.
+// L_E = u_B + alpha (L - u_B); then the guided filter of Eq. 12,
+// q = kappa * L_NE + nu with the enhanced image normalised to [0, 1] as its own
+// guide, removes the amplified noise while keeping edges.
+//
+// Speed (the front-end budget is ~10 ms per 1080p frame): u_B, alpha, kappa
+// and nu all vary slowly, so they are computed on the image downscaled by
+// `downscale` and interpolated back, as in He & Sun's fast guided filter.
+// Composed, the whole enhancement is then a per-pixel affine map of the input
+// with smooth coefficients, q = A(x) L + B(x), A = kappa alpha,
+// B = kappa (1 - alpha) u_B + nu: bilinear interpolation and one pass at full
+// resolution, interpolated row by row. At downscale 1 the guided filter equals
+// cv::ximgproc::guidedFilter (tested).
 // Grey images directly; colour through the L channel of CIELAB.
 
 #include <opencv2/core.hpp>
@@ -20,12 +27,12 @@ namespace fwslam {
 
 struct ContrastEnhancerConfig {
   int block_size_px = 33;           ///< Side of the local block B, full-resolution pixels.
-  int statistics_downscale = 4;     ///< Block statistics computed at 1/this resolution.
+  int downscale = 4;                ///< Statistics and filter coefficients at 1/this resolution.
   double gain = 1.5;                ///< c in the gain formula (dimensionless).
   double beta = 3.0;                ///< Enhancement cutoff factor beta of Eq. 11 (max gain).
   double min_reference_std = 24.0;  ///< Floor of the reference (global) std, grey levels.
   double min_local_std = 2.0;       ///< Floor of the local std (flat areas), grey levels.
-  int guided_radius_px = 2;         ///< Guided filter radius, pixels (0 = no filtering).
+  int guided_radius_px = 4;         ///< Guided filter radius, full-resolution pixels (0 = none).
   double guided_eps = 4e-4;         ///< Guided filter regulariser, in [0,1]-normalised units^2 (~5 grey levels).
   void Check() const;
 };
@@ -39,6 +46,12 @@ class ContrastEnhancer {
   cv::Mat EnhanceColour(const cv::Mat& bgr) const;
   /// Enhances the L plane of an 8-bit CIELAB image in place.
   void EnhanceLab(cv::Mat* lab) const;
+
+  /// Eq. 12 coefficients of the self-guided filter of a CV_32F image: the
+  /// window means of kappa and nu (radius in pixels of `image`), so that the
+  /// filtered image is kappa_mean * image + nu_mean.
+  static void GuidedCoefficients(const cv::Mat& image, int radius, double eps, cv::Mat* kappa_mean,
+                                 cv::Mat* nu_mean);
 
  private:
   ContrastEnhancerConfig config_;

@@ -1,0 +1,37 @@
+%YAML:1.0
+# Every Stabilizer.* and Enhancer.* key with a deliberately non-default value.
+Camera.fx: 500.0
+Stabilizer.enable: 0
+Stabilizer.flow_width: 256
+Stabilizer.flow_global_init: false
+Stabilizer.flow_levels: 5
+Stabilizer.flow_window: 21
+Stabilizer.flow_iterations: 4
+Stabilizer.grid_cols: 30
+Stabilizer.grid_rows: 17
+Stabilizer.huber_px: 1.5
+Stabilizer.lookahead_frames: 5
+Stabilizer.window_s: 2.5
+Stabilizer.band_low_hz: 5.0
+Stabilizer.band_high_hz: 12.0
+Stabilizer.spectrum_window_s: 4.0
+Stabilizer.min_flap_amplitude_deg: 0.3
+Stabilizer.min_peak_ratio: 8.0
+Stabilizer.cutoff_hz: 7.5
+Stabilizer.no_flapping_cutoff_hz: 11.0
+Stabilizer.warmup_cutoff_hz: 3.5
+Stabilizer.max_correction_deg: 6.0
+Stabilizer.map_grid_step: 8
+Stabilizer.mask_erosion: 5
+Enhancer.enable: 0
+Enhancer.block_size: 41
+Enhancer.downscale: 2
+Enhancer.gain: 1.2
+Enhancer.beta: 2.5
+Enhancer.min_reference_std: 30.0
+Enhancer.min_local_std: 3.0
+Enhancer.guided_radius: 3
+Enhancer.guided_eps: 0.001
+Enhancer.color_balance: 0
+Enhancer.color_balance_strength: 0.7
+Enhancer.color_balance_lightness_weight: 0.25
