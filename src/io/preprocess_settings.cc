@@ -58,6 +58,9 @@ void ReadPreprocessorConfig(SettingsReader& reader, PreprocessorConfig* config) 
   reader.Read("Enhancer.beta", &e.beta, 1.0, 100.0);
   reader.Read("Enhancer.min_reference_std", &e.min_reference_std, 0.0, 255.0);
   ReadPositive(reader, "Enhancer.min_local_std", &e.min_local_std, 255.0);
+  ReadPositive(reader, "Enhancer.headroom_sigmas", &e.headroom_sigmas, 10.0);
+  reader.Read("Enhancer.mean_target", &e.mean_target, 0.0, 255.0);
+  reader.Read("Enhancer.mean_lift", &e.mean_lift, 0.0, 1.0);
   reader.Read("Enhancer.guided_radius", &e.guided_radius_px, 0, 100);
   ReadPositive(reader, "Enhancer.guided_eps", &e.guided_eps, 1.0);
   reader.Read("Enhancer.color_balance", &config->color_balance_enable);

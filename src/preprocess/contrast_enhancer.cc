@@ -19,6 +19,9 @@ void ContrastEnhancerConfig::Check() const {
   if (!(beta >= 1)) throw Error("ContrastEnhancerConfig: beta must be >= 1");
   if (!(min_reference_std >= 0)) throw Error("ContrastEnhancerConfig: min_reference_std must be >= 0");
   if (!(min_local_std > 0)) throw Error("ContrastEnhancerConfig: min_local_std must be positive");
+  if (!(headroom_sigmas > 0)) throw Error("ContrastEnhancerConfig: headroom_sigmas must be positive");
+  if (!(mean_target >= 0 && mean_target <= 255)) throw Error("ContrastEnhancerConfig: mean_target must be in [0, 255]");
+  if (!(mean_lift >= 0 && mean_lift <= 1)) throw Error("ContrastEnhancerConfig: mean_lift must be in [0, 1]");
   if (guided_radius_px < 0) throw Error("ContrastEnhancerConfig: guided_radius_px must be >= 0");
   if (!(guided_eps > 0)) throw Error("ContrastEnhancerConfig: guided_eps must be positive");
 }
@@ -72,18 +75,26 @@ cv::Mat ContrastEnhancer::EnhanceGrey(const cv::Mat& grey) const {
       static_cast<float>(config_.gain * std::max(global_std[0], config_.min_reference_std / 255.0));
   const float min_local = static_cast<float>(config_.min_local_std / 255.0);
   const float beta = static_cast<float>(config_.beta);
-  cv::Mat alpha(L.size(), CV_32F), enhanced(L.size(), CV_32F);
+  const float sigmas = static_cast<float>(config_.headroom_sigmas);
+  // Global lift of the block means toward mean_target (brightens dark frames
+  // so their amplified detail has room below; 0 = Eq. 11 as printed).
+  const float lift = static_cast<float>(config_.mean_lift * (config_.mean_target / 255.0 - global_mean[0]));
+  cv::Mat alpha(L.size(), CV_32F), lifted(L.size(), CV_32F), enhanced(L.size(), CV_32F);
   for (int v = 0; v < L.rows; ++v) {
     const float* l = L.ptr<float>(v);
     const float* m = mean.ptr<float>(v);
     const float* m2 = mean_sq.ptr<float>(v);
     float* a = alpha.ptr<float>(v);
+    float* ml = lifted.ptr<float>(v);
     float* e = enhanced.ptr<float>(v);
     for (int u = 0; u < L.cols; ++u) {
       const float variance = std::max(0.0f, m2[u] - m[u] * m[u]);  // Eq. 10
       const float local_std = std::max(std::sqrt(variance), min_local);
-      a[u] = std::clamp(reference / local_std, 1.0f, beta);       // Eq. 11 cutoff
-      e[u] = std::clamp(m[u] + a[u] * (l[u] - m[u]), 0.0f, 1.0f);   // Eq. 11
+      ml[u] = std::clamp(m[u] + lift, 0.0f, 1.0f);
+      // Headroom: headroom_sigmas local stds, amplified, must stay in [0, 1].
+      const float headroom = std::min(ml[u], 1.0f - ml[u]) / (sigmas * local_std);
+      a[u] = std::clamp(std::min(reference / local_std, headroom), 1.0f, beta);  // Eq. 11 cutoff
+      e[u] = std::clamp(ml[u] + a[u] * (l[u] - m[u]), 0.0f, 1.0f);                // Eq. 11
     }
   }
   // Affine coefficients A, B of q = A L + B (see the header).
@@ -93,6 +104,7 @@ cv::Mat ContrastEnhancer::EnhanceGrey(const cv::Mat& grey) const {
   if (radius > 0) GuidedCoefficients(enhanced, radius, config_.guided_eps, &kappa, &nu);
   for (int v = 0; v < L.rows; ++v) {
     const float* m = mean.ptr<float>(v);
+    const float* ml = lifted.ptr<float>(v);
     const float* a = alpha.ptr<float>(v);
     const float* k = radius > 0 ? kappa.ptr<float>(v) : nullptr;
     const float* n = radius > 0 ? nu.ptr<float>(v) : nullptr;
@@ -102,7 +114,7 @@ cv::Mat ContrastEnhancer::EnhanceGrey(const cv::Mat& grey) const {
       const float kk = k ? k[u] : 1.0f, nn = n ? n[u] : 0.0f;
       // In grey levels: q = A * L_8bit + B_8bit.
       pa[u] = kk * a[u];
-      pb[u] = 255.0f * (kk * (1.0f - a[u]) * m[u] + nn);
+      pb[u] = 255.0f * (kk * (ml[u] - a[u] * m[u]) + nn);
     }
   }
   // q = A L + B at full resolution, A and B interpolated bilinearly on the

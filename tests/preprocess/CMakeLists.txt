@@ -11,3 +11,8 @@ fwslam_add_gtest(test_preprocess_settings
   SOURCES test_preprocess_settings.cc
   LIBS fwslam_io fwslam_preprocess
   LABELS preprocess)
+
+fwslam_add_gtest(test_preprocess_enhance
+  SOURCES test_enhance_colour.cc
+  LIBS fwslam_preprocess fwslam_preprocess_testing opencv_features2d opencv_ximgproc
+  LABELS preprocess)

@@ -53,6 +53,9 @@ TEST(PreprocessSettings, ReadsEveryField) {
   EXPECT_DOUBLE_EQ(e.beta, 2.5);
   EXPECT_DOUBLE_EQ(e.min_reference_std, 30.0);
   EXPECT_DOUBLE_EQ(e.min_local_std, 3.0);
+  EXPECT_DOUBLE_EQ(e.headroom_sigmas, 2.5);
+  EXPECT_DOUBLE_EQ(e.mean_target, 100.0);
+  EXPECT_DOUBLE_EQ(e.mean_lift, 0.3);
   EXPECT_EQ(e.guided_radius_px, 3);
   EXPECT_DOUBLE_EQ(e.guided_eps, 0.001);
   EXPECT_FALSE(c.color_balance_enable);

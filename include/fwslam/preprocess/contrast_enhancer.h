@@ -3,11 +3,15 @@
 //
 // Local block mean u_B (Eq. 9) and variance sigma_B^2 (Eq. 10) from box
 // filters, so the cost does not depend on the block size. The gain (Eq. 11) is
-//   alpha = gain * max(global_std, min_reference_std) / max(local_std, min_local_std),
-// i.e. each block's contrast is pulled toward the frame's (at least
-// min_reference_std, so a dark low-contrast frame is lifted too), kept in
-// [1, beta]: it never reduces contrast and is cut off at beta (Eq. 11).
-// L_E = u_B + alpha (L - u_B); then the guided filter of Eq. 12,
+//   alpha = min(gain * max(global_std, min_reference_std) / local_std,
+//               headroom / (headroom_sigmas * local_std))  clamped to [1, beta],
+// local_std floored at min_local_std: each block's contrast is pulled toward
+// the frame's (at least min_reference_std, so a dark low-contrast frame is
+// raised too), limited so headroom_sigmas amplified local stds still fit
+// between the block mean and 0 or 255 (headroom = distance to the nearer
+// one; this bounds clipping), never below 1 and cut off at beta (Eq. 11).
+// L_E = u'_B + alpha (L - u_B), where u'_B = u_B + mean_lift * (mean_target -
+// global mean) lifts dark frames (mean_lift 0 gives Eq. 11 exactly); then the guided filter of Eq. 12,
 // q = kappa * L_NE + nu with the enhanced image normalised to [0, 1] as its own
 // guide, removes the amplified noise while keeping edges.
 //
@@ -16,7 +20,7 @@
 // `downscale` and interpolated back, as in He & Sun's fast guided filter.
 // Composed, the whole enhancement is then a per-pixel affine map of the input
 // with smooth coefficients, q = A(x) L + B(x), A = kappa alpha,
-// B = kappa (1 - alpha) u_B + nu: bilinear interpolation and one pass at full
+// B = kappa (u'_B - alpha u_B) + nu: bilinear interpolation and one pass at full
 // resolution, interpolated row by row. At downscale 1 the guided filter equals
 // cv::ximgproc::guidedFilter (tested).
 // Grey images directly; colour through the L channel of CIELAB.
@@ -32,6 +36,9 @@ struct ContrastEnhancerConfig {
   double beta = 3.0;                ///< Enhancement cutoff factor beta of Eq. 11 (max gain).
   double min_reference_std = 24.0;  ///< Floor of the reference (global) std, grey levels.
   double min_local_std = 2.0;       ///< Floor of the local std (flat areas), grey levels.
+  double headroom_sigmas = 2.0;     ///< Amplified local stds that must fit in [0, 255] (bounds clipping).
+  double mean_target = 110.0;       ///< Global brightness the block means are lifted toward, grey levels.
+  double mean_lift = 0.5;           ///< Fraction of the gap to mean_target closed (0 = Eq. 11 as printed).
   int guided_radius_px = 4;         ///< Guided filter radius, full-resolution pixels (0 = none).
   double guided_eps = 4e-4;         ///< Guided filter regulariser, in [0,1]-normalised units^2 (~5 grey levels).
   void Check() const;

@@ -30,6 +30,9 @@ Enhancer.gain: 1.2
 Enhancer.beta: 2.5
 Enhancer.min_reference_std: 30.0
 Enhancer.min_local_std: 3.0
+Enhancer.headroom_sigmas: 2.5
+Enhancer.mean_target: 100.0
+Enhancer.mean_lift: 0.3
 Enhancer.guided_radius: 3
 Enhancer.guided_eps: 0.001
 Enhancer.color_balance: 0
