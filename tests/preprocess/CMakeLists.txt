@@ -16,3 +16,8 @@ fwslam_add_gtest(test_preprocess_enhance
   SOURCES test_enhance_colour.cc
   LIBS fwslam_preprocess fwslam_preprocess_testing opencv_features2d opencv_ximgproc
   LABELS preprocess)
+
+fwslam_add_gtest(test_preprocess_parts
+  SOURCES test_stabilizer_parts.cc
+  LIBS fwslam_preprocess fwslam_preprocess_testing
+  LABELS preprocess)

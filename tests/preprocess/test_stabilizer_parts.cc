@@ -1,0 +1,141 @@
+// The stabilizer's parts alone: rotation fit, flapping estimator, path filter,
+// virtual-camera maps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "fwslam/core/error.h"
+#include "fwslam/preprocess/flapping_estimator.h"
+#include "fwslam/preprocess/path_filter.h"
+#include "fwslam/preprocess/rotation_fit.h"
+#include "fwslam/preprocess/virtual_camera_warper.h"
+#include "synthetic_rotation.h"
+
+namespace fwslam {
+namespace {
+
+constexpr double kDeg = CV_PI / 180.0;
+
+TEST(RotationFit, RecoversRotationDespiteOutliers) {
+  cv::RNG rng(1);
+  const Mat3 R = ExpSO3(Vec3(0.04, -0.02, 0.01));
+  constexpr double kFocal = 500.0;
+  std::vector<Vec3> prev, curr;
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 ray(rng.uniform(-0.6, 0.6), rng.uniform(-0.35, 0.35), 1.0);
+    Vec3 moved = R * ray;
+    moved /= moved.z();
+    moved.x() += rng.gaussian(0.3 / kFocal);
+    moved.y() += rng.gaussian(0.3 / kFocal);
+    if (i % 5 == 0) moved.head<2>() += Vec2(rng.uniform(-30.0, 30.0), rng.uniform(-30.0, 30.0)) / kFocal;
+    prev.push_back(ray);
+    curr.push_back(moved);
+  }
+  const RotationFitResult fit = FitRotation(prev, curr, kFocal, {});
+  ASSERT_TRUE(fit.valid);
+  EXPECT_LT(LogSO3(fit.R_curr_prev.transpose() * R).norm(), 0.003 * kDeg);
+  EXPECT_NEAR(fit.inlier_fraction, 0.8, 0.03);
+  EXPECT_LT(fit.rms_px, 0.5);
+}
+
+// Inter-frame rotations of a sinusoidal pitch jitter plus aliased vibration.
+void FeedSinusoid(FlappingEstimator* estimator, double hz, double amplitude_deg, int frames, double fps) {
+  cv::RNG rng(2);
+  double previous = 0.0, a1 = 0.0, a2 = 0.0;
+  for (int i = 0; i < frames; ++i) {
+    const double t = i / fps;
+    const double angle = amplitude_deg * kDeg * std::sin(2 * CV_PI * hz * t) +
+                         0.1 * kDeg * std::sin(2 * CV_PI * 47.0 * t) + rng.gaussian(0.02 * kDeg);
+    estimator->PushRotation(Vec3(angle - previous, 0.1 * (angle - previous), 0.001));
+    // Image acceleration ~ f * second difference of the angle, along y.
+    estimator->PushAcceleration(Vec2(0.0, 500.0 * (angle - 2 * a1 + a2)));
+    a2 = a1;
+    a1 = angle;
+    previous = angle;
+  }
+}
+
+TEST(FlappingEstimator, FindsFrequencyInBand) {
+  for (double hz : {6.0, 8.0, 10.0, 12.5}) {
+    FlappingEstimator estimator({}, 30.0);
+    FeedSinusoid(&estimator, hz, 2.0, 120, 30.0);
+    const FlappingEstimate e = estimator.Estimate();
+    ASSERT_TRUE(e.flapping) << hz;
+    EXPECT_NEAR(e.frequency_hz, hz, 0.15) << hz;
+    EXPECT_NEAR(e.spectral_hz, hz, 0.15) << hz;
+    EXPECT_TRUE(e.cross_check_ok) << hz << ": segmentation " << e.segmentation_hz;
+    EXPECT_NEAR(e.amplitude_deg, 2.0, 0.3) << hz;
+  }
+}
+
+TEST(FlappingEstimator, NoFlappingOnSmoothMotionOrNoise) {
+  FlappingEstimator estimator({}, 30.0);
+  cv::RNG rng(4);
+  for (int i = 0; i < 120; ++i) {
+    estimator.PushRotation(Vec3(0.002 + rng.gaussian(0.01 * kDeg), rng.gaussian(0.01 * kDeg), 0.0));
+    estimator.PushAcceleration(Vec2(rng.gaussian(0.05), rng.gaussian(0.05)));
+  }
+  const FlappingEstimate e = estimator.Estimate();
+  EXPECT_TRUE(e.ready);
+  EXPECT_FALSE(e.flapping);
+  EXPECT_EQ(e.frequency_hz, 0.0);
+}
+
+TEST(PathFilter, KeepsTheTrendAndRemovesFlappingAndVibration) {
+  constexpr double kFps = 30.0;
+  for (double hz : {6.0, 8.0, 10.0}) {
+    std::vector<Vec3> path, trend;
+    for (int i = 0; i < 60; ++i) {
+      const double t = i / kFps;
+      const Vec3 base(0.02 * t + 0.01 * t * t, -0.03 * t, 0.005);
+      trend.push_back(base);
+      path.push_back(base + Vec3(3.0 * kDeg * std::sin(2 * CV_PI * hz * t + 0.3),
+                                 0.5 * kDeg * std::sin(2 * CV_PI * hz * t),
+                                 0.1 * kDeg * std::sin(2 * CV_PI * 53.0 * t)));
+    }
+    // Evaluated where the online stabilizer does: 3 frames before the end.
+    for (int index : {30, 56}) {
+      const Vec3 smooth = FilterPathAt(path, index, kFps, hz, 1.0 / hz);
+      EXPECT_LT((smooth - trend[index]).norm(), 0.25 * kDeg) << hz << " Hz at " << index;
+    }
+  }
+  EXPECT_THROW(FilterPathAt({}, 0, kFps, 8.0, 0.125), Error);
+}
+
+TEST(VirtualCameraWarper, CoarseMapsMatchExactMaps) {
+  for (int width : {640, 1920}) {
+    const auto camera = testing::TestCamera(width, width * 9 / 16);
+    const VirtualCameraWarper warper(camera, {});
+    const Mat3 R_real_virtual = ExpSO3(Vec3(3.0, -1.5, 2.0) * kDeg);
+    cv::Mat map_x, map_y, mask, exact_x, exact_y;
+    warper.BuildMaps(R_real_virtual, &map_x, &map_y, &mask);
+    BuildVirtualCameraMaps(camera, camera.Intrinsics(), R_real_virtual, camera.width, camera.height, &exact_x,
+                           &exact_y);
+    double max_error = 0.0;
+    for (int v = 0; v < camera.height; ++v) {
+      for (int u = 0; u < camera.width; ++u) {
+        max_error = std::max<double>(max_error, std::hypot(map_x.at<float>(v, u) - exact_x.at<float>(v, u),
+                                                   map_y.at<float>(v, u) - exact_y.at<float>(v, u)));
+        // The mask marks exactly the pixels whose source lies 3 px inside the real image.
+        const float x = exact_x.at<float>(v, u), y = exact_y.at<float>(v, u);
+        const bool inside = x >= 3.05f && y >= 3.05f && x <= camera.width - 4.05f && y <= camera.height - 4.05f;
+        const bool outside = x < 2.95f || y < 2.95f || x > camera.width - 3.95f || y > camera.height - 3.95f;
+        if (inside) {
+          ASSERT_EQ(mask.at<uchar>(v, u), 255) << u << "," << v;
+        }
+        if (outside) {
+          ASSERT_EQ(mask.at<uchar>(v, u), 0) << u << "," << v;
+        }
+      }
+    }
+    EXPECT_LT(max_error, 0.05) << width;
+    const double valid = static_cast<double>(cv::countNonZero(mask)) / mask.total();
+    EXPECT_GT(valid, 0.7);
+    EXPECT_LT(valid, 0.97);
+  }
+}
+
+}  // namespace
+}  // namespace fwslam
