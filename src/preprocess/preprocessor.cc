@@ -59,6 +59,7 @@ PreprocessedFrame Preprocessor::Finish(StabilizedFrame frame) const {
   Timer timer;
   cv::Mat grey = frame.image;
   if (colour_in) cv::cvtColor(frame.image, grey, cv::COLOR_BGR2GRAY);
+  out.stabilized_grey = grey;
   out.grey = config_.enhancer_enable ? enhancer_.EnhanceGrey(grey) : grey;
   out.times.Add("enhance", timer.ElapsedMs());
   timer.Restart();

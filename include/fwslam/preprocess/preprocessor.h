@@ -37,6 +37,7 @@ struct PreprocessedFrame {
   int index = 0;
   double timestamp = 0.0;
   cv::Mat grey;                     ///< CV_8UC1, what ORB sees.
+  cv::Mat stabilized_grey;          ///< CV_8UC1 before enhancement (for stabilization metrics).
   cv::Mat colour;                   ///< CV_8UC3 when keep_colour and the input was colour; else empty.
   cv::Mat mask;                     ///< CV_8U, 255 = valid pixel.
   bool undistorted = false;         ///< True when the stabilizer produced a virtual pinhole image.
