@@ -1,5 +1,10 @@
 #include "fwslam/preprocess/virtual_camera_warper.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
 #include <opencv2/imgproc.hpp>
 
 #include "fwslam/core/error.h"
@@ -22,30 +27,34 @@ VirtualCameraWarper::VirtualCameraWarper(const CameraModel& camera,
   grid_rows_ = (camera.height - 1) / config_.grid_step_px + 2;
 }
 
-void VirtualCameraWarper::BuildMaps(const Mat3& R_real_virtual, cv::Mat* map_x, cv::Mat* map_y,
-                                    cv::Mat* mask) const {
-  const int width = camera_->width, height = camera_->height, step = config_.grid_step_px;
+void VirtualCameraWarper::GridMaps(const Mat3& R_real_virtual, cv::Mat* grid_x, cv::Mat* grid_y) const {
+  const int step = config_.grid_step_px;
   // The exact map (the projection BuildVirtualCameraMaps evaluates per pixel)
   // at the grid nodes (i*step, j*step) only.
-  cv::Mat grid_x(grid_rows_, grid_cols_, CV_32F), grid_y(grid_rows_, grid_cols_, CV_32F);
+  grid_x->create(grid_rows_, grid_cols_, CV_32F);
+  grid_y->create(grid_rows_, grid_cols_, CV_32F);
   const Mat3 H = R_real_virtual * camera_->Intrinsics().Kinv();
   for (int j = 0; j < grid_rows_; ++j) {
     for (int i = 0; i < grid_cols_; ++i) {
       const Vec3 ray = H * Vec3(i * step, j * step, 1.0);
-      Vec2 px(-1e6, -1e6);
+      Vec2 px(-1e4, -1e4);  // Behind the real camera: far outside the image.
       if (ray.z() > 1e-9) px = camera_->Project(ray);
-      grid_x.at<float>(j, i) = static_cast<float>(px.x());
-      grid_y.at<float>(j, i) = static_cast<float>(px.y());
+      grid_x->at<float>(j, i) = static_cast<float>(std::clamp(px.x(), -1e4, 1e4 + camera_->width));
+      grid_y->at<float>(j, i) = static_cast<float>(std::clamp(px.y(), -1e4, 1e4 + camera_->height));
     }
   }
-  map_x->create(height, width, CV_32F);
-  map_y->create(height, width, CV_32F);
+}
+
+template <typename Store>
+void VirtualCameraWarper::Interpolate(const cv::Mat& grid_x, const cv::Mat& grid_y, cv::Mat* mask,
+                                      Store store) const {
+  const int width = camera_->width, height = camera_->height, step = config_.grid_step_px;
   mask->create(height, width, CV_8U);
   const float lo = static_cast<float>(config_.mask_erosion_px);
   const float hi_x = static_cast<float>(width - 1 - config_.mask_erosion_px);
   const float hi_y = static_cast<float>(height - 1 - config_.mask_erosion_px);
   const float inv_step = 1.0f / static_cast<float>(step);
-  std::vector<float> row_x(grid_cols_), row_y(grid_cols_);
+  std::vector<float> row_x(grid_cols_), row_y(grid_cols_), xs(width), ys(width);
   for (int v = 0; v < height; ++v) {
     const int j = v / step;
     const float fy = static_cast<float>(v - j * step) * inv_step;
@@ -57,8 +66,6 @@ void VirtualCameraWarper::BuildMaps(const Mat3& R_real_virtual, cv::Mat* map_x, 
       row_x[i] = gx0[i] + fy * (gx1[i] - gx0[i]);
       row_y[i] = gy0[i] + fy * (gy1[i] - gy0[i]);
     }
-    float* mx = map_x->ptr<float>(v);
-    float* my = map_y->ptr<float>(v);
     uchar* mk = mask->ptr<uchar>(v);
     for (int u0 = 0, i = 0; u0 < width; u0 += step, ++i) {
       const int u_end = std::min(width, u0 + step);
@@ -67,23 +74,66 @@ void VirtualCameraWarper::BuildMaps(const Mat3& R_real_virtual, cv::Mat* map_x, 
       for (int u = u0; u < u_end; ++u) {
         const float t = static_cast<float>(u - u0);
         const float x = x0 + t * dx, y = y0 + t * dy;
-        mx[u] = x;
-        my[u] = y;
+        xs[u] = x;
+        ys[u] = y;
         // Erosion in source coordinates: the warp is near-identity, so this is
         // the warped border pulled in by mask_erosion_px, at no extra pass.
         mk[u] = (x >= lo && x <= hi_x && y >= lo && y <= hi_y) ? 255 : 0;
       }
     }
+    store(v, xs.data(), ys.data());
   }
+}
+
+void VirtualCameraWarper::BuildMaps(const Mat3& R_real_virtual, cv::Mat* map_x, cv::Mat* map_y,
+                                    cv::Mat* mask) const {
+  cv::Mat grid_x, grid_y;
+  GridMaps(R_real_virtual, &grid_x, &grid_y);
+  map_x->create(camera_->height, camera_->width, CV_32F);
+  map_y->create(camera_->height, camera_->width, CV_32F);
+  const size_t row_bytes = sizeof(float) * camera_->width;
+  Interpolate(grid_x, grid_y, mask, [&](int v, const float* xs, const float* ys) {
+    std::memcpy(map_x->ptr<float>(v), xs, row_bytes);
+    std::memcpy(map_y->ptr<float>(v), ys, row_bytes);
+  });
+}
+
+void VirtualCameraWarper::BuildFixedPointMaps(const Mat3& R_real_virtual, cv::Mat* map_xy, cv::Mat* map_frac,
+                                              cv::Mat* mask) const {
+  cv::Mat grid_x, grid_y;
+  GridMaps(R_real_virtual, &grid_x, &grid_y);
+  map_xy->create(camera_->height, camera_->width, CV_16SC2);
+  map_frac->create(camera_->height, camera_->width, CV_16UC1);
+  // cv::remap's fixed-point format (what cv::convertMaps makes): integer pixel
+  // plus a 1/INTER_TAB_SIZE sub-pixel index; quantisation <= 1/64 px.
+  constexpr int kBits = cv::INTER_BITS;
+  constexpr int kMask = cv::INTER_TAB_SIZE - 1;
+  constexpr float kScale = static_cast<float>(cv::INTER_TAB_SIZE);
+  constexpr float kOffset = 16384.0f;
+  constexpr int kOffsetFixed = 16384 * cv::INTER_TAB_SIZE;
+  const int width = camera_->width;
+  Interpolate(grid_x, grid_y, mask, [&](int v, const float* xs, const float* ys) {
+    short* xy = map_xy->ptr<short>(v);
+    ushort* frac = map_frac->ptr<ushort>(v);
+    for (int u = 0; u < width; ++u) {
+      // Rounding by truncation after an offset that makes every value positive
+      // (grid values are clamped to +-1e4 px): vectorises, unlike lrint.
+      const int ix = static_cast<int>((xs[u] + kOffset) * kScale + 0.5f) - kOffsetFixed;
+      const int iy = static_cast<int>((ys[u] + kOffset) * kScale + 0.5f) - kOffsetFixed;
+      xy[2 * u] = static_cast<short>(ix >> kBits);
+      xy[2 * u + 1] = static_cast<short>(iy >> kBits);
+      frac[u] = static_cast<ushort>((iy & kMask) * cv::INTER_TAB_SIZE + (ix & kMask));
+    }
+  });
 }
 
 void VirtualCameraWarper::Warp(const cv::Mat& image, const Mat3& R_real_virtual, cv::Mat* out,
                                cv::Mat* mask) const {
   if (image.cols != camera_->width || image.rows != camera_->height)
     throw Error("VirtualCameraWarper: image size differs from the camera's");
-  cv::Mat map_x, map_y;
-  BuildMaps(R_real_virtual, &map_x, &map_y, mask);
-  cv::remap(image, *out, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  cv::Mat map_xy, map_frac;
+  BuildFixedPointMaps(R_real_virtual, &map_xy, &map_frac, mask);
+  cv::remap(image, *out, map_xy, map_frac, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
 }
 
 }  // namespace fwslam

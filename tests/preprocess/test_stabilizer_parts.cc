@@ -131,6 +131,24 @@ TEST(VirtualCameraWarper, CoarseMapsMatchExactMaps) {
       }
     }
     EXPECT_LT(max_error, 0.05) << width;
+    // The fixed-point maps Warp uses decode to the same positions within 1/64 px per axis.
+    cv::Mat map_xy, map_frac, mask_fixed;
+    warper.BuildFixedPointMaps(R_real_virtual, &map_xy, &map_frac, &mask_fixed);
+    double max_quantisation = 0.0;
+    for (int v = 0; v < camera.height; v += 7) {
+      for (int u = 0; u < camera.width; u += 5) {
+        if (!mask.at<uchar>(v, u)) continue;
+        const cv::Vec2s xy = map_xy.at<cv::Vec2s>(v, u);
+        const int frac = map_frac.at<ushort>(v, u);
+        const double x = xy[0] + (frac % cv::INTER_TAB_SIZE) / double(cv::INTER_TAB_SIZE);
+        const double y = xy[1] + (frac / cv::INTER_TAB_SIZE) / double(cv::INTER_TAB_SIZE);
+        max_quantisation = std::max({max_quantisation, std::abs(x - map_x.at<float>(v, u)),
+                                     std::abs(y - map_y.at<float>(v, u))});
+      }
+    }
+    // Half a 1/32 step per axis, plus float rounding of the offset arithmetic.
+    EXPECT_LT(max_quantisation, 1.0 / 64 + 1.0 / 256);
+    EXPECT_EQ(cv::countNonZero(mask_fixed != mask), 0);
     const double valid = static_cast<double>(cv::countNonZero(mask)) / mask.total();
     EXPECT_GT(valid, 0.7);
     EXPECT_LT(valid, 0.97);

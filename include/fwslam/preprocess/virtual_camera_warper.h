@@ -31,12 +31,20 @@ class VirtualCameraWarper {
   /// Dense maps for cv::remap (CV_32F, output size = camera size) and the
   /// CV_8U mask (255 = valid) for the given rotation.
   void BuildMaps(const Mat3& R_real_virtual, cv::Mat* map_x, cv::Mat* map_y, cv::Mat* mask) const;
+  /// The same maps in cv::remap's fixed-point form (CV_16SC2 + CV_16UC1), as
+  /// Warp uses them: no conversion pass, half the memory traffic.
+  void BuildFixedPointMaps(const Mat3& R_real_virtual, cv::Mat* map_xy, cv::Mat* map_frac, cv::Mat* mask) const;
   /// Warps `image` (grey or colour, the real camera's size) into `out`.
   void Warp(const cv::Mat& image, const Mat3& R_real_virtual, cv::Mat* out, cv::Mat* mask) const;
 
   const PinholeIntrinsics& Intrinsics() const { return camera_->Intrinsics(); }
 
  private:
+  void GridMaps(const Mat3& R_real_virtual, cv::Mat* grid_x, cv::Mat* grid_y) const;
+  /// Bilinear interpolation of the grid maps; store(v, xs, ys) per row.
+  template <typename Store>
+  void Interpolate(const cv::Mat& grid_x, const cv::Mat& grid_y, cv::Mat* mask, Store store) const;
+
   std::unique_ptr<CameraModel> camera_;
   VirtualCameraWarperConfig config_;
   int grid_cols_ = 0;
