@@ -33,6 +33,20 @@ StabilizedRun Stabilize(const testing::JitterSpec& spec, const StabilizerConfig&
   return run;
 }
 
+// One 6 s flapping run per frequency, shared by the tests (rendering and
+// stabilizing dominate the suite's time).
+const StabilizedRun& FlappingRun(double hz) {
+  static std::map<double, StabilizedRun> runs;
+  auto it = runs.find(hz);
+  if (it == runs.end()) {
+    testing::JitterSpec spec;
+    spec.seconds = 6.0;
+    spec.flap_hz = hz;
+    it = runs.emplace(hz, Stabilize(spec)).first;
+  }
+  return it->second;
+}
+
 // RMS angle to the smooth path of the real and of the virtual camera, with the
 // constant offset between our smooth path and the true one removed (the
 // stabilizer's path starts at an arbitrary orientation).
@@ -55,9 +69,7 @@ void ResidualJitter(const StabilizedRun& run, int skip, double* before_deg, doub
 class FlappingSequence : public ::testing::TestWithParam<double> {};
 
 TEST_P(FlappingSequence, EstimatesFrequencyAndRemovesJitter) {
-  testing::JitterSpec spec;
-  spec.flap_hz = GetParam();
-  const StabilizedRun run = Stabilize(spec);
+  const StabilizedRun& run = FlappingRun(GetParam());
   ASSERT_EQ(run.frames.size(), run.seq.images.size());
   // Frequency within 0.5 Hz of the truth on every frame after a 1.5 s warm-up.
   int checked = 0;
@@ -68,7 +80,7 @@ TEST_P(FlappingSequence, EstimatesFrequencyAndRemovesJitter) {
     worst = std::max(worst, std::abs(frame.diagnostics.flapping.frequency_hz - run.seq.flap_hz[frame.index]));
     ++checked;
   }
-  EXPECT_GT(checked, 150);
+  EXPECT_GT(checked, 125);
   EXPECT_LT(worst, 0.5);
   double before = 0.0, after = 0.0;
   ResidualJitter(run, 0, &before, &after);
@@ -88,7 +100,7 @@ TEST_P(FlappingSequence, EstimatesFrequencyAndRemovesJitter) {
   EXPECT_GT(psnr_after, 1.19 * psnr_before) << psnr_before << " dB -> " << psnr_after << " dB";
   RecordProperty("psnr_before", std::to_string(psnr_before));
   RecordProperty("psnr_after", std::to_string(psnr_after));
-  std::cout << spec.flap_hz << " Hz: jitter " << before << " -> " << after << " deg, PSNR " << psnr_before
+  std::cout << GetParam() << " Hz: jitter " << before << " -> " << after << " deg, PSNR " << psnr_before
             << " -> " << psnr_after << " dB, worst frequency error " << worst << " Hz\n";
 }
 
@@ -96,6 +108,7 @@ INSTANTIATE_TEST_SUITE_P(Stabilizer, FlappingSequence, ::testing::Values(6.0, 8.
 
 TEST(Stabilizer, NoJitterNoFlappingNoHarm) {
   testing::JitterSpec spec;
+  spec.seconds = 6.0;
   spec.flap_hz = 0.0;
   spec.vibration_amplitude_deg = 0.0;
   const StabilizedRun run = Stabilize(spec);
@@ -108,9 +121,7 @@ TEST(Stabilizer, NoJitterNoFlappingNoHarm) {
 }
 
 TEST(Stabilizer, VirtualCameraGeometry) {
-  testing::JitterSpec spec;
-  spec.noise_sigma = 0.0;
-  const StabilizedRun run = Stabilize(spec);
+  const StabilizedRun& run = FlappingRun(8.0);
   const PinholeIntrinsics K = testing::TestCamera().Intrinsics();
   // A world direction (a point at infinity) projected with the true pose
   // composed with the correction must show the same panorama content in the
