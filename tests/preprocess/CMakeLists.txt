@@ -21,3 +21,13 @@ fwslam_add_gtest(test_preprocess_parts
   SOURCES test_stabilizer_parts.cc
   LIBS fwslam_preprocess fwslam_preprocess_testing
   LABELS preprocess)
+
+# On the fw_synth sequences of tests/sequences (only when fw_synth exists).
+if(TARGET fw_synth)
+  fwslam_add_gtest(test_preprocess_sequences
+    SOURCES test_rendered_sequences.cc rendered_sequence.cc
+    LIBS fwslam_preprocess fwslam_preprocess_testing opencv_imgcodecs
+    LABELS preprocess)
+  set_tests_properties(test_preprocess_sequences PROPERTIES
+    FIXTURES_REQUIRED "seq_straight_clean;seq_straight_flap6;seq_straight_flap8;seq_straight_flap10")
+endif()

@@ -1,0 +1,159 @@
+// The stabilizer on fw_synth sequences (3D scene, forward flight, heave,
+// flapping harmonics, motor vibration, motion blur, noise), rendered by the
+// CTest fixtures of tests/sequences.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "fwslam/core/error.h"
+#include "fwslam/preprocess/video_stabilizer.h"
+#include "rendered_sequence.h"
+#include "synthetic_rotation.h"
+
+namespace fwslam {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / CV_PI;
+
+struct SequenceRun {
+  testing::RenderedSequence seq;
+  std::vector<StabilizedFrame> frames;
+  std::vector<cv::Mat> undistorted;  ///< The input, plainly undistorted ("before").
+};
+
+const SequenceRun& Stabilized(const std::string& name) {
+  static std::map<std::string, SequenceRun> runs;
+  auto it = runs.find(name);
+  if (it != runs.end()) return it->second;
+  SequenceRun run;
+  run.seq = testing::LoadRenderedSequence(std::string(FWSLAM_TEST_DATA_DIR) + "/" + name);
+  VideoStabilizer stabilizer({}, *run.seq.camera, run.seq.fps);
+  const VirtualCameraWarper undistort(*run.seq.camera, {});
+  for (size_t i = 0; i < run.seq.image_paths.size(); ++i) {
+    const cv::Mat image = cv::imread(run.seq.image_paths[i], cv::IMREAD_GRAYSCALE);
+    if (image.empty()) throw Error(run.seq.image_paths[i] + ": cannot be read");
+    cv::Mat plain, mask;
+    undistort.Warp(image, Mat3::Identity(), &plain, &mask);
+    run.undistorted.push_back(plain);
+    if (auto out = stabilizer.Push(run.seq.times[i], image)) run.frames.push_back(std::move(*out));
+  }
+  for (auto& out : stabilizer.Flush()) run.frames.push_back(std::move(out));
+  return runs.emplace(name, std::move(run)).first->second;
+}
+
+// RMS angle (deg) of the real and the virtual camera to the jitter-free path.
+void Residuals(const SequenceRun& run, double* before, double* after) {
+  double sum_before = 0.0, sum_after = 0.0;
+  for (const auto& frame : run.frames) {
+    const Mat3 R_w_smooth = run.seq.T_w_c_smooth[frame.index].linear();
+    const Mat3 R_w_real = run.seq.T_w_c[frame.index].linear();
+    const Mat3 R_w_virtual = R_w_real * frame.R_virtual_real.transpose();
+    sum_before += std::pow(testing::AngleDeg(R_w_smooth, R_w_real), 2);
+    sum_after += std::pow(testing::AngleDeg(R_w_smooth, R_w_virtual), 2);
+  }
+  *before = std::sqrt(sum_before / run.frames.size());
+  *after = std::sqrt(sum_after / run.frames.size());
+}
+
+class FlappingSequence : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(FlappingSequence, FrequencyJitterAndPsnr) {
+  const SequenceRun& run = Stabilized(GetParam());
+  ASSERT_EQ(run.frames.size(), run.seq.image_paths.size());
+  ASSERT_TRUE(run.seq.jitter);
+  double worst = 0.0;
+  int checked = 0;
+  for (const auto& frame : run.frames) {
+    if (frame.timestamp < 1.5) continue;
+    ASSERT_TRUE(frame.diagnostics.flapping.flapping) << "frame " << frame.index;
+    worst = std::max(worst, std::abs(frame.diagnostics.flapping.frequency_hz - run.seq.flap_hz[frame.index]));
+    ++checked;
+  }
+  EXPECT_GT(checked, 200);
+  EXPECT_LT(worst, 0.5);
+  double before = 0.0, after = 0.0;
+  Residuals(run, &before, &after);
+  EXPECT_LT(after, 0.3 * before);
+  std::vector<cv::Mat> stabilized;
+  for (const auto& frame : run.frames) stabilized.push_back(frame.image);
+  const double psnr_before = testing::MeanInterFramePsnr(run.undistorted, 0.6);
+  const double psnr_after = testing::MeanInterFramePsnr(stabilized, 0.6);
+  // The paper's stabilizer gains 17-19 %; ours must do better.
+  EXPECT_GT(psnr_after, 1.19 * psnr_before);
+  std::cout << GetParam() << ": worst frequency error " << worst << " Hz, jitter " << before << " -> " << after
+            << " deg, PSNR " << psnr_before << " -> " << psnr_after << " dB ("
+            << 100.0 * (psnr_after / psnr_before - 1.0) << " %)\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(Rendered, FlappingSequence,
+                         ::testing::Values("straight_flap6", "straight_flap8", "straight_flap10"));
+
+TEST(RenderedClean, NoFlappingAndNearZeroCorrection) {
+  const SequenceRun& run = Stabilized("straight_clean");
+  ASSERT_FALSE(run.seq.jitter);
+  double max_correction = 0.0;
+  int flapping = 0;
+  for (const auto& frame : run.frames) {
+    flapping += frame.diagnostics.flapping.flapping ? 1 : 0;
+    max_correction = std::max(max_correction, frame.diagnostics.correction_rad.norm() * kRadToDeg);
+  }
+  EXPECT_EQ(flapping, 0);
+  EXPECT_LT(max_correction, 0.1);
+}
+
+TEST(RenderedGeometry, GroundTruthPointLandsWhereTheStabilizedImageShowsIt) {
+  // A scene point seen at pixel p in the REAL frame (from the ground-truth
+  // pose and lens) is found, by patch matching against the plain undistorted
+  // frame, within 1 px of its projection through the virtual camera
+  // (ground-truth pose composed with the correction).
+  const SequenceRun& run = Stabilized("straight_flap8");
+  const auto& camera = *run.seq.camera;
+  const PinholeIntrinsics& K = camera.Intrinsics();
+  double worst = 0.0;
+  int checked = 0;
+  for (const auto& frame : run.frames) {
+    if (frame.index % 25 != 10) continue;
+    // Any 3D point along the ray works for a pure rotation about the centre;
+    // take the ray of an undistorted pixel of the real camera.
+    for (double u : {200.0, 320.0, 440.0}) {
+      for (double v : {120.0, 240.0}) {
+        const Vec3 p_real = K.Unproject(Vec2(u, v)) * 20.0;  // 20 m along the ray.
+        const Vec3 p_w = run.seq.T_w_c[frame.index] * p_real;
+        const SE3 T_w_virtual = run.seq.T_w_c[frame.index] *
+                                MakeSE3(Quat(frame.R_virtual_real.transpose()), Vec3::Zero());
+        const Vec2 predicted = K.Project(T_w_virtual.inverse() * p_w);
+        constexpr int kHalf = 10, kSearch = 3;
+        cv::Mat templ, search;
+        cv::getRectSubPix(run.undistorted[frame.index], cv::Size(2 * kHalf + 1, 2 * kHalf + 1),
+                          cv::Point2f(u, v), templ);
+        cv::getRectSubPix(frame.image, cv::Size(2 * (kHalf + kSearch) + 1, 2 * (kHalf + kSearch) + 1),
+                          cv::Point2f(predicted.x(), predicted.y()), search);
+        cv::Mat score;
+        cv::matchTemplate(search, templ, score, cv::TM_CCOEFF_NORMED);
+        double best_score = 0.0;
+        cv::Point best;
+        cv::minMaxLoc(score, nullptr, &best_score, nullptr, &best);
+        if (best_score < 0.8) continue;  // Textureless patch: nothing to locate.
+        ASSERT_TRUE(best.x > 0 && best.y > 0 && best.x < score.cols - 1 && best.y < score.rows - 1)
+            << "frame " << frame.index << " at " << u << "," << v;
+        auto refine = [&](const cv::Point& a, const cv::Point& c) {
+          const float l = score.at<float>(a), m = score.at<float>(best), r = score.at<float>(c);
+          return 0.5 * (l - r) / (l - 2 * m + r);
+        };
+        const double dx = best.x - kSearch + refine(best - cv::Point(1, 0), best + cv::Point(1, 0));
+        const double dy = best.y - kSearch + refine(best - cv::Point(0, 1), best + cv::Point(0, 1));
+        worst = std::max(worst, std::hypot(dx, dy));
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 30);
+  EXPECT_LT(worst, 1.0);
+}
+
+}  // namespace
+}  // namespace fwslam
