@@ -31,3 +31,11 @@ if(TARGET fw_synth)
   set_tests_properties(test_preprocess_sequences PROPERTIES
     FIXTURES_REQUIRED "seq_straight_clean;seq_straight_flap6;seq_straight_flap8;seq_straight_flap10")
 endif()
+
+if(TARGET fw_stabilize)
+  fwslam_add_gtest(test_fw_stabilize
+    SOURCES test_fw_stabilize.cc
+    LIBS fwslam_preprocess_testing opencv_imgcodecs
+    LABELS preprocess)
+  add_dependencies(test_fw_stabilize fw_stabilize)
+endif()
