@@ -68,4 +68,23 @@ void ReadPreprocessorConfig(SettingsReader& reader, PreprocessorConfig* config) 
   reader.Read("Enhancer.color_balance_lightness_weight", &config->color_balance.lightness_weight, 0.0, 1.0);
 }
 
+std::string DescribePreprocessorConfig(const PreprocessorConfig& config) {
+  const StabilizerConfig& s = config.stabilizer;
+  const ContrastEnhancerConfig& e = config.enhancer;
+  std::ostringstream out;
+  out << "  Stabilizer: enable=" << config.stabilizer_enable << " flow_width=" << s.flow_width_px
+      << " lookahead_frames=" << s.lookahead_frames << " window_s=" << s.path_window_s << " band="
+      << s.flapping.band_low_hz << "-" << s.flapping.band_high_hz << "Hz cutoff_hz=";
+  if (s.cutoff_override_hz > 0) {
+    out << s.cutoff_override_hz;
+  } else {
+    out << "flapping";
+  }
+  out << " max_correction_deg=" << s.max_correction_deg << "\n";
+  out << "  Enhancer: enable=" << config.enhancer_enable << " block_size=" << e.block_size_px
+      << " gain=" << e.gain << " beta=" << e.beta << " guided_radius=" << e.guided_radius_px
+      << " guided_eps=" << e.guided_eps << " color_balance=" << config.color_balance_enable << "\n";
+  return out.str();
+}
+
 }  // namespace fwslam

@@ -64,6 +64,11 @@ TEST(PreprocessSettings, ReadsEveryField) {
   EXPECT_NO_THROW(c.Check());
   // Every key of the fixture was consumed (only the unrelated Camera.fx is unknown).
   EXPECT_EQ(reader.UnknownKeys(), std::vector<std::string>{"Camera.fx"});
+  EXPECT_EQ(DescribePreprocessorConfig(c),
+            "  Stabilizer: enable=0 flow_width=256 lookahead_frames=5 window_s=2.5 band=5-12Hz "
+            "cutoff_hz=7.5 max_correction_deg=6\n"
+            "  Enhancer: enable=0 block_size=41 gain=1.2 beta=2.5 guided_radius=3 guided_eps=0.001 "
+            "color_balance=0\n");
 }
 
 TEST(PreprocessSettings, AbsentKeysKeepDefaultsWithBothStagesOn) {

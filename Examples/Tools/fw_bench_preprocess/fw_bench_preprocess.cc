@@ -2,9 +2,12 @@
 // Per-stage time per frame of the preprocessing front-end (flow, fit, fft,
 // remap, enhance, colour) at 1920x1080 and 640x480 on synthetic jittered
 // frames. Prints figures; not a test. One OpenCV thread by default (the
-// 10 ms / 1080p target is for one core).
+// 10 ms / 1080p target is for one core). Stage times are wall clock (the
+// pipeline's StageTimes); the thread CPU time per frame is printed beside
+// them because on a shared, loaded machine wall time overstates the cost.
 
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <numeric>
 #include <iostream>
@@ -18,6 +21,12 @@
 #include "fwslam/preprocess/preprocessor.h"
 
 namespace {
+
+double ThreadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
 
 struct Options {
   int frames = 120;
@@ -68,7 +77,7 @@ void Bench(int width, int height, const Options& options) {
   fwslam::Preprocessor preprocessor(config, camera, 30.0);
   const cv::Mat texture = Texture(cv::Size(width * 5 / 4, height * 5 / 4));
   fwslam::StageStatistics statistics;
-  std::vector<double> totals;
+  std::vector<double> totals, cpu;
   auto record = [&](const fwslam::PreprocessedFrame& frame) {
     if (frame.index < 5) return;  // Warm-up (allocation, first flow).
     statistics.Add(frame.times);
@@ -81,7 +90,10 @@ void Bench(int width, int height, const Options& options) {
     cv::Mat frame;
     cv::warpAffine(texture, frame, A, cv::Size(width, height), cv::INTER_LINEAR, cv::BORDER_REFLECT);
     if (!options.colour) cv::cvtColor(frame, frame, cv::COLOR_BGR2GRAY);
-    if (auto out = preprocessor.Push(t, frame)) record(*out);
+    const double cpu_start = ThreadCpuMs();
+    auto out = preprocessor.Push(t, frame);
+    if (i >= 5) cpu.push_back(ThreadCpuMs() - cpu_start);
+    if (out) record(*out);
   }
   for (const auto& out : preprocessor.Flush()) record(out);
   std::printf("%dx%d (%s, %d frames, %d thread%s): median ms per frame\n", width, height,
@@ -91,6 +103,7 @@ void Bench(int width, int height, const Options& options) {
     std::printf("  %-8s %7.2f\n", stage.c_str(), statistics.Median(stage));
   std::printf("  %-8s %7.2f  (mean %.2f)\n", "total", fwslam::Median(totals),
               std::accumulate(totals.begin(), totals.end(), 0.0) / totals.size());
+  std::printf("  %-8s %7.2f  (thread CPU time per pushed frame, median)\n", "cpu", fwslam::Median(cpu));
 }
 
 }  // namespace

@@ -36,6 +36,8 @@
 //   Enhancer.color_balance_strength (double, [0, 1]; 0.9)
 //   Enhancer.color_balance_lightness_weight (double, [0, 1]; 0.5)
 
+#include <string>
+
 #include "fwslam/io/settings_reader.h"
 #include "fwslam/preprocess/preprocessor.h"
 
@@ -44,5 +46,9 @@ namespace fwslam {
 /// Reads Stabilizer.* and Enhancer.* into *config, recording every wrong or
 /// out-of-range value in `reader` (the caller throws with ThrowIfErrors()).
 void ReadPreprocessorConfig(SettingsReader& reader, PreprocessorConfig* config);
+
+/// Two indented lines, "  Stabilizer: ..." and "  Enhancer: ...", with the
+/// effective values (for DescribeSettings).
+std::string DescribePreprocessorConfig(const PreprocessorConfig& config);
 
 }  // namespace fwslam
