@@ -26,7 +26,7 @@ fwslam_add_gtest(test_preprocess_parts
 if(TARGET fw_synth)
   fwslam_add_gtest(test_preprocess_sequences
     SOURCES test_rendered_sequences.cc rendered_sequence.cc
-    LIBS fwslam_preprocess fwslam_preprocess_testing opencv_imgcodecs
+    LIBS fwslam_preprocess fwslam_preprocess_testing opencv_imgcodecs opencv_features2d
     LABELS preprocess)
   set_tests_properties(test_preprocess_sequences PROPERTIES
     FIXTURES_REQUIRED "seq_straight_clean;seq_straight_flap6;seq_straight_flap8;seq_straight_flap10")

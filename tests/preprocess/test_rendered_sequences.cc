@@ -5,11 +5,14 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 
+#include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "fwslam/core/error.h"
+#include "fwslam/preprocess/contrast_enhancer.h"
 #include "fwslam/preprocess/video_stabilizer.h"
 #include "rendered_sequence.h"
 #include "synthetic_rotation.h"
@@ -153,6 +156,35 @@ TEST(RenderedGeometry, GroundTruthPointLandsWhereTheStabilizedImageShowsIt) {
   }
   EXPECT_GT(checked, 30);
   EXPECT_LT(worst, 1.0);
+}
+
+TEST(RenderedEnhancer, DarkLowContrastFrameGainsFastCorners) {
+  // A rendered frame under a dark, flat exposure (a quarter of the light).
+  const testing::RenderedSequence seq =
+      testing::LoadRenderedSequence(std::string(FWSLAM_TEST_DATA_DIR) + "/straight_clean");
+  const cv::Mat frame = cv::imread(seq.image_paths[150], cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(frame.empty());
+  cv::Mat dark;
+  frame.convertTo(dark, CV_8U, 0.25, 4.0);
+  const cv::Mat enhanced = ContrastEnhancer({}).EnhanceGrey(dark);
+  auto stats = [](const cv::Mat& grey, int* cells) {
+    std::vector<cv::KeyPoint> keypoints;
+    cv::FAST(grey, keypoints, 20, true);  // ORB-SLAM3's initial FAST threshold.
+    constexpr int kCell = 40;
+    std::set<int> covered;
+    for (const auto& k : keypoints) covered.insert(static_cast<int>(k.pt.y) / kCell * 100 + static_cast<int>(k.pt.x) / kCell);
+    *cells = static_cast<int>(covered.size());
+    return keypoints.size();
+  };
+  int cells_before = 0, cells_after = 0;
+  const size_t before = stats(dark, &cells_before), after = stats(enhanced, &cells_after);
+  const double saturated = static_cast<double>(cv::countNonZero(enhanced == 0) + cv::countNonZero(enhanced == 255)) /
+                           enhanced.total();
+  std::cout << "dark rendered frame: FAST " << before << " -> " << after << ", cells " << cells_before << " -> "
+            << cells_after << ", saturated " << saturated << "\n";
+  EXPECT_GT(after, 3 * before + 50);
+  EXPECT_GT(cells_after, cells_before + 10);
+  EXPECT_LT(saturated, 0.02);
 }
 
 }  // namespace
