@@ -10,6 +10,12 @@
 #include "fwslam/core/error.h"
 
 namespace fwslam {
+namespace {
+// Fewest frames for a spectrum / a segmentation with any meaning.
+constexpr size_t kMinSpectrumFrames = 8;
+constexpr int kMinSegmentationFrames = 4;
+constexpr size_t kMinCrossings = 3;  // Two full periods.
+}  // namespace
 
 void FlappingEstimatorConfig::Check() const {
   if (!(band_low_hz > 0 && band_high_hz > band_low_hz))
@@ -97,7 +103,7 @@ double FlappingEstimator::SpectralPeak(double* amplitude_deg, double* peak_ratio
 
 double FlappingEstimator::SegmentationFrequency() const {
   const int n = static_cast<int>(accelerations_.size());
-  if (n < 4) return 0.0;
+  if (n < kMinSegmentationFrames) return 0.0;
   // Dominant direction: principal axis of the acceleration vectors.
   Vec2 mean = Vec2::Zero();
   for (const Vec2& a : accelerations_) mean += a;
@@ -124,7 +130,7 @@ double FlappingEstimator::SegmentationFrequency() const {
       armed = false;
     }
   }
-  if (crossings.size() < 3) return 0.0;
+  if (crossings.size() < kMinCrossings) return 0.0;
   const double period_frames = (crossings.back() - crossings.front()) / (crossings.size() - 1);
   return fps_ / period_frames;
 }
@@ -132,7 +138,7 @@ double FlappingEstimator::SegmentationFrequency() const {
 FlappingEstimate FlappingEstimator::Estimate() const {
   FlappingEstimate estimate;
   const size_t min_frames = static_cast<size_t>(std::lround(config_.min_window_s * fps_));
-  if (rotations_.size() < std::max<size_t>(min_frames, 8)) return estimate;
+  if (rotations_.size() < std::max(min_frames, kMinSpectrumFrames)) return estimate;
   estimate.ready = true;
   double peak_ratio = 0.0;
   estimate.spectral_hz = SpectralPeak(&estimate.amplitude_deg, &peak_ratio);

@@ -9,10 +9,16 @@
 namespace fwslam {
 namespace {
 
+// Shorter windows are returned unfiltered (no spectrum to speak of).
+constexpr int kMinFilterFrames = 4;
+// Fewest samples for a quadratic / linear trend fit.
+constexpr int kMinQuadraticFrames = 6;
+constexpr int kMinLinearFrames = 2;
+
 // Least-squares quadratic trend c0 + c1*s + c2*s^2 of one component, s in [-1, 1].
 Eigen::Vector3d FitQuadratic(const std::vector<Vec3>& path, int axis) {
   const int n = static_cast<int>(path.size());
-  const int degree = n >= 6 ? 2 : (n >= 2 ? 1 : 0);
+  const int degree = n >= kMinQuadraticFrames ? 2 : (n >= kMinLinearFrames ? 1 : 0);
   Eigen::MatrixXd A(n, 3);
   Eigen::VectorXd b(n);
   for (int i = 0; i < n; ++i) {
@@ -36,7 +42,7 @@ Vec3 FilterPathAt(const std::vector<Vec3>& path, int index, double fps, double c
   if (!(fps > 0 && cutoff_hz > 0 && mean_period_s >= 0))
     throw Error("FilterPathAt: fps and cutoff must be positive, mean period non-negative");
   const double s_index = n > 1 ? 2.0 * index / (n - 1) - 1.0 : 0.0;
-  if (n < 4) return path[index];
+  if (n < kMinFilterFrames) return path[index];
   const int size = 2 * n;  // Even mirror extension.
   // Transfer function on the DFT grid of the extended signal.
   std::vector<double> H(size);

@@ -5,6 +5,9 @@
 #include "fwslam/core/error.h"
 
 namespace fwslam {
+namespace {
+constexpr double kConvergedRad = 1e-10;  // Update below which Gauss-Newton stops, radians.
+}  // namespace
 
 void RotationFitConfig::Check() const {
   if (!(huber_px > 0)) throw Error("RotationFitConfig: huber_px must be positive");
@@ -45,7 +48,7 @@ RotationFitResult FitRotation(const std::vector<Vec3>& rays_prev, const std::vec
     const Vec3 delta = H.ldlt().solve(-g);
     if (!delta.allFinite()) return result;
     R = ExpSO3(delta) * R;
-    if (delta.norm() < 1e-10) break;
+    if (delta.norm() < kConvergedRad) break;
   }
   double sum_sq = 0.0;
   int inliers = 0;

@@ -13,6 +13,8 @@ namespace fwslam {
 namespace {
 
 constexpr double kDegToRad = CV_PI / 180.0;
+constexpr int kMinFlowHeightPx = 8;      // Keeps extreme aspect ratios usable by Farneback.
+constexpr int kMinPathWindowFrames = 4;  // Path filter window floor (very low fps).
 
 // Bilinear sample of a CV_32FC2 flow field; false outside it.
 bool SampleFlow(const cv::Mat& flow, const cv::Point2f& p, cv::Point2f* out) {
@@ -61,7 +63,7 @@ VideoStabilizer::VideoStabilizer(const StabilizerConfig& config, const CameraMod
   if (!(fps > 0)) throw Error("VideoStabilizer: fps must be positive");
   const int flow_width = std::min(config_.flow_width_px, camera.width);
   flow_scale_ = static_cast<double>(flow_width) / camera.width;
-  flow_size_ = cv::Size(flow_width, std::max(8, static_cast<int>(std::lround(camera.height * flow_scale_))));
+  flow_size_ = cv::Size(flow_width, std::max(kMinFlowHeightPx, static_cast<int>(std::lround(camera.height * flow_scale_))));
   cv::createHanningWindow(hann_, flow_size_, CV_32F);
   for (int j = 0; j < config_.grid_rows; ++j) {
     for (int i = 0; i < config_.grid_cols; ++i) {
@@ -216,7 +218,7 @@ StabilizedFrame VideoStabilizer::Output(Pending frame) {
   // The window: path_window_s of orientations ending at the newest frame,
   // expressed relative to frame t so the components stay small and additive.
   const int newest = first_orientation_index_ + static_cast<int>(orientations_.size()) - 1;
-  const int window = std::max(4, static_cast<int>(std::lround(config_.path_window_s * fps_)));
+  const int window = std::max(kMinPathWindowFrames, static_cast<int>(std::lround(config_.path_window_s * fps_)));
   const int first = std::max(first_orientation_index_, newest - window + 1);
   const Mat3 R_t_w_inverse = OrientationOf(frame.index).transpose();
   std::vector<Vec3> path;

@@ -10,6 +10,12 @@
 #include "fwslam/core/error.h"
 
 namespace fwslam {
+namespace {
+// Map value for rays that miss the real image, pixels: far outside it, yet
+// small enough for the fixed-point arithmetic below.
+constexpr double kFarOutsidePx = 1e4;
+constexpr double kMinRayDepth = 1e-9;  // Rays at or behind the real camera plane have no pixel.
+}  // namespace
 
 void VirtualCameraWarperConfig::Check() const {
   if (grid_step_px < 1) throw Error("VirtualCameraWarperConfig: grid_step_px must be >= 1");
@@ -37,10 +43,12 @@ void VirtualCameraWarper::GridMaps(const Mat3& R_real_virtual, cv::Mat* grid_x, 
   for (int j = 0; j < grid_rows_; ++j) {
     for (int i = 0; i < grid_cols_; ++i) {
       const Vec3 ray = H * Vec3(i * step, j * step, 1.0);
-      Vec2 px(-1e4, -1e4);  // Behind the real camera: far outside the image.
-      if (ray.z() > 1e-9) px = camera_->Project(ray);
-      grid_x->at<float>(j, i) = static_cast<float>(std::clamp(px.x(), -1e4, 1e4 + camera_->width));
-      grid_y->at<float>(j, i) = static_cast<float>(std::clamp(px.y(), -1e4, 1e4 + camera_->height));
+      Vec2 px(-kFarOutsidePx, -kFarOutsidePx);
+      if (ray.z() > kMinRayDepth) px = camera_->Project(ray);
+      grid_x->at<float>(j, i) =
+          static_cast<float>(std::clamp(px.x(), -kFarOutsidePx, kFarOutsidePx + camera_->width));
+      grid_y->at<float>(j, i) =
+          static_cast<float>(std::clamp(px.y(), -kFarOutsidePx, kFarOutsidePx + camera_->height));
     }
   }
 }
@@ -109,7 +117,7 @@ void VirtualCameraWarper::BuildFixedPointMaps(const Mat3& R_real_virtual, cv::Ma
   constexpr int kBits = cv::INTER_BITS;
   constexpr int kMask = cv::INTER_TAB_SIZE - 1;
   constexpr float kScale = static_cast<float>(cv::INTER_TAB_SIZE);
-  constexpr float kOffset = 16384.0f;
+  constexpr float kOffset = 16384.0f;  // > kFarOutsidePx + any image side, a power of two.
   constexpr int kOffsetFixed = 16384 * cv::INTER_TAB_SIZE;
   const int width = camera_->width;
   Interpolate(grid_x, grid_y, mask, [&](int v, const float* xs, const float* ys) {
