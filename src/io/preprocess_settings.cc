@@ -25,6 +25,7 @@ void ReadPreprocessorConfig(SettingsReader& reader, PreprocessorConfig* config) 
   reader.Read("Stabilizer.enable", &config->stabilizer_enable);
   reader.Read("Stabilizer.flow_width", &s.flow_width_px, 32, 4096);
   reader.Read("Stabilizer.flow_global_init", &s.flow_global_init);
+  reader.Read("Stabilizer.flow_normalize_exposure", &s.flow_normalize_exposure);
   reader.Read("Stabilizer.flow_levels", &s.flow_levels, 1, 8);
   reader.Read("Stabilizer.flow_window", &s.flow_window_px, 3, 63);
   reader.Read("Stabilizer.flow_iterations", &s.flow_iterations, 1, 20);

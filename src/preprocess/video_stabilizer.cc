@@ -13,6 +13,10 @@ namespace fwslam {
 namespace {
 
 constexpr double kDegToRad = CV_PI / 180.0;
+// Grey-level mean and std the flow image is normalised to (mid-grey, wide
+// but rarely clipped).
+constexpr double kFlowTargetMean = 128.0;
+constexpr double kFlowTargetStd = 40.0;
 constexpr int kMinFlowHeightPx = 8;      // Keeps extreme aspect ratios usable by Farneback.
 constexpr int kMinPathWindowFrames = 4;  // Path filter window floor (very low fps).
 
@@ -87,6 +91,17 @@ void VideoStabilizer::MeasureMotion(const cv::Mat& grey, Pending* frame) {
   Timer timer;
   cv::Mat small;
   cv::resize(grey, small, flow_size_, 0, 0, cv::INTER_AREA);
+  if (config_.flow_normalize_exposure) {
+    // Farneback assumes constant brightness; outdoor exposure drifts and jumps
+    // between frames would read as motion. A global gain/offset to a fixed
+    // mean and std removes them (local shadows remain).
+    cv::Scalar mean, std;
+    cv::meanStdDev(small, mean, std);
+    if (std[0] > 0) {
+      const double gain = kFlowTargetStd / std[0];
+      small.convertTo(small, CV_8U, gain, kFlowTargetMean - gain * mean[0]);
+    }
+  }
   if (previous_small_.empty()) {
     previous_small_ = small;
     orientations_.push_back(Mat3::Identity());

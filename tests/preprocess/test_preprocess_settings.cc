@@ -26,6 +26,7 @@ TEST(PreprocessSettings, ReadsEveryField) {
   EXPECT_FALSE(c.stabilizer_enable);
   EXPECT_EQ(s.flow_width_px, 256);
   EXPECT_FALSE(s.flow_global_init);
+  EXPECT_FALSE(s.flow_normalize_exposure);
   EXPECT_EQ(s.flow_levels, 5);
   EXPECT_EQ(s.flow_window_px, 21);
   EXPECT_EQ(s.flow_iterations, 4);

@@ -42,6 +42,7 @@ struct StabilizerConfig {
   int flow_width_px = 320;          ///< Width of the downscaled grey image the flow runs on, pixels.
   // Farneback parameters (cv::calcOpticalFlowFarneback), at the flow resolution.
   double flow_pyramid_scale = 0.5;  ///< Scale between pyramid levels.
+  bool flow_normalize_exposure = true; ///< Normalise each flow image's mean and std (exposure changes).
   bool flow_global_init = true;     ///< Start Farneback from a phase-correlation global shift.
   int flow_levels = 3;              ///< Pyramid levels (after the global initialisation).
   int flow_window_px = 15;          ///< Averaging window, pixels.

@@ -4,6 +4,7 @@ Camera.fx: 500.0
 Stabilizer.enable: 0
 Stabilizer.flow_width: 256
 Stabilizer.flow_global_init: false
+Stabilizer.flow_normalize_exposure: 0
 Stabilizer.flow_levels: 5
 Stabilizer.flow_window: 21
 Stabilizer.flow_iterations: 4
