@@ -31,6 +31,7 @@ void ReadPreprocessorConfig(SettingsReader& reader, PreprocessorConfig* config) 
   reader.Read("Stabilizer.flow_iterations", &s.flow_iterations, 1, 20);
   reader.Read("Stabilizer.grid_cols", &s.grid_cols, 3, 200);
   reader.Read("Stabilizer.grid_rows", &s.grid_rows, 3, 200);
+  reader.Read("Stabilizer.min_texture", &s.min_texture, 0.0, 255.0);
   ReadPositive(reader, "Stabilizer.huber_px", &s.fit.huber_px, 100.0);
   reader.Read("Stabilizer.lookahead_frames", &s.lookahead_frames, 0, 60);
   reader.Read("Stabilizer.window_s", &s.path_window_s, 0.2, 30.0);

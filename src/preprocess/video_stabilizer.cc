@@ -33,6 +33,32 @@ bool SampleFlow(const cv::Mat& flow, const cv::Point2f& p, cv::Point2f* out) {
   return true;
 }
 
+// Smallest eigenvalue of the structure tensor (mean over a square window of
+// half-size `radius`) at p: the gradient energy along the weakest direction,
+// grey levels^2 per pixel. Flow there is only trustworthy when it is large.
+double MinTextureEigenvalue(const cv::Mat& image, const cv::Point2f& p, int radius) {
+  const int cx = cvRound(p.x), cy = cvRound(p.y);
+  double xx = 0, yy = 0, xy = 0;
+  int n = 0;
+  for (int y = std::max(1, cy - radius); y <= std::min(image.rows - 2, cy + radius); ++y) {
+    const uchar* row = image.ptr<uchar>(y);
+    const uchar* up = image.ptr<uchar>(y - 1);
+    const uchar* down = image.ptr<uchar>(y + 1);
+    for (int x = std::max(1, cx - radius); x <= std::min(image.cols - 2, cx + radius); ++x) {
+      const double gx = 0.5 * (row[x + 1] - row[x - 1]), gy = 0.5 * (down[x] - up[x]);
+      xx += gx * gx;
+      yy += gy * gy;
+      xy += gx * gy;
+      ++n;
+    }
+  }
+  if (n == 0) return 0.0;
+  xx /= n;
+  yy /= n;
+  xy /= n;
+  return 0.5 * (xx + yy) - std::sqrt(0.25 * (xx - yy) * (xx - yy) + xy * xy);
+}
+
 }  // namespace
 
 void StabilizerConfig::Check() const {
@@ -44,6 +70,7 @@ void StabilizerConfig::Check() const {
   if (flow_poly_n != 5 && flow_poly_n != 7) throw Error("StabilizerConfig: flow_poly_n must be 5 or 7");
   if (!(flow_poly_sigma > 0)) throw Error("StabilizerConfig: flow_poly_sigma must be positive");
   if (grid_cols < 3 || grid_rows < 3) throw Error("StabilizerConfig: grid must be at least 3x3");
+  if (!(min_texture >= 0)) throw Error("StabilizerConfig: min_texture must be >= 0");
   if (!(grid_margin >= 0 && grid_margin < 0.45)) throw Error("StabilizerConfig: grid_margin must be in [0, 0.45)");
   if (lookahead_frames < 0) throw Error("StabilizerConfig: lookahead_frames must be >= 0");
   if (!(path_window_s > 0)) throw Error("StabilizerConfig: path_window_s must be positive");
@@ -126,7 +153,6 @@ void VideoStabilizer::MeasureMotion(const cv::Mat& grey, Pending* frame) {
   cv::calcOpticalFlowFarneback(previous_small_, small, flow, config_.flow_pyramid_scale, config_.flow_levels,
                                config_.flow_window_px, config_.flow_iterations, config_.flow_poly_n,
                                config_.flow_poly_sigma, flags);
-  previous_small_ = small;
   // d(t), Eq. 3, averaged over the image, in full-resolution pixels.
   double sum_magnitude = 0.0;
   for (int v = 0; v < flow.rows; ++v) {
@@ -146,7 +172,11 @@ void VideoStabilizer::MeasureMotion(const cv::Mat& grey, Pending* frame) {
     if (!SampleFlow(flow, grid_[i], &u)) continue;
     const cv::Point2f q = grid_[i] + u;
     moved[i] = q;
-    moved_valid[i] = q.x >= 0 && q.y >= 0 && q.x <= flow.cols - 1 && q.y <= flow.rows - 1;
+    // Textureless samples (sky, haze, blur) carry no motion, and Farneback
+    // fills them with ~zero flow that would pull the fit toward no rotation.
+    const double texture = MinTextureEigenvalue(previous_small_, grid_[i], config_.flow_window_px / 2);
+    moved_valid[i] = q.x >= 0 && q.y >= 0 && q.x <= flow.cols - 1 && q.y <= flow.rows - 1 &&
+                     texture >= config_.min_texture * config_.min_texture;
     if (!moved_valid[i]) continue;
     rays_prev.push_back(grid_rays_[i]);
     rays_curr.push_back(camera_->Unproject(Vec2((q.x + 0.5) / flow_scale_ - 0.5, (q.y + 0.5) / flow_scale_ - 0.5)));
@@ -184,6 +214,7 @@ void VideoStabilizer::MeasureMotion(const cv::Mat& grey, Pending* frame) {
       estimator_.PushAcceleration(sum_vector / count);
     }
   }
+  previous_small_ = small;
   tracked_ = moved;
   tracked_valid_ = moved_valid;
   have_tracked_ = true;

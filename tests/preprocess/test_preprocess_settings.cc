@@ -32,6 +32,7 @@ TEST(PreprocessSettings, ReadsEveryField) {
   EXPECT_EQ(s.flow_iterations, 4);
   EXPECT_EQ(s.grid_cols, 30);
   EXPECT_EQ(s.grid_rows, 17);
+  EXPECT_DOUBLE_EQ(s.min_texture, 3.5);
   EXPECT_DOUBLE_EQ(s.fit.huber_px, 1.5);
   EXPECT_EQ(s.lookahead_frames, 5);
   EXPECT_DOUBLE_EQ(s.path_window_s, 2.5);

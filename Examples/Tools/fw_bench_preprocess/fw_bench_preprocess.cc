@@ -1,4 +1,4 @@
-// fw_bench_preprocess [--frames N] [--threads T] [--colour]
+// fw_bench_preprocess [--frames N] [--threads T] [--colour] [--flow-width W]
 // Per-stage time per frame of the preprocessing front-end (flow, fit, fft,
 // remap, enhance, colour) at 1920x1080 and 640x480 on synthetic jittered
 // frames. Prints figures; not a test. One OpenCV thread by default (the
@@ -32,6 +32,7 @@ struct Options {
   int frames = 120;
   int threads = 1;
   bool colour = false;
+  int flow_width = 0;  // 0: the StabilizerConfig default.
 };
 
 Options Parse(int argc, char** argv) {
@@ -42,11 +43,13 @@ Options Parse(int argc, char** argv) {
       options.frames = std::stoi(argv[++i]);
     } else if (arg == "--threads" && i + 1 < argc) {
       options.threads = std::stoi(argv[++i]);
+    } else if (arg == "--flow-width" && i + 1 < argc) {
+      options.flow_width = std::stoi(argv[++i]);
     } else if (arg == "--colour") {
       options.colour = true;
     } else {
       throw fwslam::Error("fw_bench_preprocess: unknown argument '" + arg +
-                          "' (usage: fw_bench_preprocess [--frames N] [--threads T] [--colour])");
+                          "' (usage: fw_bench_preprocess [--frames N] [--threads T] [--colour] [--flow-width W])");
     }
   }
   if (options.frames < 10) throw fwslam::Error("fw_bench_preprocess: --frames must be >= 10");
@@ -74,6 +77,7 @@ void Bench(int width, int height, const Options& options) {
                                      width, height);
   fwslam::PreprocessorConfig config;
   config.keep_colour = options.colour;
+  if (options.flow_width > 0) config.stabilizer.flow_width_px = options.flow_width;
   fwslam::Preprocessor preprocessor(config, camera, 30.0);
   const cv::Mat texture = Texture(cv::Size(width * 5 / 4, height * 5 / 4));
   fwslam::StageStatistics statistics;
@@ -96,9 +100,9 @@ void Bench(int width, int height, const Options& options) {
     if (out) record(*out);
   }
   for (const auto& out : preprocessor.Flush()) record(out);
-  std::printf("%dx%d (%s, %d frames, %d thread%s): median ms per frame\n", width, height,
-              options.colour ? "colour" : "grey", options.frames, options.threads,
-              options.threads == 1 ? "" : "s");
+  std::printf("%dx%d (%s, flow %d px wide, %d frames, %d thread%s): median ms per frame\n", width, height,
+              options.colour ? "colour" : "grey", config.stabilizer.flow_width_px, options.frames,
+              options.threads, options.threads == 1 ? "" : "s");
   for (const std::string& stage : statistics.Stages())
     std::printf("  %-8s %7.2f\n", stage.c_str(), statistics.Median(stage));
   std::printf("  %-8s %7.2f  (mean %.2f)\n", "total", fwslam::Median(totals),

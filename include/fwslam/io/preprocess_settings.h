@@ -11,6 +11,7 @@
 //   Stabilizer.flow_levels (int, [1, 8]; 3)     Stabilizer.flow_window (int px, [3, 63]; 15)
 //   Stabilizer.flow_iterations (int, [1, 20]; 3)
 //   Stabilizer.grid_cols, Stabilizer.grid_rows (int, [3, 200]; 24, 14)
+//   Stabilizer.min_texture (double grey levels/px, [0, 255]; 2)
 //   Stabilizer.huber_px (double px, (0, 100]; 1.0)
 //   Stabilizer.lookahead_frames (int, [0, 60]; 3)
 //   Stabilizer.window_s (double s, [0.2, 30]; 2.0)         path filter window

@@ -51,6 +51,8 @@ struct StabilizerConfig {
   double flow_poly_sigma = 1.1;     ///< Gaussian sigma of the polynomial expansion.
   int grid_cols = 24;               ///< Flow samples across (rotation fit and a(t)).
   int grid_rows = 14;               ///< Flow samples down.
+  double min_texture = 2.0;         ///< Samples need this RMS gradient along their weakest direction
+                                    ///< (grey levels/pixel at flow resolution, exposure-normalised).
   double grid_margin = 0.05;        ///< Samples kept this fraction of the size away from the border.
   int lookahead_frames = 3;         ///< Frames of delay; 0 = causal. Half a flapping period suffices.
   double path_window_s = 2.0;       ///< Sliding window of the path filter, seconds.

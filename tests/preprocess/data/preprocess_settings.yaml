@@ -10,6 +10,7 @@ Stabilizer.flow_window: 21
 Stabilizer.flow_iterations: 4
 Stabilizer.grid_cols: 30
 Stabilizer.grid_rows: 17
+Stabilizer.min_texture: 3.5
 Stabilizer.huber_px: 1.5
 Stabilizer.lookahead_frames: 5
 Stabilizer.window_s: 2.5
