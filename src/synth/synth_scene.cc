@@ -23,6 +23,7 @@ constexpr double kFoliageTexelM = 0.035;
 constexpr double kBarkTexelM = 0.02;
 constexpr double kPoleTexelM = 0.02;
 constexpr int kFacadeVariants = 6, kRoofVariants = 4, kFoliageVariants = 3;
+constexpr double kGableFraction = 0.4;     // Share of buildings with a pitched roof.
 constexpr double kMarkerClearanceM = 4.0;  // No object within this distance of a test marker, m.
 constexpr double kCloudShadowDepth = 0.45;  // Darkest cloud shadow removes this fraction of light.
 constexpr int kCloudTexels = 256;          // Period of the cloud field, texels.
@@ -47,6 +48,44 @@ void AddQuadWall(const Vec3& top_left, const Vec3& right, const Vec3& normal, do
   face.texture_offset = offset;
   face.shade = Shade(normal);
   object->faces.push_back(face);
+}
+
+// A convex planar polygon given counter-clockwise as seen from outside; the
+// face frame (and so the texture direction) starts at its first edge.
+void AddPolygon(const std::vector<Vec3>& points, int texture, const Vec2& offset, SceneObject* object) {
+  SceneFace face;
+  face.origin = points[0];
+  face.u_axis = (points[1] - points[0]).normalized();
+  face.normal = (points[1] - points[0]).cross(points[2] - points[0]).normalized();
+  face.v_axis = face.normal.cross(face.u_axis);
+  for (const Vec3& p : points) face.polygon.emplace_back((p - face.origin).dot(face.u_axis), (p - face.origin).dot(face.v_axis));
+  face.texture = texture;
+  face.texture_offset = offset;
+  face.shade = Shade(face.normal);
+  object->faces.push_back(face);
+}
+
+// A tree crown: a regular n-gon frustum widening from r0 (at z0) to r1 (at
+// z1), then a straight part up to z2 and a pyramid cap `apex` high.
+void AddCrown(const Vec2& c, double r0, double r1, int n, double angle, double z0, double z1, double z2, double apex,
+              int texture, SynthRandom* random, SceneObject* object) {
+  auto ring = [&](double r, double z) {
+    std::vector<Vec3> points(n);
+    for (int k = 0; k < n; ++k) {
+      const double a = angle + 2 * kPi * k / n;
+      points[k] = Vec3(c.x() + r * std::cos(a), c.y() + r * std::sin(a), z);
+    }
+    return points;
+  };
+  const std::vector<Vec3> bottom = ring(r0, z0), middle = ring(r1, z1), top = ring(r1, z2);
+  const Vec3 tip(c.x(), c.y(), z2 + apex);
+  for (int k = 0; k < n; ++k) {
+    const int k1 = (k + 1) % n;
+    const Vec2 offset(random->Uniform(0, 8), random->Uniform(0, 8));
+    AddPolygon({bottom[k], bottom[k1], middle[k1], middle[k]}, texture, offset, object);
+    AddPolygon({middle[k], middle[k1], top[k1], top[k]}, texture, offset, object);
+    AddPolygon({top[k], top[k1], tip}, texture, offset, object);
+  }
 }
 
 // A vertical prism with a regular n-gon (radius r, first vertex at `angle`)
@@ -126,8 +165,22 @@ MipTexture MakeMipTexture(const cv::Mat& level0, double texel_m) {
 
 SynthScene::SynthScene(const SynthOptions& options, const SynthTrajectory& trajectory) {
   options.Check();
-  BuildGround(options, trajectory);
-  BuildObjects(options, trajectory);
+  // Ground extent: the path's bounding box plus the margin.
+  Vec2 lo, hi;
+  trajectory.HorizontalBounds(&lo, &hi);
+  lo -= Vec2::Constant(options.ground_margin_m);
+  hi += Vec2::Constant(options.ground_margin_m);
+  ground_origin_ = lo;
+  ground_size_ = cv::Size(static_cast<int>(std::ceil((hi.x() - lo.x()) / options.ground_texel_m)) + 1,
+                          static_cast<int>(std::ceil((hi.y() - lo.y()) / options.ground_texel_m)) + 1);
+  std::vector<cv::Mat> photos;
+  for (const std::string& path : options.textures) {
+    photos.push_back(cv::imread(path, cv::IMREAD_COLOR));
+    if (photos.back().empty()) throw Error("fw_synth options: cannot read texture '" + path + "'");
+  }
+  // Objects first: their sun shadows are baked into the ground texture.
+  BuildObjects(options, photos);
+  BuildGround(options, photos);
   if (options.illumination != "none") {
     SynthRandom random(options.seed, kCloudStream);
     // Periodic noise: a tiled random grid resized by an integer factor is periodic.
@@ -143,7 +196,7 @@ SynthScene::SynthScene(const SynthOptions& options, const SynthTrajectory& traje
     for (int y = 0; y < kCloudTexels; ++y) {
       for (int x = 0; x < kCloudTexels; ++x) {
         const float v = field.at<float>(y, x);
-        const float s = std::clamp((v - 0.1f) / 0.35f, 0.0f, 1.0f);
+        const float s = std::clamp((v - 0.1f) / 0.2f, 0.0f, 1.0f);  // soft-edged shadow from noise > 0.1
         clouds_.at<float>(y, x) = static_cast<float>(kCloudShadowDepth) * s * s * (3 - 2 * s);
       }
     }
@@ -152,23 +205,13 @@ SynthScene::SynthScene(const SynthOptions& options, const SynthTrajectory& traje
   }
 }
 
-void SynthScene::BuildGround(const SynthOptions& options, const SynthTrajectory& trajectory) {
-  Vec2 lo, hi;
-  trajectory.HorizontalBounds(&lo, &hi);
-  lo -= Vec2::Constant(options.ground_margin_m);
-  hi += Vec2::Constant(options.ground_margin_m);
+void SynthScene::BuildGround(const SynthOptions& options, const std::vector<cv::Mat>& photos) {
   const double texel = options.ground_texel_m;
-  const cv::Size size(static_cast<int>(std::ceil((hi.x() - lo.x()) / texel)) + 1,
-                      static_cast<int>(std::ceil((hi.y() - lo.y()) / texel)) + 1);
-  ground_origin_ = lo;
-  std::vector<cv::Mat> photos;
-  for (const std::string& path : options.textures) {
-    cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
-    if (image.empty()) throw Error("fw_synth options: cannot read texture '" + path + "'");
-    photos.push_back(image);
-  }
+  const cv::Size size = ground_size_;
+  const Vec2 lo = ground_origin_;
   SynthRandom random(options.seed, kGroundStream);
   cv::Mat level0 = MakeGroundTexture(size, texel, photos, &random);
+  BakeShadows(&level0, texel);
   for (const SynthMarker& marker : options.markers) {
     if (marker.center_w.z() != 0.0 || marker.normal_w.normalized() != Vec3::UnitZ()) continue;
     constexpr int kShift = 8;
@@ -181,11 +224,52 @@ void SynthScene::BuildGround(const SynthOptions& options, const SynthTrajectory&
   ground_ = MakeMipTexture(level0, texel);
 }
 
-void SynthScene::BuildObjects(const SynthOptions& options, const SynthTrajectory& trajectory) {
+void SynthScene::BakeShadows(cv::Mat* ground, double texel) const {
+  // Each object's shadow: the convex hull of its vertices projected along the
+  // sun direction onto z = 0, darkened to the ambient share with a soft edge.
+  constexpr double kPenumbraTexels = 1.5;  // Gaussian sigma of the shadow edge.
+  const double lit = Shade(Vec3::UnitZ()), ambient = Shade(-Vec3::UnitZ());
+  const float keep = static_cast<float>(ambient / lit);
+  std::vector<cv::Point2f> projected;
+  std::vector<cv::Point2f> hull;
+  for (const SceneObject& object : objects_) {
+    projected.clear();
+    for (const SceneFace& f : object.faces) {
+      for (const Vec2& q : f.polygon) {
+        const Vec3 p = f.origin + f.u_axis * q.x() + f.v_axis * q.y();
+        const Vec3 s = p - kSunDirection * (p.z() / kSunDirection.z());
+        projected.emplace_back(static_cast<float>((s.x() - ground_origin_.x()) / texel),
+                               static_cast<float>((s.y() - ground_origin_.y()) / texel));
+      }
+    }
+    if (object.faces.size() == 1) continue;  // test markers cast none
+    cv::convexHull(projected, hull);
+    const int pad = static_cast<int>(4 * kPenumbraTexels) + 2;
+    const cv::Rect box = (cv::boundingRect(hull) + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) &
+                         cv::Rect(0, 0, ground->cols, ground->rows);
+    if (box.empty()) continue;
+    cv::Mat mask(box.size(), CV_8U, cv::Scalar(0));
+    std::vector<cv::Point> fixed;
+    for (const cv::Point2f& p : hull) {
+      fixed.emplace_back(static_cast<int>(std::lround((p.x - box.x) * 16)), static_cast<int>(std::lround((p.y - box.y) * 16)));
+    }
+    cv::fillConvexPoly(mask, fixed.data(), static_cast<int>(fixed.size()), cv::Scalar(255), cv::LINE_AA, 4);
+    cv::GaussianBlur(mask, mask, cv::Size(), kPenumbraTexels);
+    for (int y = 0; y < box.height; ++y) {
+      const uchar* m = mask.ptr<uchar>(y);
+      cv::Vec3b* g = ground->ptr<cv::Vec3b>(box.y + y) + box.x;
+      for (int x = 0; x < box.width; ++x) {
+        if (m[x] == 0) continue;
+        const float k = 1.0f - (1.0f - keep) * m[x] * (1.0f / 255.0f);
+        for (int c = 0; c < 3; ++c) g[x][c] = cv::saturate_cast<uchar>(g[x][c] * k);
+      }
+    }
+  }
+}
+
+void SynthScene::BuildObjects(const SynthOptions& options, const std::vector<cv::Mat>& photos) {
   SynthRandom tex_random(options.seed, kTextureStream);
   TextureIds ids;
-  std::vector<cv::Mat> photos;
-  for (const std::string& path : options.textures) photos.push_back(cv::imread(path, cv::IMREAD_COLOR));
   ids.facade = static_cast<int>(textures_.size());
   for (int i = 0; i < kFacadeVariants; ++i) {
     if (!photos.empty() && i % 2 == 1) {
@@ -212,7 +296,7 @@ void SynthScene::BuildObjects(const SynthOptions& options, const SynthTrajectory
   // Objects: rejection sampling over the textured ground, no overlaps.
   SynthRandom random(options.seed, kObjectStream);
   const Vec2 lo = ground_origin_ + Vec2::Constant(5.0);
-  const Vec2 hi = ground_origin_ + Vec2(ground_.levels[0].cols, ground_.levels[0].rows) * ground_.texel_m -
+  const Vec2 hi = ground_origin_ + Vec2(ground_size_.width, ground_size_.height) * options.ground_texel_m -
                   Vec2::Constant(5.0);
   const double area = (hi - lo).prod();
   const double max_height = options.altitude_m - options.altitude_wave_m - options.object_clearance_m;
@@ -233,14 +317,15 @@ void SynthScene::BuildObjects(const SynthOptions& options, const SynthTrajectory
     occupied[{cx, cy}].push_back({c, r});
     return true;
   };
-  (void)trajectory;
   const int buildings = static_cast<int>(options.building_density * area / 1000.0);
   const int trees = static_cast<int>(options.tree_density * area / 1000.0);
   const int poles = static_cast<int>(options.pole_density * area / 1000.0);
   for (int i = 0; i < buildings; ++i) {
     const Vec2 c(random.Uniform(lo.x(), hi.x()), random.Uniform(lo.y(), hi.y()));
     const double w = random.Uniform(6, 22), d = random.Uniform(6, 16);
-    const double h = std::min(max_height, random.Uniform(4, 16)), yaw = random.Uniform(0, kPi);
+    const bool gable = random.Uniform() < kGableFraction;
+    const double ridge = gable ? random.Uniform(0.2, 0.4) * std::min(w, d) : 0.0;
+    const double h = std::min(max_height - ridge, random.Uniform(4, 16)), yaw = random.Uniform(0, kPi);
     const int wall = ids.facade + random.Int(0, kFacadeVariants - 1), roof = ids.roof + random.Int(0, kRoofVariants - 1);
     if (!fits(c, 0.5 * std::hypot(w, d))) continue;
     SceneObject object;
@@ -257,16 +342,31 @@ void SynthScene::BuildObjects(const SynthOptions& options, const SynthTrajectory
       AddQuadWall(corners[k] + Vec3(0, 0, h), right, normal, len, h, wall,
                   Vec2(random.Uniform(0, 12), random.Uniform(0, 3)), &object);
     }
-    SceneFace top;
-    top.origin = corners[0] + Vec3(0, 0, h);
-    top.u_axis = ax;
-    top.v_axis = ay;
-    top.normal = Vec3::UnitZ();
-    top.polygon = {{0, 0}, {w, 0}, {w, d}, {0, d}};
-    top.texture = roof;
-    top.texture_offset = Vec2(random.Uniform(0, 8), random.Uniform(0, 8));
-    top.shade = Shade(top.normal);
-    object.faces.push_back(top);
+    const Vec3 up(0, 0, h);
+    if (gable) {
+      // Ridge along the longer side, gable ends in the wall texture.
+      const int s0 = w >= d ? 0 : 1;
+      Vec3 q[4];
+      for (int k = 0; k < 4; ++k) q[k] = corners[(s0 + k) % 4] + up;
+      const Vec3 ridge_up(0, 0, ridge);
+      const Vec3 r0 = 0.5 * (q[0] + q[3]) + ridge_up, r1 = 0.5 * (q[1] + q[2]) + ridge_up;
+      const Vec2 offset(random.Uniform(0, 8), random.Uniform(0, 8));
+      AddPolygon({q[0], q[1], r1, r0}, roof, offset, &object);
+      AddPolygon({q[2], q[3], r0, r1}, roof, offset, &object);
+      AddPolygon({q[3], q[0], r0}, wall, offset, &object);
+      AddPolygon({q[1], q[2], r1}, wall, offset, &object);
+    } else {
+      SceneFace top;
+      top.origin = corners[0] + up;
+      top.u_axis = ax;
+      top.v_axis = ay;
+      top.normal = Vec3::UnitZ();
+      top.polygon = {{0, 0}, {w, 0}, {w, d}, {0, d}};
+      top.texture = roof;
+      top.texture_offset = Vec2(random.Uniform(0, 8), random.Uniform(0, 8));
+      top.shade = Shade(top.normal);
+      object.faces.push_back(top);
+    }
     FinishBounds(&object);
     objects_.push_back(object);
   }
@@ -279,7 +379,8 @@ void SynthScene::BuildObjects(const SynthOptions& options, const SynthTrajectory
     if (crown_h <= 0.5 || !fits(c, crown_r)) continue;
     SceneObject object;
     AddPrism(c, 0.22, 4, angle, 0.0, trunk_h, 0.0, ids.bark, ids.bark, &random, &object);
-    AddPrism(c, crown_r, 6, angle, trunk_h, trunk_h + crown_h, 0.6 * crown_r, foliage, foliage, &random, &object);
+    AddCrown(c, 0.55 * crown_r, crown_r, 6, angle, trunk_h, trunk_h + 0.35 * crown_h, trunk_h + crown_h, 0.6 * crown_r,
+             foliage, &random, &object);
     FinishBounds(&object);
     objects_.push_back(object);
   }
