@@ -114,6 +114,73 @@ System.useStabilizerRotationPrior: 1
 #------------------------------------------------------------------------------
 # Stabilizer.* and Enhancer.* (the preprocessing front-end)
 #------------------------------------------------------------------------------
-# STABILIZER-ENHANCER: the keys of sections Stabilizer.* and Enhancer.* are
-# documented in include/fwslam/preprocess/ (PreprocessorConfig) and go here.
-# Absent keys take the documented defaults, with both stages enabled.
+# Absent keys take these defaults, with both stages enabled; the stage headers
+# in include/fwslam/preprocess/ explain each option (paper Sec. III.B-C).
+# Stabilizer (FFT video stabilization, Eqs. 1-8): on/off (0/1).
+Stabilizer.enable: 1
+# Farneback flow on a grey copy this many pixels wide, [32, 4096].
+Stabilizer.flow_width: 320
+# Phase-correlation start for the flow (large flapping motion), 0/1.
+Stabilizer.flow_global_init: 1
+# Normalise exposure before the flow, 0/1.
+Stabilizer.flow_normalize_exposure: 1
+# Farneback pyramid levels [1, 8], window [3, 63] px, iterations [1, 20].
+Stabilizer.flow_levels: 3
+Stabilizer.flow_window: 15
+Stabilizer.flow_iterations: 3
+# Grid of flow samples for the rotation fit, [3, 200] each.
+Stabilizer.grid_cols: 24
+Stabilizer.grid_rows: 14
+# Samples with less texture than this (grey levels/px) are dropped, [0, 255].
+Stabilizer.min_texture: 2.0
+# Huber threshold of the robust rotation fit, px, (0, 100].
+Stabilizer.huber_px: 1.0
+# Frames of look-ahead (0 = causal), [0, 60].
+Stabilizer.lookahead_frames: 3
+# Sliding window of the path filter, s, [0.2, 30].
+Stabilizer.window_s: 2.0
+# Band searched for the flapping frequency, Hz.
+Stabilizer.band_low_hz: 4.0
+Stabilizer.band_high_hz: 15.0
+# Window of the spectral cross-check, s, [0.2, 30].
+Stabilizer.spectrum_window_s: 3.0
+# Below this oscillation amplitude (deg) there is no flapping, [0, 45].
+Stabilizer.min_flap_amplitude_deg: 0.15
+# Spectral peak must exceed the band's median this many times, [1, 1e6].
+Stabilizer.min_peak_ratio: 6.0
+# Cutoff f_c override, Hz (0 = the flapping estimate, Eqs. 6-7).
+Stabilizer.cutoff_hz: 0.0
+# Cutoff when no flapping is detected, and before the first estimate, Hz.
+Stabilizer.no_flapping_cutoff_hz: 12.0
+Stabilizer.warmup_cutoff_hz: 4.0
+# Largest correction rotation applied, deg, (0, 89].
+Stabilizer.max_correction_deg: 10.0
+# Step of the coarse grid the remap is built on, px, [1, 256].
+Stabilizer.map_grid_step: 16
+# Erosion of the valid-pixel mask, px, [0, 100].
+Stabilizer.mask_erosion: 3
+# Enhancer (local adaptive contrast enhancement, Eqs. 9-12): on/off (0/1).
+Enhancer.enable: 1
+# Local block size, px, [3, 1001]; working downscale of the statistics, [1, 16].
+Enhancer.block_size: 33
+Enhancer.downscale: 4
+# Gain scale of alpha (0, 100] and its cutoff beta [1, 100] (Eq. 11).
+Enhancer.gain: 1.5
+Enhancer.beta: 3.0
+# Reference and minimum local standard deviation, grey levels.
+Enhancer.min_reference_std: 24.0
+Enhancer.min_local_std: 2.0
+# Gain limited so mean +- this many local sigmas stays inside 0..255, (0, 10].
+Enhancer.headroom_sigmas: 2.0
+# Mean brightness target (grey levels) and how far to lift towards it [0, 1]
+# (0 gives Eq. 11 exactly).
+Enhancer.mean_target: 110.0
+Enhancer.mean_lift: 0.5
+# Guided filter (Eq. 12): radius px [0, 100], epsilon (0, 1].
+Enhancer.guided_radius: 4
+Enhancer.guided_eps: 0.0004
+# CIELAB a/b colour balance (Eqs. 13-14): on/off, strength [0, 1],
+# lightness weight [0, 1].
+Enhancer.color_balance: 1
+Enhancer.color_balance_strength: 0.9
+Enhancer.color_balance_lightness_weight: 0.5

@@ -7,6 +7,7 @@
 
 #include "fwslam/core/error.h"
 #include "fwslam/geometry/kannala_brandt_camera.h"
+#include "fwslam/io/preprocess_settings.h"
 
 namespace fwslam {
 namespace {
@@ -79,6 +80,7 @@ void Settings::Check() const {
   try {
     orb.Check();
     system.Check();
+    preprocess.Check();
   } catch (const Error& e) {
     ThrowInputError(where, e.what());
   }
@@ -133,7 +135,7 @@ Settings LoadSettings(const std::string& path) {
   ReadCameraSettings(reader, &settings);
   ReadORBextractorConfig(reader, &settings.orb);
   ReadSystemConfig(reader, &settings.system);
-  // PREPROCESS: ReadPreprocessorConfig(reader, &settings.preprocess);
+  ReadPreprocessorConfig(reader, &settings.preprocess);
 
   for (const auto& key : KnownUnusedKeys()) {
     if (key.back() == '.') {
@@ -168,7 +170,7 @@ std::string DescribeSettings(const Settings& settings) {
   const auto& system = settings.system;
   out << "  System: deterministic=" << system.deterministic << " seed=" << system.seed
       << " useStabilizerRotationPrior=" << system.use_stabilizer_rotation_prior << "\n";
-  // PREPROCESS: the Stabilizer.* / Enhancer.* summary goes here.
+  out << DescribePreprocessorConfig(settings.preprocess);
   for (const auto& warning : settings.warnings) out << "  warning: " << warning << "\n";
   return out.str();
 }

@@ -12,7 +12,6 @@ namespace fwslam {
 
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
 
 /// Best and second-best descriptor distances among candidates.
 struct BestTwo {

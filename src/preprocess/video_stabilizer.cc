@@ -12,7 +12,6 @@
 namespace fwslam {
 namespace {
 
-constexpr double kDegToRad = CV_PI / 180.0;
 // Grey-level mean and std the flow image is normalised to (mid-grey, wide
 // but rarely clipped).
 constexpr double kFlowTargetMean = 128.0;

@@ -20,7 +20,6 @@
 namespace fwslam {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / CV_PI;
 
 struct SequenceRun {
   testing::RenderedSequence seq;

@@ -29,7 +29,6 @@
 namespace fwslam {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
 
 // Process CPU time, ms: on a loaded shared machine it is a steadier figure
 // than wall time for single-threaded solves (it sums the threads otherwise).

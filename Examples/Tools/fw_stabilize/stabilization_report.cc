@@ -12,7 +12,6 @@
 namespace fwslam {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / CV_PI;
 
 std::string Number(double value) {
   if (!std::isfinite(value)) return "null";

@@ -25,6 +25,7 @@
 #include "fwslam/features/orb_extractor_config.h"
 #include "fwslam/geometry/camera_model.h"
 #include "fwslam/io/settings_reader.h"
+#include "fwslam/preprocess/preprocessor.h"
 #include "fwslam/slam/system_config.h"
 
 namespace fwslam {
@@ -49,8 +50,7 @@ struct Settings {
 
   ORBextractorConfig orb;           ///< ORBextractor.*
   SystemConfig system;              ///< System.*
-  // PREPROCESS: engineer B's `PreprocessorConfig preprocess;` (Stabilizer.*,
-  // Enhancer.*) goes here, read in LoadSettings at the PREPROCESS mark.
+  PreprocessorConfig preprocess;    ///< Stabilizer.*, Enhancer.*
 
   /// Unknown keys and defaults worth knowing about, one line each, naming the file.
   std::vector<std::string> warnings;
