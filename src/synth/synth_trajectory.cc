@@ -13,6 +13,9 @@ constexpr double kDeg = kPi / 180.0;
 constexpr double kGravity = 9.81;        // m/s^2, for the coordinated-turn bank angle.
 constexpr double kGridStepM = 0.05;      // Arc-length step of the position grid, m.
 constexpr double kGridMarginS = 2.0;     // Path extends this long before 0 and after the end, s.
+constexpr double kSlowDriftWeight = 0.65;      // Share of the frequency drift in the slow sine (rest: half period).
+constexpr double kStrokeVariation = 0.1;       // Slow stroke-to-stroke amplitude variation, fraction.
+constexpr double kStrokeVariationPeriod = 1.7; // Its period in units of flap_drift_period_s.
 constexpr uint64_t kJitterStream = 101;  // SynthRandom streams of this file.
 constexpr uint64_t kPathStream = 102;
 
@@ -47,6 +50,19 @@ SynthTrajectory::SynthTrajectory(const SynthOptions& options) : options_(options
     turn_ = 110.0 * kDeg, turn_start_ = 0.35, turn_width_ = 0.3;
   } else if (preset == "circle") {
     circle_ = true;
+  }
+  // Coordinated turn: bank = atan(v^2 kappa / g), so the bank limit caps the
+  // curvature. A turn is widened about its centre (the smootherstep's peak
+  // slope is 15/8); a circle too short for a full turn flies part of one.
+  max_curvature_ = kGravity * std::tan(options_.max_bank_deg * kDeg) / (speed_ * speed_);
+  if (circle_) {
+    circle_curvature_ = std::min(2 * kPi / length_, max_curvature_);
+  } else if (turn_ > 0) {
+    const double needed = turn_ * 15.0 / 8.0 / (max_curvature_ * length_);
+    if (needed > turn_width_) {
+      turn_start_ += 0.5 * (turn_width_ - needed);
+      turn_width_ = needed;
+    }
   }
 
   // Body (x forward, y left, z up) to camera (x right, y down, z forward),
@@ -99,8 +115,8 @@ SynthTrajectory::SynthTrajectory(const SynthOptions& options) : options_(options
   flap_mean_hz_ = 0.5 * (options_.flap_hz_min + options_.flap_hz_max);
   flap_half_range_hz_ = 0.5 * (options_.flap_hz_max - options_.flap_hz_min);
   drift_omega_[0] = 2 * kPi / options_.flap_drift_period_s;
-  drift_omega_[1] = 2 * kPi / (0.43 * options_.flap_drift_period_s);
-  drift_weight_[0] = 0.65, drift_weight_[1] = 0.35;
+  drift_omega_[1] = 2 * kPi / (0.5 * options_.flap_drift_period_s);
+  drift_weight_[0] = kSlowDriftWeight, drift_weight_[1] = 1.0 - kSlowDriftWeight;
   drift_phase_[0] = random.Uniform(0, 2 * kPi);
   drift_phase_[1] = random.Uniform(0, 2 * kPi);
   flap_phase0_ = random.Uniform(0, 2 * kPi);
@@ -108,7 +124,7 @@ SynthTrajectory::SynthTrajectory(const SynthOptions& options) : options_(options
   yaw_phase_ = random.Uniform(0, 2 * kPi);
   roll_phase_ = random.Uniform(0, 2 * kPi);
   heave_phase_ = 0.5 * kPi + random.Uniform(-0.3, 0.3);  // Heave lags pitch by about a quarter cycle.
-  amplitude_omega_ = 2 * kPi / (1.7 * options_.flap_drift_period_s);
+  amplitude_omega_ = 2 * kPi / (kStrokeVariationPeriod * options_.flap_drift_period_s);
   amplitude_phase_ = random.Uniform(0, 2 * kPi);
   constexpr int kVibrationComponents = 2;
   for (int i = 0; i < kVibrationComponents; ++i) {
@@ -126,13 +142,13 @@ SynthTrajectory::SynthTrajectory(const SynthOptions& options) : options_(options
 }
 
 double SynthTrajectory::Heading(double s) const {
+  if (circle_) return circle_curvature_ * s;
   const double u = s / length_;
-  if (circle_) return 2 * kPi * u;
   return turn_ * SmootherStep((u - turn_start_) / turn_width_);
 }
 
 double SynthTrajectory::Curvature(double s) const {
-  if (circle_) return 2 * kPi / length_;
+  if (circle_) return circle_curvature_;
   const double u = s / length_;
   return turn_ * SmootherStepDerivative((u - turn_start_) / turn_width_) / (turn_width_ * length_);
 }
@@ -193,8 +209,8 @@ JitterSample SynthTrajectory::Jitter(double t) const {
   JitterSample j;
   if (!options_.jitter) return j;
   const double phase = FlapPhase(t);
-  // Stroke-to-stroke amplitude varies slowly (+-10 %), as on a real flapper.
-  const double gain = 1.0 + 0.1 * std::sin(amplitude_omega_ * t + amplitude_phase_);
+  // Stroke-to-stroke amplitude varies slowly, as on a real flapper.
+  const double gain = 1.0 + kStrokeVariation * std::sin(amplitude_omega_ * t + amplitude_phase_);
   const double h = options_.flap_harmonic_ratio;
   j.flap_rotation = gain * kDeg * Vec3(
       options_.flap_pitch_deg * (std::sin(phase) + h * std::sin(2 * phase + harmonic_phase_)),

@@ -62,15 +62,18 @@ class SynthScene {
   cv::Vec3f SkyColour(const Vec3& direction_w) const;
 
  private:
-  void BuildGround(const SynthOptions& options, const SynthTrajectory& trajectory);
-  void BuildObjects(const SynthOptions& options, const SynthTrajectory& trajectory);
+  // `photos` are the decoded --texture images.
+  void BuildObjects(const SynthOptions& options, const std::vector<cv::Mat>& photos);
+  void BuildGround(const SynthOptions& options, const std::vector<cv::Mat>& photos);
+  void BakeShadows(cv::Mat* ground, double texel_m) const;
 
   MipTexture ground_;
   Vec2 ground_origin_ = Vec2::Zero();
+  cv::Size ground_size_;
   std::vector<MipTexture> textures_;
   std::vector<SceneObject> objects_;
   cv::Mat clouds_;               // CV_32F, periodic, values in [0, 1] = shadow strength.
-  double cloud_texel_m_ = 4.0;
+  double cloud_texel_m_ = 1.5;  // Cloud field sample spacing, m (clouds ~50 m across).
   Vec2 wind_mps_ = Vec2::Zero();
 };
 

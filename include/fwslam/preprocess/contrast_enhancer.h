@@ -1,0 +1,67 @@
+#pragma once
+// Local adaptive contrast enhancement (paper Sec. III.C, Eqs. 9-12).
+//
+// Local block mean u_B (Eq. 9) and variance sigma_B^2 (Eq. 10) from box
+// filters, so the cost does not depend on the block size. The gain (Eq. 11) is
+//   alpha = min(gain * max(global_std, min_reference_std) / local_std,
+//               headroom / (headroom_sigmas * local_std))  clamped to [1, beta],
+// local_std floored at min_local_std: each block's contrast is pulled toward
+// the frame's (at least min_reference_std, so a dark low-contrast frame is
+// raised too), limited so headroom_sigmas amplified local stds still fit
+// between the block mean and 0 or 255 (headroom = distance to the nearer
+// one; this bounds clipping), never below 1 and cut off at beta (Eq. 11).
+// L_E = u'_B + alpha (L - u_B), where u'_B = u_B + mean_lift * (mean_target -
+// global mean) lifts dark frames (mean_lift 0 gives Eq. 11 exactly); then the guided filter of Eq. 12,
+// q = kappa * L_NE + nu with the enhanced image normalised to [0, 1] as its own
+// guide, removes the amplified noise while keeping edges.
+//
+// Speed (the front-end budget is ~10 ms per 1080p frame): u_B, alpha, kappa
+// and nu all vary slowly, so they are computed on the image downscaled by
+// `downscale` and interpolated back, as in He & Sun's fast guided filter.
+// Composed, the whole enhancement is then a per-pixel affine map of the input
+// with smooth coefficients, q = A(x) L + B(x), A = kappa alpha,
+// B = kappa (u'_B - alpha u_B) + nu: bilinear interpolation and one pass at full
+// resolution, interpolated row by row. At downscale 1 the guided filter equals
+// cv::ximgproc::guidedFilter (tested).
+// Grey images directly; colour through the L channel of CIELAB.
+
+#include <opencv2/core.hpp>
+
+namespace fwslam {
+
+struct ContrastEnhancerConfig {
+  int block_size_px = 33;           ///< Side of the local block B, full-resolution pixels.
+  int downscale = 4;                ///< Statistics and filter coefficients at 1/this resolution.
+  double gain = 1.5;                ///< c in the gain formula (dimensionless).
+  double beta = 3.0;                ///< Enhancement cutoff factor beta of Eq. 11 (max gain).
+  double min_reference_std = 24.0;  ///< Floor of the reference (global) std, grey levels.
+  double min_local_std = 2.0;       ///< Floor of the local std (flat areas), grey levels.
+  double headroom_sigmas = 2.0;     ///< Amplified local stds that must fit in [0, 255] (bounds clipping).
+  double mean_target = 110.0;       ///< Global brightness the block means are lifted toward, grey levels.
+  double mean_lift = 0.5;           ///< Fraction of the gap to mean_target closed (0 = Eq. 11 as printed).
+  int guided_radius_px = 4;         ///< Guided filter radius, full-resolution pixels (0 = none).
+  double guided_eps = 4e-4;         ///< Guided filter regulariser, in [0,1]-normalised units^2 (~5 grey levels).
+  void Check() const;
+};
+
+class ContrastEnhancer {
+ public:
+  explicit ContrastEnhancer(const ContrastEnhancerConfig& config);
+  /// CV_8UC1 in, CV_8UC1 out.
+  cv::Mat EnhanceGrey(const cv::Mat& grey) const;
+  /// CV_8UC3 BGR in and out; enhances the CIELAB L channel only.
+  cv::Mat EnhanceColour(const cv::Mat& bgr) const;
+  /// Enhances the L plane of an 8-bit CIELAB image in place.
+  void EnhanceLab(cv::Mat* lab) const;
+
+  /// Eq. 12 coefficients of the self-guided filter of a CV_32F image: the
+  /// window means of kappa and nu (radius in pixels of `image`), so that the
+  /// filtered image is kappa_mean * image + nu_mean.
+  static void GuidedCoefficients(const cv::Mat& image, int radius, double eps, cv::Mat* kappa_mean,
+                                 cv::Mat* nu_mean);
+
+ private:
+  ContrastEnhancerConfig config_;
+};
+
+}  // namespace fwslam
