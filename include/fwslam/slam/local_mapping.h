@@ -1,0 +1,88 @@
+#pragma once
+// LocalMapping (ORB-SLAM3's second thread): for each new keyframe
+//  1. ProcessNewKeyFrame: refresh its points' normals, depth ranges and
+//     descriptors, update covisibility and the spanning tree;
+//  2. MapPointCulling: erase recent points rarely found or seen by too few;
+//  3. CreateNewMapPoints: triangulate unmatched keypoints with the best
+//     covisibles under the epipolar constraint, with parallax, cheirality,
+//     reprojection and scale-consistency checks;
+//  4. SearchInNeighbors: fuse duplicates with first and second neighbours;
+//  5. local bundle adjustment (Ceres via the optimization module), aborted
+//     when a new keyframe arrives;
+//  6. KeyFrameCulling: erase keyframes whose points are mostly (90 %) seen by
+//     at least three others at the same or a finer scale.
+// Threaded: an object owning its std::thread consuming a BlockingQueue.
+// Deterministic: InsertKeyFrame runs ProcessOne in the caller's thread.
+
+#include <atomic>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "fwslam/core/blocking_queue.h"
+#include "fwslam/core/timer.h"
+#include "fwslam/matching/orb_matcher.h"
+#include "fwslam/slam/loop_closing.h"
+#include "fwslam/slam/slam_options.h"
+
+namespace fwslam {
+
+class LocalMapping {
+ public:
+  /// `loop_closing` receives every processed keyframe; it must outlive this.
+  LocalMapping(const LocalMappingOptions& options, bool threaded, LoopClosing& loop_closing);
+  ~LocalMapping();
+  LocalMapping(const LocalMapping&) = delete;
+  LocalMapping& operator=(const LocalMapping&) = delete;
+
+  /// Queues the keyframe (threaded: also aborts a running local BA) or, in
+  /// deterministic mode, processes it before returning.
+  void InsertKeyFrame(MappedKeyFrame keyframe);
+  /// All steps above on one keyframe, in the caller's thread.
+  void ProcessOne(const MappedKeyFrame& keyframe);
+  /// True when no keyframe is queued or being processed (Tracking's insertion
+  /// policy inserts more eagerly then).
+  bool IsIdle() const { return busy_.load() == 0; }
+  /// Asks a running local BA to stop early (a new keyframe is coming).
+  void InterruptBA() { abort_ba_.store(true); }
+  /// Stops the queue, processes what is queued, joins the thread. Idempotent.
+  void Shutdown();
+
+  /// Per-keyframe stage times (process, cull, triangulate, fuse, local_ba, kf_cull, total), ms.
+  StageStatistics Statistics() const;
+  size_t NumProcessed() const { return processed_.load(); }
+
+ private:
+  struct RecentPoint {
+    std::weak_ptr<MapPoint> point;
+    size_t created_at = 0;  ///< Value of processed_ when the point was made.
+  };
+
+  void Run();
+  void ProcessNewKeyFrame(Map& map, const std::shared_ptr<KeyFrame>& keyframe);
+  void MapPointCulling(Map& map);
+  void CreateNewMapPoints(Map& map, const std::shared_ptr<KeyFrame>& keyframe);
+  void SearchInNeighbors(Map& map, const std::shared_ptr<KeyFrame>& keyframe);
+  void LocalBundleAdjustment(Map& map, const std::shared_ptr<KeyFrame>& keyframe);
+  void KeyFrameCulling(Map& map, const std::shared_ptr<KeyFrame>& keyframe);
+
+  const LocalMappingOptions options_;
+  const bool threaded_;
+  LoopClosing& loop_closing_;
+  ORBmatcher matcher_;
+
+  BlockingQueue<MappedKeyFrame> queue_;
+  std::atomic<int> busy_{0};          ///< Keyframes queued or in processing.
+  std::atomic<bool> abort_ba_{false};
+  std::atomic<size_t> processed_{0};
+  std::deque<RecentPoint> recent_points_;  ///< Only touched by the mapping thread.
+
+  mutable std::mutex stats_mutex_;
+  StageStatistics stats_;  ///< Guarded by stats_mutex_.
+
+  std::thread thread_;  ///< Joined by Shutdown().
+};
+
+}  // namespace fwslam

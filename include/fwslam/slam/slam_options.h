@@ -1,0 +1,79 @@
+#pragma once
+// Options of the SLAM threads (Tracking, LocalMapping) and the settings a
+// System is built from. Defaults follow ORB-SLAM3's monocular values; each
+// has its unit and origin. The settings loader (io) fills SystemSettings.
+
+#include <memory>
+
+#include "fwslam/features/orb_extractor_config.h"
+#include "fwslam/geometry/camera_model.h"
+#include "fwslam/preprocess/preprocessor.h"
+#include "fwslam/slam/system_config.h"
+
+namespace fwslam {
+
+struct TrackingOptions {
+  // ---- Monocular initialization ----
+  int init_min_features = 100;        ///< Keypoints a frame needs to start or complete initialization.
+  int init_min_matches = 100;         ///< Initialization matches below this restart from the current frame.
+  double init_window_px = 100.0;      ///< Search window of the initialization matcher, pixels.
+  int init_max_frames = 30;           ///< Frames an initial frame is kept before it is replaced.
+  int init_min_map_points = 50;       ///< Points the initial map must keep after its full BA.
+  int init_ba_iterations = 20;        ///< LM iterations of the initial full BA.
+
+  // ---- Tracking ----
+  double motion_model_radius_px = 15.0;  ///< Motion-model projection search radius, level-0 px (ORB-SLAM mono: 15).
+  int motion_model_min_matches = 20;     ///< Below this the search is retried with twice the radius.
+  int min_pose_inliers = 10;             ///< Motion-only BA inliers for a frame-to-frame track.
+  double reference_radius_factor = 6.0;  ///< Reference-keyframe projection search radius factor (no BoW yet).
+  double local_map_radius_factor = 1.0;  ///< Local-map projection search radius factor.
+  double recovered_radius_factor = 3.0;  ///< Same, right after recovering from RECENTLY_LOST.
+  int local_map_min_inliers = 30;        ///< Inliers after local-map tracking to call a frame tracked.
+  size_t max_local_keyframes = 80;       ///< Local-map size cap, keyframes (ORB-SLAM: 80).
+  size_t local_neighbours_per_keyframe = 10;  ///< Best covisibles added per local keyframe.
+  double recently_lost_seconds = 1.0;    ///< RECENTLY_LOST this long before a new map is started, s.
+  int reset_max_keyframes = 5;           ///< A map this small is reset instead of kept when lost.
+
+  // ---- Keyframe insertion (ORB-SLAM3 monocular policy) ----
+  double max_keyframe_interval_s = 1.0;  ///< Insert at least this often if tracking weakens, s.
+  double ref_ratio = 0.9;                ///< Insert when tracked inliers < ref_ratio x reference's points.
+  int keyframe_min_inliers = 15;         ///< ... and at least this many inliers remain.
+
+  double pose_sigma_rotation_prior_rad = 0.01;  ///< Std of the stabilizer's rotation prior, rad.
+  void Check() const;
+};
+
+struct LocalMappingOptions {
+  int covisibility_min_weight = 15;      ///< Shared points for a covisibility edge (ORB-SLAM: 15).
+  size_t triangulation_neighbours = 20;  ///< Best covisibles triangulated against (ORB-SLAM mono: 20).
+  double min_baseline_depth_ratio = 0.01;  ///< Skip neighbours with baseline / median depth below this.
+  double max_parallax_cos = 0.9998;      ///< Triangulate only rays with cos(parallax) below this.
+  double reprojection_chi2 = 5.991;      ///< Chi-square 2 dof, 95 %, on |e|^2 / sigma^2 of the level.
+  double scale_consistency_factor = 1.5; ///< Times the pyramid scale factor: allowed distance/scale ratio mismatch.
+  double culling_found_ratio = 0.25;     ///< Recent points found in fewer of the frames that saw them are erased.
+  int culling_min_observations = 3;      ///< ... as are those with fewer observations 2 keyframes after creation.
+  size_t fuse_neighbours = 20;           ///< First-order neighbours searched for duplicates.
+  size_t fuse_second_neighbours = 5;     ///< Their best covisibles added to the search.
+  double fuse_radius_factor = 3.0;       ///< Fuse projection radius factor.
+  int local_ba_iterations = 5;           ///< LM iterations of local BA.
+  int local_ba_refine_iterations = 10;   ///< LM iterations after removing outliers.
+  double redundant_ratio = 0.9;          ///< Keyframe culled when this fraction of its points ...
+  int redundant_observers = 3;           ///< ... is seen by this many other keyframes at similar scale.
+  size_t queue_capacity = 8;             ///< Keyframes waiting for mapping (threaded mode).
+  int ceres_threads = 1;                 ///< Threads of local BA (1 in deterministic mode).
+  void Check() const;
+};
+
+/// Everything a System needs, built by the settings loader from the YAML file.
+struct SystemSettings {
+  std::shared_ptr<const CameraModel> camera;  ///< The lens at working resolution.
+  double fps = 30.0;                          ///< Frame rate, Hz.
+  ORBextractorConfig orb;
+  PreprocessorConfig preprocess;
+  SystemConfig system;
+  TrackingOptions tracking;
+  LocalMappingOptions mapping;
+  void Check() const;
+};
+
+}  // namespace fwslam

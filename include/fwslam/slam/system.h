@@ -1,0 +1,74 @@
+#pragma once
+// System: the public entry of FW-ORB-SLAM (ORB-SLAM3's System for the
+// monocular case). Owns the Atlas and the three threads: Tracking (in the
+// caller's thread), LocalMapping and LoopClosing (own threads, or run
+// synchronously in deterministic mode, System.deterministic).
+//
+// The settings come from the io module's loader (SystemSettings); the
+// vocabulary path may be empty until place recognition lands.
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "fwslam/map/atlas.h"
+#include "fwslam/slam/local_mapping.h"
+#include "fwslam/slam/loop_closing.h"
+#include "fwslam/slam/slam_options.h"
+#include "fwslam/slam/tracking.h"
+
+namespace fwslam {
+
+struct StampedPoseTUM {
+  double timestamp = 0.0;
+  SE3 T_w_c = SE3::Identity();  ///< Camera-to-world, as TUM files store it.
+};
+
+/// Writes `t tx ty tz qx qy qz qw` lines (17 significant digits). Throws Error
+/// naming the file when it cannot be written. To be replaced by
+/// io/trajectory_io.h's writer once slam may use it (io sits above slam).
+void WriteTrajectoryTUM(const std::string& path, const std::vector<StampedPoseTUM>& poses);
+
+class System {
+ public:
+  /// Throws Error on invalid settings or a non-empty vocabulary path that does
+  /// not name a readable file.
+  System(const std::string& vocabulary_path, const SystemSettings& settings);
+  /// Calls Shutdown().
+  ~System();
+  System(const System&) = delete;
+  System& operator=(const System&) = delete;
+
+  /// Tracks one image (grey or BGR, the camera's size) taken at `timestamp`
+  /// seconds. Returns the REAL camera pose T_c_w of the frame that left the
+  /// preprocessing chain in this call (with the stabilizer's look-ahead that
+  /// is an earlier frame), or nothing when no frame left it or it was not tracked.
+  std::optional<SE3> TrackMonocular(const cv::Mat& image, double timestamp);
+  /// Tracks the frames the stabilizer still holds, then stops and joins
+  /// LocalMapping and LoopClosing. Idempotent; TrackMonocular throws after it.
+  void Shutdown();
+
+  /// Every tracked frame of the active map (T_w_c of the real camera).
+  std::vector<StampedPoseTUM> GetTrajectory() const;
+  std::vector<StampedPoseTUM> GetKeyFrameTrajectory() const;
+  void SaveTrajectoryTUM(const std::string& path) const;
+  void SaveKeyFrameTrajectoryTUM(const std::string& path) const;
+
+  TrackingState GetTrackingState() const { return tracking_->State(); }
+  /// Frames pushed so far.
+  int NumFramesPushed() const { return frames_pushed_; }
+  const Tracking& GetTracking() const { return *tracking_; }
+  const LocalMapping& GetLocalMapping() const { return *local_mapping_; }
+  const Atlas& GetAtlas() const { return *atlas_; }
+
+ private:
+  const SystemSettings settings_;
+  std::shared_ptr<Atlas> atlas_;
+  std::unique_ptr<LoopClosing> loop_closing_;
+  std::unique_ptr<LocalMapping> local_mapping_;
+  std::unique_ptr<Tracking> tracking_;
+  bool shut_down_ = false;
+  int frames_pushed_ = 0;
+};
+
+}  // namespace fwslam

@@ -1,0 +1,140 @@
+#pragma once
+// Tracking (ORB-SLAM3's first thread, run in the caller's thread):
+// GrabImageMonocular pushes the image through the preprocessing chain
+// (stabilizer -> enhancer; the stabilizer has a look-ahead, so frames come out
+// delayed and Flush() drains them), extracts ORB features on the stabilized
+// virtual-camera image within its valid mask, and tracks the frame:
+//  - NOT_INITIALIZED: two-view monocular initialization (TwoViewReconstruction,
+//    median depth 1, full BA);
+//  - OK: constant-velocity motion model with a projection search (else the
+//    reference keyframe by a projection search, BoW comes later), then the
+//    local map (covisible keyframes and their points), motion-only BA each
+//    time; keyframe insertion by ORB-SLAM3's monocular policy;
+//  - RECENTLY_LOST: keeps trying the reference keyframe and the local map with
+//    wider windows for recently_lost_seconds;
+//  - LOST: recovery by a new map in the Atlas (the ORB-SLAM3 way; a map with
+//    fewer than reset_max_keyframes keyframes is discarded instead), then
+//    NOT_INITIALIZED again.
+// Tracking and mapping work in the virtual (undistorted pinhole) camera; every
+// pose that leaves Tracking is the REAL camera's: T_real_w = T_real_virtual T_virtual_w
+// with T_real_virtual = [R_virtual_real^T | 0] (video_stabilizer.h). With the
+// stabilizer off the raw image is used and keypoints are undistorted through
+// the lens model, so both paths are exact.
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <random>
+#include <vector>
+
+#include "fwslam/core/timer.h"
+#include "fwslam/features/orb_extractor.h"
+#include "fwslam/geometry/two_view_reconstruction.h"
+#include "fwslam/map/atlas.h"
+#include "fwslam/matching/orb_matcher.h"
+#include "fwslam/preprocess/preprocessor.h"
+#include "fwslam/slam/local_mapping.h"
+#include "fwslam/slam/slam_options.h"
+
+namespace fwslam {
+
+enum class TrackingState { kNotInitialized, kOk, kRecentlyLost, kLost };
+const char* ToString(TrackingState state);
+
+/// The outcome for one frame that left the preprocessing chain.
+struct TrackedFrame {
+  int index = 0;             ///< Frame number in push order.
+  double timestamp = 0.0;    ///< Seconds.
+  TrackingState state = TrackingState::kNotInitialized;
+  std::optional<SE3> T_c_w;  ///< Real camera pose when tracked.
+  StageTimes times;          ///< preprocess, extract, track, total (ms).
+};
+
+/// Per-frame trajectory record: the pose relative to a reference keyframe, so
+/// later map optimization moves the frame with its keyframe (as ORB-SLAM3 does).
+struct FrameRecord {
+  double timestamp = 0.0;
+  bool tracked = false;
+  MapId map;
+  std::shared_ptr<KeyFrame> reference;   ///< Keeps an erased keyframe's pose chain alive.
+  SE3 T_c_ref = SE3::Identity();         ///< Virtual camera from reference keyframe.
+  Mat3 R_virtual_real = Mat3::Identity();
+};
+
+class Tracking {
+ public:
+  /// `local_mapping` must outlive this object.
+  Tracking(const SystemSettings& settings, std::shared_ptr<Atlas> atlas, LocalMapping& local_mapping);
+
+  /// Pushes one image (grey or BGR) and tracks the frames that become ready.
+  std::vector<TrackedFrame> GrabImageMonocular(const cv::Mat& image, double timestamp);
+  /// Tracks the frames still held back by the stabilizer's look-ahead.
+  std::vector<TrackedFrame> Flush();
+
+  TrackingState State() const { return state_; }
+  const std::vector<FrameRecord>& Records() const { return records_; }
+  /// Real-camera correction of each keyframe's source frame, by keyframe id.
+  const std::map<KeyFrameId, Mat3>& KeyFrameCorrections() const { return keyframe_corrections_; }
+  /// Number of times a map was initialized (1 for a run that never lost track).
+  int NumInitializations() const { return num_initializations_; }
+  /// Index of the first frame tracked after the first initialization (-1 if none).
+  int FirstTrackedIndex() const { return first_tracked_index_; }
+  const StageStatistics& Statistics() const { return stats_; }
+
+ private:
+  TrackedFrame Track(PreprocessedFrame input);
+  Frame MakeFrame(const PreprocessedFrame& input);
+
+  // ---- Monocular initialization (tracking_initialization.cc). ----
+  void MonocularInitialization(Frame& frame);
+  bool CreateInitialMap(Frame& frame, const TwoViewReconstruction::Result& result,
+                        const std::vector<int>& matches);
+
+  // ---- Tracking against the map (tracking_map.cc). ----
+  bool TrackWithMotionModel(Frame& frame);
+  bool TrackReferenceKeyFrame(Frame& frame, double radius_factor);
+  bool TrackLocalMap(Frame& frame, double radius_factor);
+  /// Motion-only BA on the frame's matches; drops outliers. Returns inliers.
+  int OptimizePose(Frame& frame);
+  void UpdateLocalMap(const Frame& frame);
+  bool NeedNewKeyFrame(const Frame& frame) const;
+  void CreateNewKeyFrame(Frame& frame);
+  void HandleLost(double timestamp);
+
+  const SystemSettings settings_;
+  std::shared_ptr<Atlas> atlas_;
+  LocalMapping& local_mapping_;
+  Preprocessor preprocessor_;
+  ORBextractor extractor_;
+  ORBmatcher matcher_;
+  TrackingState state_ = TrackingState::kNotInitialized;
+  uint64_t next_frame_id_ = 0;
+
+  // Initialization.
+  std::optional<Frame> initial_frame_;
+  std::vector<Vec2> init_previous_positions_;
+  int init_attempt_frames_ = 0;
+  Mat3 initial_R_virtual_real_ = Mat3::Identity();
+  size_t initial_record_index_ = 0;  ///< Index in records_ of the initial frame.
+
+  // Tracking state (caller's thread only).
+  std::optional<Frame> last_frame_;
+  std::optional<SE3> velocity_;  ///< T_cur_last of the last two tracked frames.
+  std::shared_ptr<KeyFrame> reference_keyframe_;
+  std::shared_ptr<KeyFrame> last_keyframe_;
+  double last_keyframe_time_ = 0.0;
+  int last_inliers_ = 0;
+  double lost_since_ = 0.0;
+  std::vector<std::shared_ptr<KeyFrame>> local_keyframes_;
+  std::vector<std::shared_ptr<MapPoint>> local_points_;
+  Mat3 current_R_virtual_real_ = Mat3::Identity();
+
+  std::vector<FrameRecord> records_;
+  std::map<KeyFrameId, Mat3> keyframe_corrections_;
+  int num_initializations_ = 0;
+  int first_tracked_index_ = -1;
+  int current_index_ = 0;
+  StageStatistics stats_;
+};
+
+}  // namespace fwslam

@@ -1,0 +1,252 @@
+#include "fwslam/slam/local_mapping.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "fwslam/geometry/two_view_geometry.h"
+#include "map_optimization.h"
+
+namespace fwslam {
+
+LocalMapping::LocalMapping(const LocalMappingOptions& options, bool threaded, LoopClosing& loop_closing)
+    : options_(options), threaded_(threaded), loop_closing_(loop_closing), queue_(options.queue_capacity) {
+  options_.Check();
+  if (threaded_) thread_ = std::thread([this] { Run(); });
+}
+
+LocalMapping::~LocalMapping() { Shutdown(); }
+
+void LocalMapping::InsertKeyFrame(MappedKeyFrame keyframe) {
+  busy_.fetch_add(1);
+  if (threaded_) {
+    abort_ba_.store(true);
+    if (!queue_.Push(std::move(keyframe))) busy_.fetch_sub(1);
+    return;
+  }
+  ProcessOne(keyframe);
+  busy_.fetch_sub(1);
+}
+
+void LocalMapping::Shutdown() {
+  queue_.Stop();
+  if (thread_.joinable()) thread_.join();
+}
+
+void LocalMapping::Run() {
+  while (std::optional<MappedKeyFrame> keyframe = queue_.Pop()) {
+    ProcessOne(*keyframe);
+    busy_.fetch_sub(1);
+  }
+}
+
+StageStatistics LocalMapping::Statistics() const {
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  return stats_;
+}
+
+void LocalMapping::ProcessOne(const MappedKeyFrame& input) {
+  Map& map = *input.map;
+  const std::shared_ptr<KeyFrame>& keyframe = input.keyframe;
+  StageTimes times;
+  Timer total;
+  Timer timer;
+  abort_ba_.store(false);
+  auto lap = [&](const char* stage) {
+    times.Add(stage, timer.ElapsedMs());
+    timer.Restart();
+  };
+  if (!keyframe->IsBad()) {
+    ProcessNewKeyFrame(map, keyframe);
+    lap("process");
+    MapPointCulling(map);
+    lap("cull_points");
+    CreateNewMapPoints(map, keyframe);
+    lap("triangulate");
+    const bool waiting = threaded_ && queue_.Size() > 0;
+    if (!waiting) {
+      SearchInNeighbors(map, keyframe);
+      lap("fuse");
+    }
+    if (!waiting && !(threaded_ && queue_.Size() > 0)) {
+      if (map.NumKeyFrames() > 2) LocalBundleAdjustment(map, keyframe);
+      lap("local_ba");
+      KeyFrameCulling(map, keyframe);
+      lap("cull_keyframes");
+    }
+  }
+  processed_.fetch_add(1);
+  times.Add("total", total.ElapsedMs());
+  {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    stats_.Add(times);
+  }
+  loop_closing_.InsertKeyFrame(input);
+}
+
+void LocalMapping::ProcessNewKeyFrame(Map& /*map*/, const std::shared_ptr<KeyFrame>& keyframe) {
+  for (const std::shared_ptr<MapPoint>& point : keyframe->GetMapPoints()) {
+    point->UpdateNormalAndDepth();
+    point->ComputeDistinctiveDescriptor();
+  }
+  keyframe->UpdateConnections(options_.covisibility_min_weight);
+}
+
+void LocalMapping::MapPointCulling(Map& map) {
+  const size_t current = processed_.load();
+  std::deque<RecentPoint> kept;
+  for (RecentPoint& recent : recent_points_) {
+    const std::shared_ptr<MapPoint> point = recent.point.lock();
+    if (!point || point->IsBad()) continue;
+    const size_t age = current - recent.created_at;
+    if (point->FoundRatio() < options_.culling_found_ratio) {
+      map.EraseMapPoint(point->Id());
+    } else if (age >= 2 && static_cast<int>(point->NumObservations()) < options_.culling_min_observations) {
+      map.EraseMapPoint(point->Id());
+    } else if (age < 3) {
+      kept.push_back(recent);
+    }
+  }
+  recent_points_.swap(kept);
+}
+
+void LocalMapping::CreateNewMapPoints(Map& map, const std::shared_ptr<KeyFrame>& keyframe) {
+  const PinholeIntrinsics& K = keyframe->Intrinsics();
+  const SE3 T1 = keyframe->T_c_w();
+  const Vec3 O1 = keyframe->CameraCenter();
+  Eigen::Matrix<double, 3, 4> P1;
+  P1 << T1.rotation(), T1.translation();
+  P1 = K.K() * P1;
+  const ScalePyramid& pyramid = keyframe->Pyramid();
+  const double ratio_factor = options_.scale_consistency_factor * pyramid.ScaleFactor();
+
+  for (const std::shared_ptr<KeyFrame>& neighbour : keyframe->GetBestCovisibles(options_.triangulation_neighbours)) {
+    if (!neighbour || neighbour->IsBad()) continue;
+    const SE3 T2 = neighbour->T_c_w();
+    const Vec3 O2 = neighbour->CameraCenter();
+    std::vector<double> depths;
+    for (const std::shared_ptr<MapPoint>& point : neighbour->GetMapPoints()) {
+      depths.push_back((T2 * point->Position()).z());
+    }
+    const double median_depth = Median(depths);
+    if (!(median_depth > 0) || (O2 - O1).norm() / median_depth < options_.min_baseline_depth_ratio) continue;
+
+    const Mat3 F12 = ORBmatcher::ComputeF12(*keyframe, *neighbour);
+    Eigen::Matrix<double, 3, 4> P2;
+    P2 << T2.rotation(), T2.translation();
+    P2 = neighbour->Intrinsics().K() * P2;
+    for (const auto& [i1, i2] : matcher_.SearchForTriangulation(*keyframe, *neighbour, F12)) {
+      const cv::KeyPoint& kp1 = keyframe->UndistortedKeypoint(i1);
+      const cv::KeyPoint& kp2 = neighbour->UndistortedKeypoint(i2);
+      const Vec2 x1(kp1.pt.x, kp1.pt.y);
+      const Vec2 x2(kp2.pt.x, kp2.pt.y);
+      const Vec3 ray1 = T1.rotation().transpose() * K.Unproject(x1);
+      const Vec3 ray2 = T2.rotation().transpose() * neighbour->Intrinsics().Unproject(x2);
+      const double parallax_cos = ray1.dot(ray2) / (ray1.norm() * ray2.norm());
+      if (!(parallax_cos > 0 && parallax_cos < options_.max_parallax_cos)) continue;
+      Vec3 p_w;
+      if (!TriangulateDLT(P1, P2, x1, x2, &p_w)) continue;
+      const Vec3 p1 = T1 * p_w;
+      const Vec3 p2 = T2 * p_w;
+      if (!(p1.z() > 0 && p2.z() > 0)) continue;  // Cheirality.
+      const double e1 = (K.Project(p1) - x1).squaredNorm() / pyramid.level_sigma2[static_cast<size_t>(kp1.octave)];
+      const double e2 = (neighbour->Intrinsics().Project(p2) - x2).squaredNorm() /
+                        neighbour->Pyramid().level_sigma2[static_cast<size_t>(kp2.octave)];
+      if (e1 > options_.reprojection_chi2 || e2 > options_.reprojection_chi2) continue;
+      // Scale consistency: the distance ratio must agree with the pyramid levels.
+      const double d1 = (p_w - O1).norm();
+      const double d2 = (p_w - O2).norm();
+      if (!(d1 > 0 && d2 > 0)) continue;
+      const double ratio_distance = d2 / d1;
+      const double ratio_octave = pyramid.scale_factors[static_cast<size_t>(kp1.octave)] /
+                                  neighbour->Pyramid().scale_factors[static_cast<size_t>(kp2.octave)];
+      if (ratio_distance * ratio_factor < ratio_octave || ratio_distance > ratio_octave * ratio_factor) continue;
+
+      const std::shared_ptr<MapPoint> point = map.CreateMapPoint(p_w, keyframe);
+      map.AddObservation(keyframe, i1, point);
+      map.AddObservation(neighbour, i2, point);
+      point->ComputeDistinctiveDescriptor();
+      point->UpdateNormalAndDepth();
+      recent_points_.push_back({point, processed_.load()});
+    }
+  }
+}
+
+void LocalMapping::SearchInNeighbors(Map& map, const std::shared_ptr<KeyFrame>& keyframe) {
+  std::vector<std::shared_ptr<KeyFrame>> targets;
+  std::set<KeyFrameId> included{keyframe->Id()};
+  for (const std::shared_ptr<KeyFrame>& neighbour : keyframe->GetBestCovisibles(options_.fuse_neighbours)) {
+    if (neighbour->IsBad() || !included.insert(neighbour->Id()).second) continue;
+    targets.push_back(neighbour);
+  }
+  const size_t first_order = targets.size();
+  for (size_t k = 0; k < first_order; ++k) {
+    for (const std::shared_ptr<KeyFrame>& second : targets[k]->GetBestCovisibles(options_.fuse_second_neighbours)) {
+      if (second->IsBad() || !included.insert(second->Id()).second) continue;
+      targets.push_back(second);
+    }
+  }
+
+  // The keyframe's points into the neighbours, then the neighbours' points into it.
+  const std::vector<std::shared_ptr<MapPoint>> own = keyframe->GetMapPoints();
+  for (const std::shared_ptr<KeyFrame>& target : targets) {
+    matcher_.Fuse(map, target, own, options_.fuse_radius_factor);
+  }
+  std::vector<std::shared_ptr<MapPoint>> candidates;
+  std::set<MapPointId> seen;
+  for (const std::shared_ptr<KeyFrame>& target : targets) {
+    for (const std::shared_ptr<MapPoint>& point : target->GetMapPoints()) {
+      if (!point->IsBad() && seen.insert(point->Id()).second) candidates.push_back(point);
+    }
+  }
+  matcher_.Fuse(map, keyframe, candidates, options_.fuse_radius_factor);
+
+  for (const std::shared_ptr<MapPoint>& point : keyframe->GetMapPoints()) {
+    point->ComputeDistinctiveDescriptor();
+    point->UpdateNormalAndDepth();
+  }
+  keyframe->UpdateConnections(options_.covisibility_min_weight);
+}
+
+void LocalMapping::LocalBundleAdjustment(Map& map, const std::shared_ptr<KeyFrame>& keyframe) {
+  std::vector<std::shared_ptr<KeyFrame>> local{keyframe};
+  for (const std::shared_ptr<KeyFrame>& neighbour : keyframe->GetCovisibles()) {
+    if (!neighbour->IsBad()) local.push_back(neighbour);
+  }
+  BundleAdjustmentOptions options;
+  options.max_iterations = options_.local_ba_iterations;
+  options.refine_iterations = options_.local_ba_refine_iterations;
+  options.num_threads = options_.ceres_threads;
+  if (threaded_) options.abort = &abort_ba_;
+  BundleAdjustMap(map, local, options);
+}
+
+void LocalMapping::KeyFrameCulling(Map& map, const std::shared_ptr<KeyFrame>& keyframe) {
+  const std::shared_ptr<KeyFrame> root = map.RootKeyFrame();
+  for (const std::shared_ptr<KeyFrame>& candidate : keyframe->GetCovisibles()) {
+    if (candidate->IsBad() || candidate == root) continue;
+    int num_points = 0;
+    int redundant = 0;
+    const std::vector<std::shared_ptr<MapPoint>> matches = candidate->GetMapPointMatches();
+    for (size_t i = 0; i < matches.size(); ++i) {
+      const std::shared_ptr<MapPoint>& point = matches[i];
+      if (!point || point->IsBad()) continue;
+      ++num_points;
+      if (static_cast<int>(point->NumObservations()) <= options_.redundant_observers) continue;
+      const int level = candidate->UndistortedKeypoint(i).octave;
+      int observers = 0;
+      for (const auto& [id, observation] : point->Observations()) {
+        if (id == candidate->Id()) continue;
+        const std::shared_ptr<KeyFrame> other = observation.keyframe.lock();
+        if (!other || other->IsBad()) continue;
+        // Seen at the same or a finer scale (one level of slack).
+        if (other->UndistortedKeypoint(observation.index).octave <= level + 1) ++observers;
+        if (observers >= options_.redundant_observers) break;
+      }
+      if (observers >= options_.redundant_observers) ++redundant;
+    }
+    if (num_points > 0 && redundant > options_.redundant_ratio * num_points) map.EraseKeyFrame(candidate->Id());
+  }
+}
+
+}  // namespace fwslam

@@ -1,0 +1,39 @@
+#pragma once
+// Adapters between the Map and the optimization module's plain-data problems:
+// bundle adjustment of a set of keyframes and the points they see, and the
+// motion-only pose optimization of a Frame. Private to the slam module.
+
+#include <atomic>
+#include <memory>
+#include <vector>
+
+#include "fwslam/map/frame.h"
+#include "fwslam/map/map.h"
+#include "fwslam/optimization/bundle_adjustment.h"
+#include "fwslam/optimization/pose_optimization.h"
+
+namespace fwslam {
+
+struct MapBAStats {
+  int num_keyframes = 0;      ///< Free keyframes.
+  int num_fixed = 0;          ///< Fixed keyframes (gauge and window border).
+  int num_points = 0;
+  int num_outliers = 0;       ///< Observations erased.
+  bool aborted = false;
+  double solve_ms = 0.0;
+};
+
+/// Bundle adjustment of `local` keyframes and every point they see. Other
+/// keyframes seeing those points are fixed, as is the map's root (the gauge).
+/// Writes poses and points back under the map's UpdateMutex, erases outlier
+/// observations, and refreshes the points' normals and depth ranges.
+MapBAStats BundleAdjustMap(Map& map, const std::vector<std::shared_ptr<KeyFrame>>& local,
+                           const BundleAdjustmentOptions& options);
+
+/// Motion-only BA of `frame` on its matched map points, starting from its
+/// current pose. Outlier and behind-camera matches are cleared from the frame;
+/// on success the pose is updated. Returns the number of inliers (0 when too
+/// few matches to try).
+int OptimizeFramePose(Frame& frame, const PoseOptimizationOptions& options, const RotationPrior& prior = {});
+
+}  // namespace fwslam

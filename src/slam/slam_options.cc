@@ -1,0 +1,63 @@
+#include "fwslam/slam/slam_options.h"
+
+#include <string>
+
+#include "fwslam/core/error.h"
+
+namespace fwslam {
+namespace {
+
+void Require(bool condition, const char* what) {
+  if (!condition) throw Error(std::string(what));
+}
+
+}  // namespace
+
+void TrackingOptions::Check() const {
+  Require(init_min_features > 0, "TrackingOptions: init_min_features must be > 0");
+  Require(init_min_matches > 0, "TrackingOptions: init_min_matches must be > 0");
+  Require(init_window_px > 0, "TrackingOptions: init_window_px must be > 0");
+  Require(init_max_frames > 0, "TrackingOptions: init_max_frames must be > 0");
+  Require(init_min_map_points > 0, "TrackingOptions: init_min_map_points must be > 0");
+  Require(init_ba_iterations > 0, "TrackingOptions: init_ba_iterations must be > 0");
+  Require(motion_model_radius_px > 0, "TrackingOptions: motion_model_radius_px must be > 0");
+  Require(min_pose_inliers > 0, "TrackingOptions: min_pose_inliers must be > 0");
+  Require(reference_radius_factor > 0 && local_map_radius_factor > 0 && recovered_radius_factor > 0,
+          "TrackingOptions: search radius factors must be > 0");
+  Require(local_map_min_inliers > 0, "TrackingOptions: local_map_min_inliers must be > 0");
+  Require(max_local_keyframes > 0, "TrackingOptions: max_local_keyframes must be > 0");
+  Require(recently_lost_seconds >= 0, "TrackingOptions: recently_lost_seconds must be >= 0");
+  Require(max_keyframe_interval_s > 0, "TrackingOptions: max_keyframe_interval_s must be > 0");
+  Require(ref_ratio > 0 && ref_ratio <= 1, "TrackingOptions: ref_ratio must be in (0, 1]");
+  Require(pose_sigma_rotation_prior_rad > 0, "TrackingOptions: pose_sigma_rotation_prior_rad must be > 0");
+}
+
+void LocalMappingOptions::Check() const {
+  Require(covisibility_min_weight > 0, "LocalMappingOptions: covisibility_min_weight must be > 0");
+  Require(triangulation_neighbours > 0, "LocalMappingOptions: triangulation_neighbours must be > 0");
+  Require(max_parallax_cos > 0 && max_parallax_cos < 1, "LocalMappingOptions: max_parallax_cos must be in (0, 1)");
+  Require(reprojection_chi2 > 0, "LocalMappingOptions: reprojection_chi2 must be > 0");
+  Require(scale_consistency_factor >= 1, "LocalMappingOptions: scale_consistency_factor must be >= 1");
+  Require(culling_found_ratio >= 0 && culling_found_ratio <= 1,
+          "LocalMappingOptions: culling_found_ratio must be in [0, 1]");
+  Require(fuse_radius_factor > 0, "LocalMappingOptions: fuse_radius_factor must be > 0");
+  Require(local_ba_iterations > 0, "LocalMappingOptions: local_ba_iterations must be > 0");
+  Require(local_ba_refine_iterations >= 0, "LocalMappingOptions: local_ba_refine_iterations must be >= 0");
+  Require(redundant_ratio > 0 && redundant_ratio <= 1, "LocalMappingOptions: redundant_ratio must be in (0, 1]");
+  Require(redundant_observers > 0, "LocalMappingOptions: redundant_observers must be > 0");
+  Require(queue_capacity > 0, "LocalMappingOptions: queue_capacity must be > 0");
+  Require(ceres_threads > 0, "LocalMappingOptions: ceres_threads must be > 0");
+}
+
+void SystemSettings::Check() const {
+  if (!camera) throw Error("SystemSettings: no camera model");
+  if (camera->width <= 0 || camera->height <= 0) throw Error("SystemSettings: camera size must be positive");
+  if (!(fps > 0)) throw Error("SystemSettings: fps must be > 0");
+  orb.Check();
+  preprocess.Check();
+  system.Check();
+  tracking.Check();
+  mapping.Check();
+}
+
+}  // namespace fwslam

@@ -1,0 +1,94 @@
+#include "fwslam/slam/system.h"
+
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+
+#include "fwslam/core/error.h"
+
+namespace fwslam {
+namespace {
+
+/// T_real_w from the virtual camera's T_virtual_w: T_real_virtual = [R_virtual_real^T | 0].
+SE3 RealFromVirtual(const SE3& T_virtual_w, const Mat3& R_virtual_real) {
+  SE3 T_real_virtual = SE3::Identity();
+  T_real_virtual.linear() = R_virtual_real.transpose();
+  return T_real_virtual * T_virtual_w;
+}
+
+}  // namespace
+
+void WriteTrajectoryTUM(const std::string& path, const std::vector<StampedPoseTUM>& poses) {
+  std::ofstream out(path);
+  if (!out) throw Error(path + ": cannot open for writing");
+  out << std::setprecision(17);
+  for (const StampedPoseTUM& pose : poses) {
+    const Vec3 t = pose.T_w_c.translation();
+    const Quat q(pose.T_w_c.rotation());
+    out << pose.timestamp << ' ' << t.x() << ' ' << t.y() << ' ' << t.z() << ' ' << q.x() << ' ' << q.y()
+        << ' ' << q.z() << ' ' << q.w() << '\n';
+  }
+  if (!out) throw Error(path + ": write failed");
+}
+
+System::System(const std::string& vocabulary_path, const SystemSettings& settings) : settings_(settings) {
+  settings_.Check();
+  if (!vocabulary_path.empty() && !std::ifstream(vocabulary_path)) {
+    throw Error(vocabulary_path + ": cannot read the vocabulary file");
+  }
+  const bool threaded = !settings_.system.deterministic;
+  atlas_ = std::make_shared<Atlas>();
+  loop_closing_ = std::make_unique<LoopClosing>(threaded, settings_.mapping.queue_capacity);
+  LocalMappingOptions mapping = settings_.mapping;
+  if (settings_.system.deterministic) mapping.ceres_threads = 1;
+  local_mapping_ = std::make_unique<LocalMapping>(mapping, threaded, *loop_closing_);
+  tracking_ = std::make_unique<Tracking>(settings_, atlas_, *local_mapping_);
+}
+
+System::~System() { Shutdown(); }
+
+std::optional<SE3> System::TrackMonocular(const cv::Mat& image, double timestamp) {
+  if (shut_down_) throw Error("System::TrackMonocular: called after Shutdown()");
+  ++frames_pushed_;
+  std::optional<SE3> pose;
+  for (const TrackedFrame& frame : tracking_->GrabImageMonocular(image, timestamp)) pose = frame.T_c_w;
+  return pose;
+}
+
+void System::Shutdown() {
+  if (shut_down_) return;
+  shut_down_ = true;
+  tracking_->Flush();
+  local_mapping_->Shutdown();
+  loop_closing_->Shutdown();
+}
+
+std::vector<StampedPoseTUM> System::GetTrajectory() const {
+  std::vector<StampedPoseTUM> poses;
+  const MapId active = atlas_->ActiveMap()->Id();
+  for (const FrameRecord& record : tracking_->Records()) {
+    if (!record.tracked || record.map != active || !record.reference) continue;
+    const SE3 T_virtual_w = record.T_c_ref * record.reference->T_c_w();
+    poses.push_back({record.timestamp, RealFromVirtual(T_virtual_w, record.R_virtual_real).inverse()});
+  }
+  return poses;
+}
+
+std::vector<StampedPoseTUM> System::GetKeyFrameTrajectory() const {
+  std::vector<StampedPoseTUM> poses;
+  const auto& corrections = tracking_->KeyFrameCorrections();
+  for (const std::shared_ptr<KeyFrame>& keyframe : atlas_->ActiveMap()->GetAllKeyFrames()) {
+    const auto it = corrections.find(keyframe->Id());
+    const Mat3 R_virtual_real = it == corrections.end() ? Mat3::Identity() : it->second;
+    poses.push_back({keyframe->Timestamp(), RealFromVirtual(keyframe->T_c_w(), R_virtual_real).inverse()});
+  }
+  return poses;
+}
+
+void System::SaveTrajectoryTUM(const std::string& path) const { WriteTrajectoryTUM(path, GetTrajectory()); }
+
+void System::SaveKeyFrameTrajectoryTUM(const std::string& path) const {
+  WriteTrajectoryTUM(path, GetKeyFrameTrajectory());
+}
+
+}  // namespace fwslam

@@ -1,0 +1,162 @@
+// Tracking: the front-end chain, the state machine and the trajectory records.
+// Initialization is in tracking_initialization.cc, tracking against the map in
+// tracking_map.cc.
+
+#include "fwslam/slam/tracking.h"
+
+#include "fwslam/core/error.h"
+
+namespace fwslam {
+
+const char* ToString(TrackingState state) {
+  switch (state) {
+    case TrackingState::kNotInitialized: return "NOT_INITIALIZED";
+    case TrackingState::kOk: return "OK";
+    case TrackingState::kRecentlyLost: return "RECENTLY_LOST";
+    case TrackingState::kLost: return "LOST";
+  }
+  return "UNKNOWN";
+}
+
+Tracking::Tracking(const SystemSettings& settings, std::shared_ptr<Atlas> atlas, LocalMapping& local_mapping)
+    : settings_(settings),
+      atlas_(std::move(atlas)),
+      local_mapping_(local_mapping),
+      preprocessor_(settings.preprocess, *settings.camera, settings.fps),
+      extractor_(settings.orb) {
+  settings_.Check();
+  if (!atlas_) throw Error("Tracking: null Atlas");
+}
+
+std::vector<TrackedFrame> Tracking::GrabImageMonocular(const cv::Mat& image, double timestamp) {
+  Timer timer;
+  std::optional<PreprocessedFrame> ready = preprocessor_.Push(timestamp, image);
+  const double preprocess_ms = timer.ElapsedMs();
+  std::vector<TrackedFrame> out;
+  if (ready) {
+    out.push_back(Track(std::move(*ready)));
+    // The push's cost is charged to the frame it released.
+    out.back().times.Add("preprocess", preprocess_ms);
+  }
+  for (TrackedFrame& frame : out) stats_.Add(frame.times);
+  return out;
+}
+
+std::vector<TrackedFrame> Tracking::Flush() {
+  std::vector<TrackedFrame> out;
+  for (PreprocessedFrame& frame : preprocessor_.Flush()) {
+    out.push_back(Track(std::move(frame)));
+    stats_.Add(out.back().times);
+  }
+  return out;
+}
+
+Frame Tracking::MakeFrame(const PreprocessedFrame& input) {
+  FrameFeatures features;
+  extractor_.Extract(input.grey, input.mask, &features.keypoints, &features.descriptors);
+  features.pyramid = ScalePyramid::Make(settings_.orb.num_levels, settings_.orb.scale_factor);
+  const FrameId id(next_frame_id_++);
+  if (input.undistorted) {
+    return Frame(id, input.timestamp, std::move(features), settings_.camera->Intrinsics(), input.grey.cols,
+                 input.grey.rows);
+  }
+  return Frame(id, input.timestamp, std::move(features), *settings_.camera);
+}
+
+TrackedFrame Tracking::Track(PreprocessedFrame input) {
+  TrackedFrame result;
+  result.index = input.index;
+  result.timestamp = input.timestamp;
+  current_index_ = input.index;
+  current_R_virtual_real_ = input.R_virtual_real;
+
+  Timer timer;
+  Frame frame = MakeFrame(input);
+  result.times.Add("extract", timer.ElapsedMs());
+  timer.Restart();
+
+  bool tracked = false;
+  bool initialized_now = false;
+  if (state_ == TrackingState::kNotInitialized || state_ == TrackingState::kLost) {
+    state_ = TrackingState::kNotInitialized;
+    MonocularInitialization(frame);
+    tracked = state_ == TrackingState::kOk;
+    initialized_now = tracked;
+  } else {
+    const TrackingOptions& options = settings_.tracking;
+    const bool recovering = state_ == TrackingState::kRecentlyLost;
+    bool ok = false;
+    if (!recovering && velocity_) ok = TrackWithMotionModel(frame);
+    if (!ok) ok = TrackReferenceKeyFrame(frame, recovering ? 2 * options.reference_radius_factor
+                                                             : options.reference_radius_factor);
+    if (ok) {
+      ok = TrackLocalMap(frame, recovering ? options.recovered_radius_factor : options.local_map_radius_factor);
+    }
+    if (ok) {
+      state_ = TrackingState::kOk;
+      tracked = true;
+    } else if (!recovering) {
+      state_ = TrackingState::kRecentlyLost;
+      lost_since_ = frame.Timestamp();
+    } else if (frame.Timestamp() - lost_since_ > options.recently_lost_seconds) {
+      HandleLost(frame.Timestamp());
+    }
+  }
+
+  if (tracked && !initialized_now && last_frame_ && last_frame_->HasPose()) {
+    velocity_ = frame.T_c_w() * last_frame_->T_w_c();
+  }
+  if (tracked && !initialized_now && reference_keyframe_) {
+    if (NeedNewKeyFrame(frame)) CreateNewKeyFrame(frame);
+  }
+
+  FrameRecord record;
+  record.timestamp = frame.Timestamp();
+  record.R_virtual_real = input.R_virtual_real;
+  record.tracked = tracked && reference_keyframe_ != nullptr;
+  if (record.tracked) {
+    record.map = atlas_->ActiveMap()->Id();
+    record.reference = reference_keyframe_;
+    record.T_c_ref = frame.T_c_w() * reference_keyframe_->T_w_c();
+    SE3 T_real_virtual = SE3::Identity();
+    T_real_virtual.linear() = input.R_virtual_real.transpose();
+    result.T_c_w = T_real_virtual * frame.T_c_w();
+    if (first_tracked_index_ < 0) first_tracked_index_ = input.index;
+  } else if (state_ == TrackingState::kRecentlyLost && last_frame_ && last_frame_->HasPose()) {
+    // Keep coasting on the motion model so the next search starts near the truth.
+    frame.SetPose(velocity_ ? *velocity_ * last_frame_->T_c_w() : last_frame_->T_c_w());
+    for (size_t i = 0; i < frame.NumFeatures(); ++i) frame.ClearMapPoint(i);
+  }
+  records_.push_back(record);
+  result.state = state_;
+  result.times.Add("track", timer.ElapsedMs());
+
+  if (state_ != TrackingState::kNotInitialized && state_ != TrackingState::kLost && frame.HasPose()) {
+    last_frame_ = std::move(frame);
+  }
+  return result;
+}
+
+void Tracking::HandleLost(double timestamp) {
+  const std::shared_ptr<Map> map = atlas_->ActiveMap();
+  if (static_cast<int>(map->NumKeyFrames()) < settings_.tracking.reset_max_keyframes) {
+    // Too small to keep: its frames leave the trajectory with it.
+    for (FrameRecord& record : records_) {
+      if (record.map == map->Id()) record.tracked = false;
+    }
+    map->Clear();
+  } else {
+    atlas_->CreateNewMap();
+  }
+  state_ = TrackingState::kLost;
+  lost_since_ = timestamp;
+  initial_frame_.reset();
+  last_frame_.reset();
+  velocity_.reset();
+  reference_keyframe_.reset();
+  last_keyframe_.reset();
+  local_keyframes_.clear();
+  local_points_.clear();
+}
+
+}  // namespace fwslam

@@ -1,0 +1,129 @@
+#pragma once
+// Shared by the end-to-end SLAM tests: run a System over a rendered fw_synth
+// sequence and score the trajectory against groundtruth.txt (Sim(3)-aligned
+// ATE, Eigen::umeyama), with the path length from meta.json.
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "fwslam/core/error.h"
+#include "fwslam/io/image_sequence.h"
+#include "fwslam/io/settings.h"
+#include "fwslam/slam/system.h"
+
+namespace fwslam::test {
+
+struct RunOutcome {
+  int frames = 0;
+  std::vector<StampedPoseTUM> trajectory;
+  int first_tracked_index = -1;
+  int initializations = 0;
+  size_t maps = 0;
+  size_t keyframes = 0;
+  double median_track_ms = 0.0;   ///< Per frame, preprocess + extract + track.
+  double median_mapping_ms = 0.0; ///< Per keyframe.
+};
+
+inline std::string SequenceDir(const std::string& name) { return std::string(FWSLAM_TEST_DATA_DIR) + "/" + name; }
+
+/// Settings of a rendered sequence with the front-end (stabilizer + enhancer) on or off.
+inline SystemSettings SequenceSettings(const std::string& dir, bool frontend, bool deterministic) {
+  const Settings settings = LoadSettings(dir + "/camera.yaml");
+  SystemSettings out;
+  out.camera = settings.camera;
+  out.fps = settings.fps;
+  out.orb = settings.orb;
+  out.system = settings.system;
+  out.system.deterministic = deterministic;
+  out.preprocess.stabilizer_enable = frontend;
+  out.preprocess.enhancer_enable = frontend;
+  out.preprocess.color_balance_enable = false;
+  return out;
+}
+
+inline RunOutcome RunSequence(const std::string& dir, const SystemSettings& settings) {
+  const std::unique_ptr<ImageSequence> sequence = ImageSequence::Open(dir, settings.fps);
+  System system("", settings);
+  RunOutcome outcome;
+  for (size_t i = 0; i < sequence->size(); ++i) {
+    const ImageSequence::Frame frame = sequence->Read(i);
+    if (!frame.ok()) throw Error(frame.error);
+    system.TrackMonocular(frame.image, sequence->timestamp(i));
+    ++outcome.frames;
+  }
+  system.Shutdown();
+  outcome.trajectory = system.GetTrajectory();
+  outcome.first_tracked_index = system.GetTracking().FirstTrackedIndex();
+  outcome.initializations = system.GetTracking().NumInitializations();
+  outcome.maps = system.GetAtlas().NumMaps();
+  outcome.keyframes = system.GetAtlas().ActiveMap()->NumKeyFrames();
+  const StageStatistics& stats = system.GetTracking().Statistics();
+  std::vector<double> totals;
+  outcome.median_track_ms = stats.Median("preprocess") + stats.Median("extract") + stats.Median("track");
+  outcome.median_mapping_ms = system.GetLocalMapping().Statistics().Median("total");
+  return outcome;
+}
+
+/// Ground-truth camera centres by timestamp (TUM T_w_c lines).
+inline std::map<double, Vec3> ReadGroundTruth(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": cannot open");
+  std::map<double, Vec3> positions;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    double t, x, y, z;
+    fields >> t >> x >> y >> z;
+    positions[t] = Vec3(x, y, z);
+  }
+  return positions;
+}
+
+inline double PathLength(const std::string& meta_json) {
+  std::ifstream in(meta_json);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  std::smatch match;
+  if (!std::regex_search(text, match, std::regex("\"path_length_m\"\\s*:\\s*([-+0-9.eE]+)"))) {
+    throw Error(meta_json + ": no path_length_m");
+  }
+  return std::stod(match[1].str());
+}
+
+/// RMS of the camera-centre error after the Sim(3) alignment (Umeyama) of the
+/// estimate onto the ground truth; timestamps matched within 1 ms.
+inline double AbsoluteTrajectoryError(const std::vector<StampedPoseTUM>& estimate,
+                                      const std::map<double, Vec3>& truth) {
+  constexpr double kMatchTolerance_s = 1e-3;
+  std::vector<Vec3> est, gt;
+  for (const StampedPoseTUM& pose : estimate) {
+    const auto it = truth.lower_bound(pose.timestamp - kMatchTolerance_s);
+    if (it == truth.end() || std::abs(it->first - pose.timestamp) > kMatchTolerance_s) continue;
+    est.push_back(pose.T_w_c.translation());
+    gt.push_back(it->second);
+  }
+  if (est.size() < 3) return std::numeric_limits<double>::infinity();
+  Eigen::Matrix3Xd src(3, est.size()), dst(3, gt.size());
+  for (size_t i = 0; i < est.size(); ++i) {
+    src.col(static_cast<Eigen::Index>(i)) = est[i];
+    dst.col(static_cast<Eigen::Index>(i)) = gt[i];
+  }
+  const Eigen::Matrix4d S = Eigen::umeyama(src, dst, true);
+  double sum = 0.0;
+  for (size_t i = 0; i < est.size(); ++i) {
+    const Vec3 aligned = S.topLeftCorner<3, 3>() * est[i] + S.topRightCorner<3, 1>();
+    sum += (aligned - gt[i]).squaredNorm();
+  }
+  return std::sqrt(sum / static_cast<double>(est.size()));
+}
+
+}  // namespace fwslam::test
