@@ -9,6 +9,12 @@
 #include "map_optimization.h"
 
 namespace fwslam {
+namespace {
+
+/// R_H threshold that always selects the fundamental model.
+constexpr double kNeverHomography = 0.999999;
+
+}  // namespace
 
 void Tracking::MonocularInitialization(Frame& frame) {
   const TrackingOptions& options = settings_.tracking;
@@ -39,18 +45,28 @@ void Tracking::MonocularInitialization(Frame& frame) {
       matcher_.SearchForInitialization(*initial_frame_, frame, &positions, options.init_window_px);
   const int num_matches = static_cast<int>(std::count_if(matches.begin(), matches.end(), [](int m) { return m >= 0; }));
   if (num_matches < options.init_min_matches) {
-    restart_from(frame);
+      restart_from(frame);
     return;
   }
   init_previous_positions_ = positions;
 
   TwoViewReconstructionOptions reconstruction_options;
   reconstruction_options.seed = static_cast<uint64_t>(settings_.system.seed) + 1;
-  const TwoViewReconstruction reconstruction(frame.Intrinsics(), reconstruction_options);
   TwoViewReconstruction::Result result;
-  const TwoViewReconstruction::Summary summary =
-      reconstruction.Reconstruct(initial_frame_->Features().UndistortedKeypoints(),
-                                 frame.Features().UndistortedKeypoints(), matches, &result);
+  auto reconstruct = [&](const TwoViewReconstructionOptions& two_view) {
+    return TwoViewReconstruction(frame.Intrinsics(), two_view)
+        .Reconstruct(initial_frame_->Features().UndistortedKeypoints(), frame.Features().UndistortedKeypoints(),
+                     matches, &result);
+  };
+  TwoViewReconstruction::Summary summary = reconstruct(reconstruction_options);
+  if (!summary.success && summary.model == TwoViewReconstruction::Model::kHomography &&
+      options.init_fundamental_fallback) {
+    // A plane's homography has two valid decompositions; the points off the
+    // plane (buildings, trees) decide between them through the epipolar model.
+    TwoViewReconstructionOptions epipolar = reconstruction_options;
+    epipolar.homography_ratio = kNeverHomography;
+    summary = reconstruct(epipolar);
+  }
   if (!summary.success) return;
   for (size_t i = 0; i < matches.size(); ++i) {
     if (matches[i] < 0) result.triangulated[i] = false;

@@ -3,7 +3,9 @@
 // sequence and score the trajectory against groundtruth.txt (Sim(3)-aligned
 // ATE, Eigen::umeyama), with the path length from meta.json.
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -48,11 +50,13 @@ inline SystemSettings SequenceSettings(const std::string& dir, bool frontend, bo
   return out;
 }
 
-inline RunOutcome RunSequence(const std::string& dir, const SystemSettings& settings) {
+/// Runs the first `max_frames` frames (all when negative).
+inline RunOutcome RunSequence(const std::string& dir, const SystemSettings& settings, int max_frames = -1) {
   const std::unique_ptr<ImageSequence> sequence = ImageSequence::Open(dir, settings.fps);
   System system("", settings);
   RunOutcome outcome;
-  for (size_t i = 0; i < sequence->size(); ++i) {
+  const size_t n = max_frames < 0 ? sequence->size() : std::min(sequence->size(), static_cast<size_t>(max_frames));
+  for (size_t i = 0; i < n; ++i) {
     const ImageSequence::Frame frame = sequence->Read(i);
     if (!frame.ok()) throw Error(frame.error);
     system.TrackMonocular(frame.image, sequence->timestamp(i));
@@ -65,7 +69,6 @@ inline RunOutcome RunSequence(const std::string& dir, const SystemSettings& sett
   outcome.maps = system.GetAtlas().NumMaps();
   outcome.keyframes = system.GetAtlas().ActiveMap()->NumKeyFrames();
   const StageStatistics& stats = system.GetTracking().Statistics();
-  std::vector<double> totals;
   outcome.median_track_ms = stats.Median("preprocess") + stats.Median("extract") + stats.Median("track");
   outcome.median_mapping_ms = system.GetLocalMapping().Statistics().Median("total");
   return outcome;

@@ -20,6 +20,9 @@ struct TrackingOptions {
   int init_max_frames = 30;           ///< Frames an initial frame is kept before it is replaced.
   int init_min_map_points = 50;       ///< Points the initial map must keep after its full BA.
   int init_ba_iterations = 20;        ///< LM iterations of the initial full BA.
+  /// When the homography is selected but its decomposition is ambiguous (a
+  /// plane), retry the same matches with the fundamental model.
+  bool init_fundamental_fallback = true;
 
   // ---- Tracking ----
   double motion_model_radius_px = 15.0;  ///< Motion-model projection search radius, level-0 px (ORB-SLAM mono: 15).

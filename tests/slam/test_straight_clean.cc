@@ -1,0 +1,33 @@
+// End to end on the clean straight flight (no jitter), threaded mode as
+// ORB-SLAM3 runs: early initialization, nearly every frame tracked, ATE after
+// Sim(3) alignment within 0.3 % of the path length.
+
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "slam_test_helpers.h"
+
+namespace fwslam::test {
+namespace {
+
+TEST(SlamStraightClean, InitializesEarlyTracksAndIsAccurate) {
+  const std::string dir = SequenceDir("straight_clean");
+  const RunOutcome run = RunSequence(dir, SequenceSettings(dir, /*frontend=*/true, /*deterministic=*/false));
+  const double path_length = PathLength(dir + "/meta.json");
+  const double ate = AbsoluteTrajectoryError(run.trajectory, ReadGroundTruth(dir + "/groundtruth.txt"));
+  const double tracked = static_cast<double>(run.trajectory.size()) / run.frames;
+  std::printf("straight_clean (front-end on, threaded): first tracked frame %d, tracked %.1f %% of %d, "
+              "ATE %.4f m = %.3f %% of %.1f m, %zu keyframes, %zu maps, tracking %.1f ms/frame, "
+              "mapping %.1f ms/keyframe (medians)\n",
+              run.first_tracked_index, 100 * tracked, run.frames, ate, 100 * ate / path_length, path_length,
+              run.keyframes, run.maps, run.median_track_ms, run.median_mapping_ms);
+  EXPECT_GE(run.first_tracked_index, 0);
+  EXPECT_LE(run.first_tracked_index, 30);
+  EXPECT_GE(tracked, 0.98);
+  EXPECT_LE(ate, 0.003 * path_length);
+  EXPECT_EQ(run.initializations, 1);
+}
+
+}  // namespace
+}  // namespace fwslam::test

@@ -1,0 +1,111 @@
+// System-level contracts that need no rendered sequence: settings and
+// vocabulary errors, the life cycle (Shutdown joins, is idempotent, forbids
+// further frames), the LoopClosing hand-off, featureless input and the TUM writer.
+
+#include <cstdio>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "fwslam/core/error.h"
+#include "fwslam/slam/system.h"
+
+namespace fwslam {
+namespace {
+
+SystemSettings TestSettings(bool deterministic) {
+  SystemSettings settings;
+  PinholeIntrinsics intrinsics;
+  intrinsics.fx = intrinsics.fy = 256;
+  intrinsics.cx = 159.5;
+  intrinsics.cy = 89.5;
+  settings.camera = std::make_shared<PinholeRadTanCamera>(intrinsics, PinholeRadTanCamera::Distortion{}, 320, 180);
+  settings.fps = 30;
+  settings.orb.num_features = 300;
+  settings.system.deterministic = deterministic;
+  return settings;
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SlamSystem, RejectsMissingCameraAndBadOptions) {
+  SystemSettings settings = TestSettings(true);
+  settings.camera.reset();
+  EXPECT_EQ(ErrorOf([&] { System system("", settings); }), "SystemSettings: no camera model");
+  settings = TestSettings(true);
+  settings.tracking.ref_ratio = 1.5;
+  EXPECT_EQ(ErrorOf([&] { System system("", settings); }), "TrackingOptions: ref_ratio must be in (0, 1]");
+  settings = TestSettings(true);
+  settings.mapping.queue_capacity = 0;
+  EXPECT_EQ(ErrorOf([&] { System system("", settings); }), "LocalMappingOptions: queue_capacity must be > 0");
+}
+
+TEST(SlamSystem, RejectsUnreadableVocabulary) {
+  EXPECT_EQ(ErrorOf([&] { System system("/nonexistent/ORBvoc.txt", TestSettings(true)); }),
+            "/nonexistent/ORBvoc.txt: cannot read the vocabulary file");
+}
+
+TEST(SlamSystem, FeaturelessFramesNeverInitializeAndShutdownJoins) {
+  for (const bool deterministic : {true, false}) {
+    System system("", TestSettings(deterministic));
+    const cv::Mat blank(180, 320, CV_8UC1, cv::Scalar(128));
+    int poses = 0;
+    for (int i = 0; i < 10; ++i) poses += system.TrackMonocular(blank, i / 30.0).has_value() ? 1 : 0;
+    EXPECT_EQ(poses, 0);
+    EXPECT_EQ(system.GetTrackingState(), TrackingState::kNotInitialized);
+    system.Shutdown();
+    system.Shutdown();  // Idempotent.
+    EXPECT_TRUE(system.GetTrajectory().empty());
+    EXPECT_TRUE(system.GetKeyFrameTrajectory().empty());
+    // Every pushed frame left the stabilizer (Flush at Shutdown) and got a record.
+    EXPECT_EQ(system.GetTracking().Records().size(), 10u);
+    EXPECT_EQ(ErrorOf([&] { system.TrackMonocular(blank, 1.0); }),
+              "System::TrackMonocular: called after Shutdown()");
+  }
+}
+
+TEST(SlamSystem, LoopClosingDrainsItsQueueBeforeShutdownReturns) {
+  LoopClosing loop_closing(/*threaded=*/true, /*queue_capacity=*/2);
+  for (int i = 0; i < 25; ++i) loop_closing.InsertKeyFrame({});
+  loop_closing.Shutdown();
+  EXPECT_EQ(loop_closing.NumProcessed(), 25u);
+}
+
+TEST(SlamSystem, WritesTumLinesAndNamesAnUnwritableFile) {
+  const std::string path = std::string(FWSLAM_TEST_DATA_DIR) + "/slam_system_tum.txt";
+  SE3 T = MakeSE3(Quat(Eigen::AngleAxisd(0.5, Vec3::UnitZ())), Vec3(1, -2, 3.5));
+  WriteTrajectoryTUM(path, {{0.25, T}});
+  std::ifstream in(path);
+  double t, x, y, z, qx, qy, qz, qw;
+  in >> t >> x >> y >> z >> qx >> qy >> qz >> qw;
+  EXPECT_EQ(t, 0.25);
+  EXPECT_EQ(x, 1.0);
+  EXPECT_EQ(y, -2.0);
+  EXPECT_EQ(z, 3.5);
+  EXPECT_NEAR(qz, std::sin(0.25), 1e-15);
+  EXPECT_NEAR(qw, std::cos(0.25), 1e-15);
+  EXPECT_EQ(qx, 0.0);
+  EXPECT_EQ(qy, 0.0);
+  EXPECT_EQ(ErrorOf([&] { WriteTrajectoryTUM("/nonexistent/dir/t.txt", {}); }),
+            "/nonexistent/dir/t.txt: cannot open for writing");
+}
+
+TEST(SlamSystem, StateNames) {
+  EXPECT_STREQ(ToString(TrackingState::kNotInitialized), "NOT_INITIALIZED");
+  EXPECT_STREQ(ToString(TrackingState::kOk), "OK");
+  EXPECT_STREQ(ToString(TrackingState::kRecentlyLost), "RECENTLY_LOST");
+  EXPECT_STREQ(ToString(TrackingState::kLost), "LOST");
+}
+
+}  // namespace
+}  // namespace fwslam
