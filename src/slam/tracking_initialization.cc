@@ -22,6 +22,7 @@ void Tracking::MonocularInitialization(Frame& frame) {
     initial_frame_.reset();
     init_previous_positions_.clear();
     init_attempt_frames_ = 0;
+    init_match_failures_ = 0;
     if (static_cast<int>(candidate.NumFeatures()) <= options.init_min_features) return;
     initial_frame_ = candidate;
     initial_R_virtual_real_ = current_R_virtual_real_;
@@ -45,10 +46,14 @@ void Tracking::MonocularInitialization(Frame& frame) {
       matcher_.SearchForInitialization(*initial_frame_, frame, &positions, options.init_window_px);
   const int num_matches = static_cast<int>(std::count_if(matches.begin(), matches.end(), [](int m) { return m >= 0; }));
   if (num_matches < options.init_min_matches) {
-      restart_from(frame);
+    // A blurred frame between good ones is skipped; an initial frame that keeps
+    // failing is replaced.
+    if (++init_match_failures_ <= options.init_max_match_failures) return;
+    restart_from(frame);
     return;
   }
   init_previous_positions_ = positions;
+  init_match_failures_ = 0;
 
   TwoViewReconstructionOptions reconstruction_options;
   reconstruction_options.seed = static_cast<uint64_t>(settings_.system.seed) + 1;
@@ -71,8 +76,7 @@ void Tracking::MonocularInitialization(Frame& frame) {
   for (size_t i = 0; i < matches.size(); ++i) {
     if (matches[i] < 0) result.triangulated[i] = false;
   }
-  std::vector<int> kept = matches;
-  if (!CreateInitialMap(frame, result, kept)) restart_from(frame);
+  if (!CreateInitialMap(frame, result, matches)) restart_from(frame);
 }
 
 bool Tracking::CreateInitialMap(Frame& frame, const TwoViewReconstruction::Result& result,

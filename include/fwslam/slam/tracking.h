@@ -114,6 +114,7 @@ class Tracking {
   std::optional<Frame> initial_frame_;
   std::vector<Vec2> init_previous_positions_;
   int init_attempt_frames_ = 0;
+  int init_match_failures_ = 0;  ///< Consecutive frames with too few matches.
   Mat3 initial_R_virtual_real_ = Mat3::Identity();
   size_t initial_record_index_ = 0;  ///< Index in records_ of the initial frame.
 

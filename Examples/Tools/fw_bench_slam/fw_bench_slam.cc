@@ -1,0 +1,93 @@
+// fw_bench_slam: timing figures of the SLAM pipeline on a rendered sequence
+// (not a test). Runs the System in its threaded mode, as a camera would feed
+// it, and prints per-frame medians and means by stage (preprocess, extract,
+// track, total), the tracking frame rate, local-mapping time per keyframe,
+// and the tracked fraction.
+//
+//   fw_synth --preset straight --seconds 4 --width 1920 --height 1080 --out /tmp/seq1080
+//   fw_bench_slam /tmp/seq1080 --features 2000
+//   fw_synth --preset straight --seconds 10 --width 640 --height 480 --out /tmp/seq480
+//   fw_bench_slam /tmp/seq480 --features 1000
+//
+// Options: --features N (ORBextractor.nFeatures), --no-frontend, --deterministic.
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "fwslam/core/error.h"
+#include "fwslam/io/image_sequence.h"
+#include "fwslam/io/settings.h"
+#include "fwslam/slam/system.h"
+
+int main(int argc, char** argv) {
+  try {
+    std::string dir;
+    int features = 0;
+    bool frontend = true;
+    bool deterministic = false;
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "--features" && i + 1 < argc) features = std::stoi(argv[++i]);
+      else if (arg == "--no-frontend") frontend = false;
+      else if (arg == "--deterministic") deterministic = true;
+      else if (!arg.empty() && arg[0] != '-') dir = arg;
+      else throw fwslam::Error("fw_bench_slam: unknown option " + arg);
+    }
+    if (dir.empty()) throw fwslam::Error("usage: fw_bench_slam SEQUENCE [--features N] [--no-frontend] [--deterministic]");
+
+    const fwslam::Settings settings = fwslam::LoadSettings(dir + "/camera.yaml");
+    fwslam::SystemSettings system_settings;
+    system_settings.camera = settings.camera;
+    system_settings.fps = settings.fps;
+    system_settings.orb = settings.orb;
+    if (features > 0) system_settings.orb.num_features = features;
+    system_settings.system = settings.system;
+    system_settings.system.deterministic = deterministic;
+    system_settings.preprocess.stabilizer_enable = frontend;
+    system_settings.preprocess.enhancer_enable = frontend;
+    system_settings.preprocess.color_balance_enable = false;
+
+    const std::unique_ptr<fwslam::ImageSequence> sequence = fwslam::ImageSequence::Open(dir, settings.fps);
+    // Decoding is not part of the pipeline: read every frame first.
+    std::vector<cv::Mat> images;
+    for (size_t i = 0; i < sequence->size(); ++i) {
+      fwslam::ImageSequence::Frame frame = sequence->Read(i);
+      if (!frame.ok()) throw fwslam::Error(frame.error);
+      images.push_back(settings.ToWorkingSize(frame.image));
+    }
+    fwslam::System system("", system_settings);
+    fwslam::Timer wall;
+    for (size_t i = 0; i < images.size(); ++i) system.TrackMonocular(images[i], sequence->timestamp(i));
+    const double tracking_s = wall.ElapsedMs() / 1000.0;
+    system.Shutdown();
+    const double total_s = wall.ElapsedMs() / 1000.0;
+
+    std::printf("sequence %s: %zu frames %dx%d, %d features, front-end %s, %s mode\n", dir.c_str(), images.size(),
+                settings.width, settings.height, system_settings.orb.num_features, frontend ? "on" : "off",
+                deterministic ? "deterministic" : "threaded");
+    const fwslam::StageStatistics& stats = system.GetTracking().Statistics();
+    for (const char* stage : {"preprocess", "extract", "track"}) {
+      std::printf("tracking %-12s median %8.2f ms  mean %8.2f ms per frame\n", stage, stats.Median(stage),
+                  stats.Mean(stage));
+    }
+    const double median_total = stats.Median("preprocess") + stats.Median("extract") + stats.Median("track");
+    std::printf("tracking %-12s median %8.2f ms  (%.1f FPS); wall %.2f s for %.2f s of video (%.1f FPS)\n", "total",
+                median_total, 1000.0 / median_total, tracking_s, images.size() / settings.fps,
+                images.size() / tracking_s);
+    const fwslam::StageStatistics mapping = system.GetLocalMapping().Statistics();
+    for (const std::string& stage : mapping.Stages()) {
+      std::printf("mapping  %-14s median %8.2f ms  mean %8.2f ms per keyframe\n", stage.c_str(),
+                  mapping.Median(stage), mapping.Mean(stage));
+    }
+    const size_t tracked = system.GetTrajectory().size();
+    std::printf("keyframes mapped %zu, in map %zu; tracked %zu of %zu frames (%.1f %%); shutdown wait %.2f s\n",
+                system.GetLocalMapping().NumProcessed(), system.GetAtlas().ActiveMap()->NumKeyFrames(), tracked,
+                images.size(), 100.0 * tracked / images.size(), total_s - tracking_s);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << '\n';
+    return 1;
+  }
+}
