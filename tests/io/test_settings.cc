@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
+#include <set>
 #include <string>
 
 #include "fwslam/core/error.h"
@@ -184,8 +186,12 @@ TEST(Settings, OrbSlam3TUMVIFisheyeLoadsUnchanged) {
   const Settings s = LoadSettings(kOrbSlam3 + "TUM-VI.yaml");
   EXPECT_TRUE(s.version_1_0);
   const auto& camera = Fisheye(s);
+  EXPECT_EQ(s.input_width, 512);
+  EXPECT_EQ(s.input_height, 512);
   EXPECT_EQ(s.width, 512);
   EXPECT_EQ(s.height, 512);
+  EXPECT_EQ(camera.width, 512);
+  EXPECT_EQ(camera.height, 512);
   EXPECT_EQ(camera.Intrinsics().fx, 190.978477);
   EXPECT_EQ(camera.Intrinsics().fy, 190.973307);
   EXPECT_EQ(camera.Intrinsics().cx, 254.931706);
@@ -231,6 +237,16 @@ TEST(Settings, UnknownKeysWarnKnownOrbSlam3KeysAreQuiet) {
   ASSERT_EQ(s.warnings.size(), 2u);
   EXPECT_EQ(s.warnings[0], path + ": unknown key 'Camera.fxx' is ignored");
   EXPECT_EQ(s.warnings[1], path + ": unknown key 'System.determinstic' is ignored");
+}
+
+TEST(Settings, ReferenceFileListsEveryQuietlyIgnoredKey) {
+  std::ifstream in(std::string(FWSLAM_SOURCE_DIR) + "/config/reference.yaml");
+  const std::set<std::string> words{std::istream_iterator<std::string>(in),
+                                    std::istream_iterator<std::string>()};
+  for (const std::string& key : KnownUnusedKeys()) {
+    const std::string shown = key.back() == '.' ? key + "*" : key;
+    EXPECT_EQ(words.count(shown), 1u) << shown;
+  }
 }
 
 TEST(Settings, EveryProblemReportedInOneError) {
@@ -302,6 +318,9 @@ TEST(Settings, WrongKeyStyleGetsAHint) {
 TEST(Settings, VersionAndResizeErrors) {
   const std::string version = WriteTemp("version.yaml", kMinimalCamera + "File.version: \"2.0\"\n");
   EXPECT_EQ(LoadError(version), version + ": key 'File.version': value '2.0' is not one of: 1.0");
+  // Unquoted, YAML reads a number; ORB-SLAM3 would silently take the old style.
+  const std::string unquoted = WriteTemp("version_unquoted.yaml", kMinimalCamera + "File.version: 1.0\n");
+  EXPECT_EQ(LoadError(unquoted), unquoted + ": key 'File.version': expected a string");
   const std::string v1_no_type =
       WriteTemp("v1_no_type.yaml",
                 "%YAML:1.0\nFile.version: \"1.0\"\nCamera1.fx: 500\nCamera1.fy: 500\nCamera1.cx: 320\n"
@@ -330,6 +349,30 @@ TEST(Settings, NewWidthAloneKeepsTheOtherSide) {
   EXPECT_DOUBLE_EQ(s.camera->Intrinsics().fy, 500.0);
   EXPECT_DOUBLE_EQ(s.camera->Intrinsics().cx, 159.75);
   EXPECT_DOUBLE_EQ(s.camera->Intrinsics().cy, 240.0);
+}
+
+TEST(Settings, CheckCatchesHandBuiltInconsistencies) {
+  Settings s = LoadSettings(kData + "orb_extractor.yaml");
+  EXPECT_NO_THROW(s.Check());
+  auto expect_error = [](const Settings& bad, const std::string& message) {
+    try {
+      bad.Check();
+      ADD_FAILURE() << "expected: " << message;
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()), message);
+    }
+  };
+  Settings resized = s;
+  resized.width = 320;
+  expect_error(resized, s.path + ": camera model is 640x480 but the working size is 320x480");
+  Settings bad_orb = s;
+  bad_orb.orb.num_levels = 0;
+  expect_error(bad_orb, s.path + ": ORBextractor.nLevels must be in [1, 16]");
+  Settings no_camera;
+  expect_error(no_camera, "settings: no camera model");
+  Settings bad_fps = s;
+  bad_fps.fps = 0;
+  expect_error(bad_fps, s.path + ": Camera.fps must be positive");
 }
 
 TEST(Settings, MissingFileNamesIt) {
@@ -370,6 +413,9 @@ TEST(Settings, ConfigFilesLoadWithoutWarnings) {
   EXPECT_EQ(synth.camera->Intrinsics().fx, 512.0);
   EXPECT_EQ(synth.camera->Intrinsics().cx, 319.5);
   EXPECT_EQ(RadTan(synth).Coefficients().k1, -0.08);
+  EXPECT_EQ(RadTan(synth).Coefficients().k2, 0.012);
+  EXPECT_EQ(RadTan(synth).Coefficients().p1, 0.0004);
+  EXPECT_EQ(RadTan(synth).Coefficients().p2, -0.0003);
   EXPECT_EQ(synth.fps, 30);
   EXPECT_TRUE(synth.warnings.empty()) << synth.warnings.front();
 

@@ -253,27 +253,31 @@ TEST(BundleAdjustment, AbortFlagSetBeforehandStopsAtOnceAndKeepsInput) {
 }
 
 // LocalMapping raises the flag from another thread when a keyframe arrives.
+// The flag is raised a third of the way into the time a full solve takes, so
+// the check holds on a loaded machine too.
 TEST(BundleAdjustment, AbortFlagFromAnotherThreadStopsARunningSolve) {
   const SyntheticScene scene = LocalScene(10, 1500, 0.0, 53);
   const BundleAdjustmentProblem problem = Perturbed(scene, 2, 0.5, 0.05, 0.05, 9);
   BundleAdjustmentOptions options;
-  options.max_iterations = 1000;  // With zero tolerances it would run them all (seconds).
+  options.max_iterations = 1000;  // Zero tolerances: it runs until the cost stops changing at all.
   options.function_tolerance = 0.0;
   options.gradient_tolerance = 0.0;
   options.parameter_tolerance = 0.0;
+  const BundleAdjustmentResult full = BundleAdjustment(problem, options);
+  ASSERT_FALSE(full.summary.aborted);
+  ASSERT_GE(full.summary.iterations, 10);
+
   std::atomic<bool> abort{false};
   options.abort = &abort;
-  const Timer timer;
   auto future = std::async(std::launch::async, [&] { return BundleAdjustment(problem, options); });
-  // Long enough for some iterations even on a loaded machine, far shorter
-  // than the 1000 iterations would take.
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int>(full.summary.solve_ms * 1e3 / 3)));
   abort = true;
   const BundleAdjustmentResult result = future.get();
-  std::printf("stopped after %d iterations, %.0f ms\n", result.summary.iterations, timer.ElapsedMs());
+  std::printf("full solve: %d iterations in %.0f ms; aborted after %d iterations\n", full.summary.iterations,
+              full.summary.solve_ms, result.summary.iterations);
   EXPECT_TRUE(result.summary.aborted);
   EXPECT_GT(result.summary.iterations, 0);
-  EXPECT_LT(result.summary.iterations, options.max_iterations);
+  EXPECT_LT(result.summary.iterations, full.summary.iterations);
   // The progress made before the stop is kept.
   EXPECT_LT(result.rms_pixel_error, 1.0);
 }
@@ -332,6 +336,66 @@ TEST(BundleAdjustment, RejectsBadInputWithOneLineErrors) {
   BundleAdjustmentOptions bad_options;
   bad_options.num_threads = 0;
   EXPECT_EQ(ErrorOf(good, bad_options), "BundleAdjustmentOptions: num_threads must be >= 1 (got 0)");
+}
+
+}  // namespace
+}  // namespace fwslam
+
+namespace fwslam {
+namespace {
+
+TEST(BundleAdjustment, EmptyProblemReturnsItsInput) {
+  BundleAdjustmentProblem problem;
+  problem.intrinsics = PinholeIntrinsics{500.0, 500.0, 319.5, 239.5};
+  problem.keyframes.push_back({MakeSE3(Quat::Identity(), Vec3(1, 0, 0)), false});
+  problem.points.push_back({Vec3(0, 0, 5), false});
+  const BundleAdjustmentResult result = BundleAdjustment(problem);
+  EXPECT_EQ(result.summary.iterations, 0);
+  EXPECT_TRUE(result.outliers.empty());
+  EXPECT_TRUE(result.T_c_w[0].isApprox(problem.keyframes[0].T_c_w, 0.0));
+  EXPECT_EQ(result.p_w[0], Vec3(0, 0, 5));
+}
+
+// Points refined against fixed poses (e.g. after a loop correction).
+TEST(BundleAdjustment, StructureOnlyRecoversPoints) {
+  const SyntheticScene scene = LocalScene(6, 300, 0.0, 59);
+  BundleAdjustmentProblem problem = Perturbed(scene, 6, 0.0, 0.0, 0.2, 11);
+  const BundleAdjustmentResult result = BundleAdjustment(problem);
+  const BundleAdjustmentResult optimum = OptimumFromTruth(scene, problem, {});
+  EXPECT_EQ(result.summary.linear_solver, "SPARSE_NORMAL_CHOLESKY");
+  EXPECT_EQ(result.summary.num_free_keyframes, 0);
+  // Points seen by one keyframe only have no depth constraint; skip them.
+  std::vector<int> num_views(scene.p_w.size(), 0);
+  for (const BAObservation& obs : problem.observations) ++num_views[obs.point];
+  std::vector<double> vs_optimum;
+  for (size_t p = 0; p < scene.p_w.size(); ++p) {
+    if (num_views[p] >= 2) vs_optimum.push_back((result.p_w[p] - optimum.p_w[p]).norm());
+  }
+  ASSERT_GT(vs_optimum.size(), 250u);
+  // The solver stops on the relative cost change, before the flattest points
+  // (two close views, 15 m away) have settled to the last millimetre.
+  std::printf("vs optimum: median %.4f mm, worst %.2f mm; cost %.3f vs %.3f\n", Median(vs_optimum) * 1e3,
+              *std::max_element(vs_optimum.begin(), vs_optimum.end()) * 1e3, result.summary.final_cost,
+              optimum.summary.final_cost);
+  EXPECT_LT(Median(vs_optimum), 1e-4);
+  EXPECT_LT(*std::max_element(vs_optimum.begin(), vs_optimum.end()), 0.01);
+  EXPECT_NEAR(result.summary.final_cost, optimum.summary.final_cost, 1e-4 * optimum.summary.final_cost);
+}
+
+// Two threads parallelise Jacobians and the Schur elimination; the solution
+// matches the single-threaded one to rounding.
+TEST(BundleAdjustment, TwoThreadsMatchOneThread) {
+  const SyntheticScene scene = LocalScene(6, 400, 0.05, 61);
+  const BundleAdjustmentProblem problem = Perturbed(scene, 2, 0.5, 0.05, 0.05, 12);
+  BundleAdjustmentOptions options;
+  const BundleAdjustmentResult one = BundleAdjustment(problem, options);
+  options.num_threads = 2;
+  const BundleAdjustmentResult two = BundleAdjustment(problem, options);
+  EXPECT_EQ(one.outliers, two.outliers);
+  for (size_t k = 0; k < scene.T_c_w.size(); ++k) {
+    EXPECT_LT((one.T_c_w[k].matrix() - two.T_c_w[k].matrix()).norm(), 1e-8);
+  }
+  for (size_t p = 0; p < scene.p_w.size(); ++p) EXPECT_LT((one.p_w[p] - two.p_w[p]).norm(), 1e-7);
 }
 
 }  // namespace

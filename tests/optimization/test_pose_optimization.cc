@@ -62,6 +62,7 @@ TEST(PoseOptimization, RecoversPerturbedPose) {
     EXPECT_LT(RotationErrorDeg(result.T_c_w.rotation(), optimum.T_c_w.rotation()), 1e-4);
     EXPECT_LT(CentreError(result.T_c_w, optimum.T_c_w), 1e-5);
     EXPECT_EQ(result.num_inliers, static_cast<int>(problem.observations.size()));
+    EXPECT_LE(result.rounds, 2);  // Nothing to reclassify: the scheme stops early.
     // 0.5 px per axis: the RMS of the 2-D error is close to 0.5 * sqrt(2).
     EXPECT_NEAR(result.rms_pixel_error, 0.5 * std::sqrt(2.0), 0.05);
   }
@@ -202,6 +203,30 @@ TEST(PoseOptimization, RejectsBadInputWithOneLineErrors) {
   bad_options.num_rounds = 0;
   EXPECT_EQ(ErrorOf(good, bad_options), "PoseOptimizationOptions: num_rounds must be >= 1 (got 0)");
   EXPECT_THROW(RotationPrior::FromInterFrame(Mat3::Identity(), Mat3::Identity(), 0.0), Error);
+}
+
+}  // namespace
+}  // namespace fwslam
+
+namespace fwslam {
+namespace {
+
+// With no matches at all, the rotation prior alone sets the rotation and the
+// translation stays where it was.
+TEST(PoseOptimization, PriorOnlyProblemTakesThePriorRotation) {
+  PoseOptimizationProblem problem;
+  problem.intrinsics = PinholeIntrinsics{500.0, 500.0, 319.5, 239.5};
+  problem.T_c_w = MakeSE3(Quat::Identity(), Vec3(1, 2, 3));
+  problem.rotation_prior.enabled = true;
+  problem.rotation_prior.R_c_w = ExpSO3(Vec3(0.02, -0.01, 0.03));
+  problem.rotation_prior.information = 1e4;
+  PoseOptimizationOptions options;
+  options.min_inliers = 0;
+  const PoseOptimizationResult result = PoseOptimization(problem, options);
+  EXPECT_TRUE(result.success);
+  EXPECT_EQ(result.num_inliers, 0);
+  EXPECT_LT(RotationErrorDeg(result.T_c_w.rotation(), problem.rotation_prior.R_c_w), 1e-6);
+  EXPECT_LT((result.T_c_w.translation() - Vec3(1, 2, 3)).norm(), 1e-12);
 }
 
 }  // namespace

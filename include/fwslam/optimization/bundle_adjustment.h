@@ -14,9 +14,11 @@
 // camera system is small (<= dense_schur_max_free_keyframes free poses) and
 // SPARSE_SCHUR with SuiteSparse beyond (Eigen's sparse Cholesky if Ceres lacks
 // SuiteSparse). After the solve every observation is classified (chi2 >
-// chi2_threshold or depth <= min_depth: outlier); with refine_iterations > 0
-// the outliers are removed and the inliers re-solved, like ORB-SLAM's second
-// local-BA stage. The caller erases the reported outliers from the map.
+// chi2_threshold or depth <= min_depth: outlier); when there are outliers and
+// refine_iterations > 0 they are removed and the inliers re-solved without the
+// kernel, like ORB-SLAM's second local-BA stage (with no outliers every
+// residual is already inside the kernel's quadratic zone, so the stage is
+// skipped). The caller erases the reported outliers from the map.
 
 #include <atomic>
 #include <string>
@@ -54,7 +56,10 @@ struct BundleAdjustmentProblem {
 enum class BALinearSolver { kAuto, kDenseSchur, kSparseSchur };
 
 struct BundleAdjustmentOptions {
-  int max_iterations = 10;        ///< LM iterations of the first solve.
+  /// LM iterations of the first (robust) solve. 5 + 5 matched 20 + 20 in
+  /// accuracy on the benchmark's local BA (fw_bench_optimization); a full BA
+  /// of the initial map can afford 20.
+  int max_iterations = 5;
   int refine_iterations = 5;      ///< LM iterations after removing outliers; 0 skips the stage.
   bool robust_in_refine = false;  ///< Keep the Huber kernel in the refine stage.
   double chi2_threshold = 5.991;  ///< Chi-square 2 dof, 95 %: inlier bound on information*|e|^2.
@@ -99,7 +104,9 @@ struct BundleAdjustmentResult {
 
 /// Throws Error on bad options or input: an observation's keyframe or point
 /// index out of range, non-positive information, non-finite values, a point at
-/// depth <= 0 in an observing keyframe, or no fixed keyframe.
+/// depth <= 0 in an observing keyframe (the projection is undefined there;
+/// callers drop such observations first, they could only be outliers), or no
+/// fixed keyframe while points are free.
 BundleAdjustmentResult BundleAdjustment(const BundleAdjustmentProblem& problem,
                                         const BundleAdjustmentOptions& options = {});
 
