@@ -23,6 +23,7 @@ void Tracking::MonocularInitialization(Frame& frame) {
     init_previous_positions_.clear();
     init_attempt_frames_ = 0;
     init_match_failures_ = 0;
+    pending_init_frames_.clear();
     if (static_cast<int>(candidate.NumFeatures()) <= options.init_min_features) return;
     initial_frame_ = candidate;
     initial_R_virtual_real_ = current_R_virtual_real_;
@@ -48,7 +49,10 @@ void Tracking::MonocularInitialization(Frame& frame) {
   if (num_matches < options.init_min_matches) {
     // A blurred frame between good ones is skipped; an initial frame that keeps
     // failing is replaced.
-    if (++init_match_failures_ <= options.init_max_match_failures) return;
+      if (++init_match_failures_ <= options.init_max_match_failures) {
+      pending_init_frames_.push_back({frame, records_.size()});
+      return;
+    }
     restart_from(frame);
     return;
   }
@@ -72,7 +76,10 @@ void Tracking::MonocularInitialization(Frame& frame) {
     epipolar.homography_ratio = kNeverHomography;
     summary = reconstruct(epipolar);
   }
-  if (!summary.success) return;
+  if (!summary.success) {
+    pending_init_frames_.push_back({frame, records_.size()});
+    return;
+  }
   for (size_t i = 0; i < matches.size(); ++i) {
     if (matches[i] < 0) result.triangulated[i] = false;
   }
@@ -148,6 +155,7 @@ bool Tracking::CreateInitialMap(Frame& frame, const TwoViewReconstruction::Resul
     record.T_c_ref = SE3::Identity();
   }
 
+  RegisterPendingInitFrames(*map, kf_first, kf_second);
   local_mapping_.InsertKeyFrame({map, kf_first});
   local_mapping_.InsertKeyFrame({map, kf_second});
   last_keyframe_ = kf_second;
@@ -161,6 +169,29 @@ bool Tracking::CreateInitialMap(Frame& frame, const TwoViewReconstruction::Resul
   state_ = TrackingState::kOk;
   ++num_initializations_;
   return true;
+}
+
+void Tracking::RegisterPendingInitFrames(const Map& map, const std::shared_ptr<KeyFrame>& first,
+                                         const std::shared_ptr<KeyFrame>& second) {
+  const std::vector<std::shared_ptr<MapPoint>> points = map.GetAllMapPoints();
+  const SE3 T_first_w = first->T_c_w();
+  const SE3 T_second_w = second->T_c_w();
+  const double span = second->Timestamp() - first->Timestamp();
+  for (auto& [frame, record_index] : pending_init_frames_) {
+    // Start from the pose interpolated in time between the two keyframes.
+    const double a = span > 0 ? (frame.Timestamp() - first->Timestamp()) / span : 0.0;
+    const Quat q = Quat(T_first_w.rotation()).slerp(a, Quat(T_second_w.rotation()));
+    frame.SetPose(MakeSE3(q, (1 - a) * T_first_w.translation() + a * T_second_w.translation()));
+    for (size_t i = 0; i < frame.NumFeatures(); ++i) frame.ClearMapPoint(i);
+    matcher_.SearchByProjection(frame, points, settings_.tracking.recovered_radius_factor);
+    if (OptimizePose(frame) < settings_.tracking.local_map_min_inliers) continue;
+    FrameRecord& record = records_.at(record_index);
+    record.tracked = true;
+    record.map = map.Id();
+    record.reference = first;
+    record.T_c_ref = frame.T_c_w() * first->T_w_c();
+  }
+  pending_init_frames_.clear();
 }
 
 }  // namespace fwslam

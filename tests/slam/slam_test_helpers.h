@@ -90,6 +90,51 @@ inline std::map<double, Vec3> ReadGroundTruth(const std::string& path) {
   return positions;
 }
 
+/// Ground-truth camera orientations R_w_c by timestamp (TUM lines, qx qy qz qw).
+inline std::map<double, Quat> ReadGroundTruthRotations(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": cannot open");
+  std::map<double, Quat> rotations;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    double t, x, y, z, qx, qy, qz, qw;
+    fields >> t >> x >> y >> z >> qx >> qy >> qz >> qw;
+    rotations[t] = Quat(qw, qx, qy, qz).normalized();
+  }
+  return rotations;
+}
+
+/// RMS, degrees, of the orientation error relative to the first matched
+/// frame: angle of (R_gt_0^T R_gt_i)^T (R_est_0^T R_est_i). Independent of the
+/// Sim(3) alignment, whose rotation a straight path leaves ill-determined. The
+/// REAL camera's flapping rotations must be in the estimate for this to be small.
+inline double RelativeRotationErrorDeg(const std::vector<StampedPoseTUM>& estimate,
+                                       const std::map<double, Quat>& truth) {
+  constexpr double kMatchTolerance_s = 1e-3;
+  bool have_first = false;
+  Mat3 R_est0, R_gt0;
+  double sum = 0.0;
+  int n = 0;
+  for (const StampedPoseTUM& pose : estimate) {
+    const auto it = truth.lower_bound(pose.timestamp - kMatchTolerance_s);
+    if (it == truth.end() || std::abs(it->first - pose.timestamp) > kMatchTolerance_s) continue;
+    const Mat3 R_est = pose.T_w_c.rotation();
+    const Mat3 R_gt = it->second.toRotationMatrix();
+    if (!have_first) {
+      R_est0 = R_est;
+      R_gt0 = R_gt;
+      have_first = true;
+    }
+    const Mat3 R_error = (R_gt0.transpose() * R_gt).transpose() * (R_est0.transpose() * R_est);
+    const double angle = Eigen::AngleAxisd(R_error).angle() * 180.0 / M_PI;
+    sum += angle * angle;
+    ++n;
+  }
+  return n > 0 ? std::sqrt(sum / n) : std::numeric_limits<double>::infinity();
+}
+
 inline double PathLength(const std::string& meta_json) {
   std::ifstream in(meta_json);
   std::stringstream buffer;

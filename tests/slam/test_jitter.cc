@@ -2,7 +2,9 @@
 // vibration, motion blur): with the front-end (stabilizer + enhancer) the
 // system keeps >= 95 % of the frames with ATE <= 1 % of the path; the same
 // run without the front-end is printed beside it (the paper's Table IV
-// ablation), not asserted.
+// ablation), not asserted. The poses must be the REAL camera's: their
+// orientation follows the flapping (relative rotation error well below the
+// flapping amplitude).
 
 #include <cstdio>
 
@@ -17,29 +19,36 @@ TEST(SlamJitter, FrontEndKeepsTrackingAccurately) {
   const std::string dir = SequenceDir("straight_flap8");
   const double path_length = PathLength(dir + "/meta.json");
   const std::map<double, Vec3> truth = ReadGroundTruth(dir + "/groundtruth.txt");
+  const std::map<double, Quat> truth_rotations = ReadGroundTruthRotations(dir + "/groundtruth.txt");
   struct Row {
     const char* name;
     RunOutcome run;
     double tracked;
     double ate;
+    double rotation_deg;
   };
   std::vector<Row> rows;
   for (const bool frontend : {true, false}) {
     Row row{frontend ? "front-end on " : "front-end off", RunSequence(dir, SequenceSettings(dir, frontend, true)),
-            0, 0};
+            0, 0, 0};
     row.tracked = static_cast<double>(row.run.trajectory.size()) / row.run.frames;
     row.ate = AbsoluteTrajectoryError(row.run.trajectory, truth);
+    row.rotation_deg = RelativeRotationErrorDeg(row.run.trajectory, truth_rotations);
     rows.push_back(std::move(row));
   }
   std::printf("straight_flap8 ablation (deterministic mode, path %.1f m):\n", path_length);
   for (const Row& row : rows) {
-    std::printf("  %s: first tracked %d, tracked %.1f %%, ATE %.4f m = %.3f %% of path, %d initializations, "
-                "%zu maps, tracking %.1f ms/frame\n",
+    std::printf("  %s: first tracked %d, tracked %.1f %%, ATE %.4f m = %.3f %% of path, rotation error %.3f deg, "
+                "%d initializations, %zu maps, tracking %.1f ms/frame\n",
                 row.name, row.run.first_tracked_index, 100 * row.tracked, row.ate, 100 * row.ate / path_length,
+                row.rotation_deg,
                 row.run.initializations, row.run.maps, row.run.median_track_ms);
   }
   EXPECT_GE(rows[0].tracked, 0.95);
   EXPECT_LE(rows[0].ate, 0.01 * path_length);
+  // The flapping pitch is 3 deg: poses of the virtual (stabilized) camera
+  // would be off by about that much; the real camera's must be well within it.
+  EXPECT_LE(rows[0].rotation_deg, 0.5);
 }
 
 }  // namespace

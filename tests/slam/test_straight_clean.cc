@@ -17,15 +17,18 @@ TEST(SlamStraightClean, InitializesEarlyTracksAndIsAccurate) {
   const double path_length = PathLength(dir + "/meta.json");
   const double ate = AbsoluteTrajectoryError(run.trajectory, ReadGroundTruth(dir + "/groundtruth.txt"));
   const double tracked = static_cast<double>(run.trajectory.size()) / run.frames;
+  const double rotation_deg =
+      RelativeRotationErrorDeg(run.trajectory, ReadGroundTruthRotations(dir + "/groundtruth.txt"));
   std::printf("straight_clean (front-end on, threaded): first tracked frame %d, tracked %.1f %% of %d, "
-              "ATE %.4f m = %.3f %% of %.1f m, %zu keyframes, %zu maps, tracking %.1f ms/frame, "
+              "ATE %.4f m = %.3f %% of %.1f m, rotation error %.3f deg, %zu keyframes, %zu maps, tracking %.1f ms/frame, "
               "mapping %.1f ms/keyframe (medians)\n",
-              run.first_tracked_index, 100 * tracked, run.frames, ate, 100 * ate / path_length, path_length,
+              run.first_tracked_index, 100 * tracked, run.frames, ate, 100 * ate / path_length, path_length, rotation_deg,
               run.keyframes, run.maps, run.median_track_ms, run.median_mapping_ms);
   EXPECT_GE(run.first_tracked_index, 0);
   EXPECT_LE(run.first_tracked_index, 30);
   EXPECT_GE(tracked, 0.98);
   EXPECT_LE(ate, 0.003 * path_length);
+  EXPECT_LE(rotation_deg, 0.5);
   EXPECT_EQ(run.initializations, 1);
 }
 

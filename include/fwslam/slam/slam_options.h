@@ -15,7 +15,8 @@ namespace fwslam {
 struct TrackingOptions {
   // ---- Monocular initialization ----
   int init_min_features = 100;        ///< Keypoints a frame needs to start or complete initialization.
-  int init_min_matches = 100;         ///< Initialization matches needed to try a reconstruction.
+  int init_min_matches = 60;          ///< Initialization matches needed to try a reconstruction (ORB-SLAM: 100 at
+                                      ///< level 0; blur leaves fewer, and the reconstruction checks its own support).
   int init_max_match_failures = 3;    ///< Consecutive frames below init_min_matches before the initial frame is replaced.
   double init_window_px = 100.0;      ///< Search window of the initialization matcher, pixels.
   int init_max_frames = 30;           ///< Frames an initial frame is kept before it is replaced.

@@ -89,6 +89,11 @@ class Tracking {
   void MonocularInitialization(Frame& frame);
   bool CreateInitialMap(Frame& frame, const TwoViewReconstruction::Result& result,
                         const std::vector<int>& matches);
+  /// Registers the frames seen between the two initial keyframes against the
+  /// new map (motion-only BA from a time-interpolated pose), so the
+  /// trajectory starts at the initial frame, not at the second keyframe.
+  void RegisterPendingInitFrames(const Map& map, const std::shared_ptr<KeyFrame>& first,
+                                 const std::shared_ptr<KeyFrame>& second);
 
   // ---- Tracking against the map (tracking_map.cc). ----
   bool TrackWithMotionModel(Frame& frame);
@@ -117,6 +122,11 @@ class Tracking {
   int init_match_failures_ = 0;  ///< Consecutive frames with too few matches.
   Mat3 initial_R_virtual_real_ = Mat3::Identity();
   size_t initial_record_index_ = 0;  ///< Index in records_ of the initial frame.
+  struct PendingFrame {
+    Frame frame;
+    size_t record_index;  ///< Its entry in records_.
+  };
+  std::vector<PendingFrame> pending_init_frames_;  ///< Frames after the initial one, not yet tracked.
 
   // Tracking state (caller's thread only).
   std::optional<Frame> last_frame_;
