@@ -101,9 +101,10 @@ void LocalMapping::MapPointCulling(Map& map) {
     const size_t age = current - recent.created_at;
     if (point->FoundRatio() < options_.culling_found_ratio) {
       map.EraseMapPoint(point->Id());
-    } else if (age >= 2 && static_cast<int>(point->NumObservations()) < options_.culling_min_observations) {
+    } else if (age >= options_.culling_check_age &&
+               static_cast<int>(point->NumObservations()) < options_.culling_min_observations) {
       map.EraseMapPoint(point->Id());
-    } else if (age < 3) {
+    } else if (age < options_.culling_watch_age) {
       kept.push_back(recent);
     }
   }
@@ -120,7 +121,8 @@ void LocalMapping::CreateNewMapPoints(Map& map, const std::shared_ptr<KeyFrame>&
   const ScalePyramid& pyramid = keyframe->Pyramid();
   const double ratio_factor = options_.scale_consistency_factor * pyramid.ScaleFactor();
 
-  for (const std::shared_ptr<KeyFrame>& neighbour : keyframe->GetBestCovisibles(options_.triangulation_neighbours)) {
+  for (const std::shared_ptr<KeyFrame>& neighbour :
+       keyframe->GetBestCovisibles(options_.triangulation_neighbours)) {
     if (!neighbour || neighbour->IsBad()) continue;
     const SE3 T2 = neighbour->T_c_w();
     const Vec3 O2 = neighbour->CameraCenter();
@@ -149,7 +151,8 @@ void LocalMapping::CreateNewMapPoints(Map& map, const std::shared_ptr<KeyFrame>&
       const Vec3 p1 = T1 * p_w;
       const Vec3 p2 = T2 * p_w;
       if (!(p1.z() > 0 && p2.z() > 0)) continue;  // Cheirality.
-      const double e1 = (K.Project(p1) - x1).squaredNorm() / pyramid.level_sigma2[static_cast<size_t>(kp1.octave)];
+      const double e1 =
+          (K.Project(p1) - x1).squaredNorm() / pyramid.level_sigma2[static_cast<size_t>(kp1.octave)];
       const double e2 = (neighbour->Intrinsics().Project(p2) - x2).squaredNorm() /
                         neighbour->Pyramid().level_sigma2[static_cast<size_t>(kp2.octave)];
       if (e1 > options_.reprojection_chi2 || e2 > options_.reprojection_chi2) continue;
@@ -160,7 +163,8 @@ void LocalMapping::CreateNewMapPoints(Map& map, const std::shared_ptr<KeyFrame>&
       const double ratio_distance = d2 / d1;
       const double ratio_octave = pyramid.scale_factors[static_cast<size_t>(kp1.octave)] /
                                   neighbour->Pyramid().scale_factors[static_cast<size_t>(kp2.octave)];
-      if (ratio_distance * ratio_factor < ratio_octave || ratio_distance > ratio_octave * ratio_factor) continue;
+      if (ratio_distance * ratio_factor < ratio_octave || ratio_distance > ratio_octave * ratio_factor)
+        continue;
 
       const std::shared_ptr<MapPoint> point = map.CreateMapPoint(p_w, keyframe);
       map.AddObservation(keyframe, i1, point);
@@ -181,7 +185,8 @@ void LocalMapping::SearchInNeighbors(Map& map, const std::shared_ptr<KeyFrame>& 
   }
   const size_t first_order = targets.size();
   for (size_t k = 0; k < first_order; ++k) {
-    for (const std::shared_ptr<KeyFrame>& second : targets[k]->GetBestCovisibles(options_.fuse_second_neighbours)) {
+    for (const std::shared_ptr<KeyFrame>& second :
+         targets[k]->GetBestCovisibles(options_.fuse_second_neighbours)) {
       if (second->IsBad() || !included.insert(second->Id()).second) continue;
       targets.push_back(second);
     }
@@ -245,7 +250,8 @@ void LocalMapping::KeyFrameCulling(Map& map, const std::shared_ptr<KeyFrame>& ke
       }
       if (observers >= options_.redundant_observers) ++redundant;
     }
-    if (num_points > 0 && redundant > options_.redundant_ratio * num_points) map.EraseKeyFrame(candidate->Id());
+    if (num_points > 0 && redundant > options_.redundant_ratio * num_points)
+      map.EraseKeyFrame(candidate->Id());
   }
 }
 

@@ -69,8 +69,10 @@ MapBAStats BundleAdjustMap(Map& map, const std::vector<std::shared_ptr<KeyFrame>
     if (!observed) points[static_cast<size_t>(point_index)] = nullptr;
   }
   for (const BAKeyFrame& keyframe : problem.keyframes) {
-    if (keyframe.fixed) ++stats.num_fixed;
-    else ++stats.num_keyframes;
+    if (keyframe.fixed)
+      ++stats.num_fixed;
+    else
+      ++stats.num_keyframes;
   }
   if (stats.num_fixed == 0) problem.keyframes.front().fixed = true;
   stats.num_points = static_cast<int>(problem.points.size());

@@ -15,10 +15,10 @@
 namespace fwslam {
 
 struct MapBAStats {
-  int num_keyframes = 0;      ///< Free keyframes.
-  int num_fixed = 0;          ///< Fixed keyframes (gauge and window border).
+  int num_keyframes = 0;  ///< Free keyframes.
+  int num_fixed = 0;      ///< Fixed keyframes (gauge and window border).
   int num_points = 0;
-  int num_outliers = 0;       ///< Observations erased.
+  int num_outliers = 0;  ///< Observations erased.
   bool aborted = false;
   double solve_ms = 0.0;
 };

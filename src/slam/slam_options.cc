@@ -22,7 +22,8 @@ void TrackingOptions::Check() const {
   Require(init_ba_iterations > 0, "TrackingOptions: init_ba_iterations must be > 0");
   Require(motion_model_radius_px > 0, "TrackingOptions: motion_model_radius_px must be > 0");
   Require(min_pose_inliers > 0, "TrackingOptions: min_pose_inliers must be > 0");
-  Require(reference_radius_factor > 0 && local_map_radius_factor > 0 && recovered_radius_factor > 0,
+  Require(reference_radius_factor > 0 && recovery_reference_radius_factor > 0 &&
+              local_map_radius_factor > 0 && recovered_radius_factor > 0,
           "TrackingOptions: search radius factors must be > 0");
   Require(local_map_min_inliers > 0, "TrackingOptions: local_map_min_inliers must be > 0");
   Require(max_local_keyframes > 0, "TrackingOptions: max_local_keyframes must be > 0");
@@ -35,15 +36,19 @@ void TrackingOptions::Check() const {
 void LocalMappingOptions::Check() const {
   Require(covisibility_min_weight > 0, "LocalMappingOptions: covisibility_min_weight must be > 0");
   Require(triangulation_neighbours > 0, "LocalMappingOptions: triangulation_neighbours must be > 0");
-  Require(max_parallax_cos > 0 && max_parallax_cos < 1, "LocalMappingOptions: max_parallax_cos must be in (0, 1)");
+  Require(max_parallax_cos > 0 && max_parallax_cos < 1,
+          "LocalMappingOptions: max_parallax_cos must be in (0, 1)");
   Require(reprojection_chi2 > 0, "LocalMappingOptions: reprojection_chi2 must be > 0");
   Require(scale_consistency_factor >= 1, "LocalMappingOptions: scale_consistency_factor must be >= 1");
   Require(culling_found_ratio >= 0 && culling_found_ratio <= 1,
           "LocalMappingOptions: culling_found_ratio must be in [0, 1]");
+  Require(culling_check_age < culling_watch_age,
+          "LocalMappingOptions: culling_check_age must be < culling_watch_age");
   Require(fuse_radius_factor > 0, "LocalMappingOptions: fuse_radius_factor must be > 0");
   Require(local_ba_iterations > 0, "LocalMappingOptions: local_ba_iterations must be > 0");
   Require(local_ba_refine_iterations >= 0, "LocalMappingOptions: local_ba_refine_iterations must be >= 0");
-  Require(redundant_ratio > 0 && redundant_ratio <= 1, "LocalMappingOptions: redundant_ratio must be in (0, 1]");
+  Require(redundant_ratio > 0 && redundant_ratio <= 1,
+          "LocalMappingOptions: redundant_ratio must be in (0, 1]");
   Require(redundant_observers > 0, "LocalMappingOptions: redundant_observers must be > 0");
   Require(queue_capacity > 0, "LocalMappingOptions: queue_capacity must be > 0");
   Require(ceres_threads > 0, "LocalMappingOptions: ceres_threads must be > 0");

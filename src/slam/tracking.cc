@@ -10,10 +10,14 @@ namespace fwslam {
 
 const char* ToString(TrackingState state) {
   switch (state) {
-    case TrackingState::kNotInitialized: return "NOT_INITIALIZED";
-    case TrackingState::kOk: return "OK";
-    case TrackingState::kRecentlyLost: return "RECENTLY_LOST";
-    case TrackingState::kLost: return "LOST";
+    case TrackingState::kNotInitialized:
+      return "NOT_INITIALIZED";
+    case TrackingState::kOk:
+      return "OK";
+    case TrackingState::kRecentlyLost:
+      return "RECENTLY_LOST";
+    case TrackingState::kLost:
+      return "LOST";
   }
   return "UNKNOWN";
 }
@@ -87,10 +91,13 @@ TrackedFrame Tracking::Track(PreprocessedFrame input) {
     const bool recovering = state_ == TrackingState::kRecentlyLost;
     bool ok = false;
     if (!recovering && velocity_) ok = TrackWithMotionModel(frame);
-    if (!ok) ok = TrackReferenceKeyFrame(frame, recovering ? 2 * options.reference_radius_factor
-                                                             : options.reference_radius_factor);
+    if (!ok) {
+      ok = TrackReferenceKeyFrame(
+          frame, recovering ? options.recovery_reference_radius_factor : options.reference_radius_factor);
+    }
     if (ok) {
-      ok = TrackLocalMap(frame, recovering ? options.recovered_radius_factor : options.local_map_radius_factor);
+      ok = TrackLocalMap(frame,
+                         recovering ? options.recovered_radius_factor : options.local_map_radius_factor);
     }
     if (ok) {
       state_ = TrackingState::kOk;

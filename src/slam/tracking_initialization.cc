@@ -45,11 +45,12 @@ void Tracking::MonocularInitialization(Frame& frame) {
   std::vector<Vec2> positions = init_previous_positions_;
   const std::vector<int> matches =
       matcher_.SearchForInitialization(*initial_frame_, frame, &positions, options.init_window_px);
-  const int num_matches = static_cast<int>(std::count_if(matches.begin(), matches.end(), [](int m) { return m >= 0; }));
+  const int num_matches =
+      static_cast<int>(std::count_if(matches.begin(), matches.end(), [](int m) { return m >= 0; }));
   if (num_matches < options.init_min_matches) {
     // A blurred frame between good ones is skipped; an initial frame that keeps
     // failing is replaced.
-      if (++init_match_failures_ <= options.init_max_match_failures) {
+    if (++init_match_failures_ <= options.init_max_match_failures) {
       pending_init_frames_.push_back({frame, records_.size()});
       return;
     }
@@ -64,8 +65,8 @@ void Tracking::MonocularInitialization(Frame& frame) {
   TwoViewReconstruction::Result result;
   auto reconstruct = [&](const TwoViewReconstructionOptions& two_view) {
     return TwoViewReconstruction(frame.Intrinsics(), two_view)
-        .Reconstruct(initial_frame_->Features().UndistortedKeypoints(), frame.Features().UndistortedKeypoints(),
-                     matches, &result);
+        .Reconstruct(initial_frame_->Features().UndistortedKeypoints(),
+                     frame.Features().UndistortedKeypoints(), matches, &result);
   };
   TwoViewReconstruction::Summary summary = reconstruct(reconstruction_options);
   if (!summary.success && summary.model == TwoViewReconstruction::Model::kHomography &&

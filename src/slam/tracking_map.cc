@@ -103,7 +103,8 @@ void Tracking::UpdateLocalMap(const Frame& frame) {
     std::vector<std::shared_ptr<KeyFrame>> neighbours =
         local_keyframes_[k]->GetBestCovisibles(options.local_neighbours_per_keyframe);
     if (std::shared_ptr<KeyFrame> parent = local_keyframes_[k]->GetParent()) neighbours.push_back(parent);
-    for (const std::shared_ptr<KeyFrame>& child : local_keyframes_[k]->GetChildren()) neighbours.push_back(child);
+    for (const std::shared_ptr<KeyFrame>& child : local_keyframes_[k]->GetChildren())
+      neighbours.push_back(child);
     for (const std::shared_ptr<KeyFrame>& neighbour : neighbours) {
       if (local_keyframes_.size() >= options.max_local_keyframes) break;
       if (!neighbour || neighbour->IsBad() || !included.insert(neighbour->Id()).second) continue;
@@ -127,7 +128,8 @@ bool Tracking::NeedNewKeyFrame(const Frame& frame) const {
   const int reference_points = reference_keyframe_->TrackedMapPoints(min_observations);
   const bool idle = local_mapping_.IsIdle();
   const bool interval_elapsed = frame.Timestamp() - last_keyframe_time_ >= options.max_keyframe_interval_s;
-  const bool weak = last_inliers_ < options.ref_ratio * reference_points && last_inliers_ > options.keyframe_min_inliers;
+  const bool weak =
+      last_inliers_ < options.ref_ratio * reference_points && last_inliers_ > options.keyframe_min_inliers;
   if (!((interval_elapsed || idle) && weak)) return false;
   if (idle) return true;
   // Monocular: do not queue behind a busy mapper; make it finish sooner instead.

@@ -3,17 +3,16 @@
 // sequence and score the trajectory against groundtruth.txt (Sim(3)-aligned
 // ATE, Eigen::umeyama), with the path length from meta.json.
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "fwslam/core/error.h"
 #include "fwslam/io/image_sequence.h"
@@ -29,11 +28,13 @@ struct RunOutcome {
   int initializations = 0;
   size_t maps = 0;
   size_t keyframes = 0;
-  double median_track_ms = 0.0;   ///< Per frame, preprocess + extract + track.
-  double median_mapping_ms = 0.0; ///< Per keyframe.
+  double median_track_ms = 0.0;    ///< Per frame, preprocess + extract + track.
+  double median_mapping_ms = 0.0;  ///< Per keyframe.
 };
 
-inline std::string SequenceDir(const std::string& name) { return std::string(FWSLAM_TEST_DATA_DIR) + "/" + name; }
+inline std::string SequenceDir(const std::string& name) {
+  return std::string(FWSLAM_TEST_DATA_DIR) + "/" + name;
+}
 
 /// Settings of a rendered sequence with the front-end (stabilizer + enhancer) on or off.
 inline SystemSettings SequenceSettings(const std::string& dir, bool frontend, bool deterministic) {
@@ -55,7 +56,8 @@ inline RunOutcome RunSequence(const std::string& dir, const SystemSettings& sett
   const std::unique_ptr<ImageSequence> sequence = ImageSequence::Open(dir, settings.fps);
   System system("", settings);
   RunOutcome outcome;
-  const size_t n = max_frames < 0 ? sequence->size() : std::min(sequence->size(), static_cast<size_t>(max_frames));
+  const size_t n =
+      max_frames < 0 ? sequence->size() : std::min(sequence->size(), static_cast<size_t>(max_frames));
   for (size_t i = 0; i < n; ++i) {
     const ImageSequence::Frame frame = sequence->Read(i);
     if (!frame.ok()) throw Error(frame.error);

@@ -1,9 +1,9 @@
 // Deterministic mode: local mapping synchronous after each keyframe, seeded
 // RANSAC, single-threaded Ceres -> two runs give bit-identical trajectories.
 
-#include <cstring>
-
 #include <gtest/gtest.h>
+
+#include <cstring>
 
 #include "slam_test_helpers.h"
 

@@ -6,9 +6,9 @@
 // orientation follows the flapping (relative rotation error well below the
 // flapping amplitude).
 
-#include <cstdio>
-
 #include <gtest/gtest.h>
+
+#include <cstdio>
 
 #include "slam_test_helpers.h"
 
@@ -29,8 +29,8 @@ TEST(SlamJitter, FrontEndKeepsTrackingAccurately) {
   };
   std::vector<Row> rows;
   for (const bool frontend : {true, false}) {
-    Row row{frontend ? "front-end on " : "front-end off", RunSequence(dir, SequenceSettings(dir, frontend, true)),
-            0, 0, 0};
+    Row row{frontend ? "front-end on " : "front-end off",
+            RunSequence(dir, SequenceSettings(dir, frontend, true)), 0, 0, 0};
     row.tracked = static_cast<double>(row.run.trajectory.size()) / row.run.frames;
     row.ate = AbsoluteTrajectoryError(row.run.trajectory, truth);
     row.rotation_deg = RelativeRotationErrorDeg(row.run.trajectory, truth_rotations);
@@ -38,11 +38,11 @@ TEST(SlamJitter, FrontEndKeepsTrackingAccurately) {
   }
   std::printf("straight_flap8 ablation (deterministic mode, path %.1f m):\n", path_length);
   for (const Row& row : rows) {
-    std::printf("  %s: first tracked %d, tracked %.1f %%, ATE %.4f m = %.3f %% of path, rotation error %.3f deg, "
-                "%d initializations, %zu maps, tracking %.1f ms/frame\n",
-                row.name, row.run.first_tracked_index, 100 * row.tracked, row.ate, 100 * row.ate / path_length,
-                row.rotation_deg,
-                row.run.initializations, row.run.maps, row.run.median_track_ms);
+    std::printf(
+        "  %s: first tracked %d, tracked %.1f %%, ATE %.4f m = %.3f %% of path, rotation error %.3f deg, "
+        "%d initializations, %zu maps, tracking %.1f ms/frame\n",
+        row.name, row.run.first_tracked_index, 100 * row.tracked, row.ate, 100 * row.ate / path_length,
+        row.rotation_deg, row.run.initializations, row.run.maps, row.run.median_track_ms);
   }
   EXPECT_GE(rows[0].tracked, 0.95);
   EXPECT_LE(rows[0].ate, 0.01 * path_length);

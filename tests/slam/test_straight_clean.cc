@@ -2,9 +2,9 @@
 // ORB-SLAM3 runs: early initialization, nearly every frame tracked, ATE after
 // Sim(3) alignment within 0.3 % of the path length.
 
-#include <cstdio>
-
 #include <gtest/gtest.h>
+
+#include <cstdio>
 
 #include "slam_test_helpers.h"
 
@@ -19,11 +19,13 @@ TEST(SlamStraightClean, InitializesEarlyTracksAndIsAccurate) {
   const double tracked = static_cast<double>(run.trajectory.size()) / run.frames;
   const double rotation_deg =
       RelativeRotationErrorDeg(run.trajectory, ReadGroundTruthRotations(dir + "/groundtruth.txt"));
-  std::printf("straight_clean (front-end on, threaded): first tracked frame %d, tracked %.1f %% of %d, "
-              "ATE %.4f m = %.3f %% of %.1f m, rotation error %.3f deg, %zu keyframes, %zu maps, tracking %.1f ms/frame, "
-              "mapping %.1f ms/keyframe (medians)\n",
-              run.first_tracked_index, 100 * tracked, run.frames, ate, 100 * ate / path_length, path_length, rotation_deg,
-              run.keyframes, run.maps, run.median_track_ms, run.median_mapping_ms);
+  std::printf(
+      "straight_clean (front-end on, threaded): first tracked frame %d, tracked %.1f %% of %d, "
+      "ATE %.4f m = %.3f %% of %.1f m, rotation error %.3f deg, %zu keyframes, %zu maps, tracking %.1f "
+      "ms/frame, "
+      "mapping %.1f ms/keyframe (medians)\n",
+      run.first_tracked_index, 100 * tracked, run.frames, ate, 100 * ate / path_length, path_length,
+      rotation_deg, run.keyframes, run.maps, run.median_track_ms, run.median_mapping_ms);
   EXPECT_GE(run.first_tracked_index, 0);
   EXPECT_LE(run.first_tracked_index, 30);
   EXPECT_GE(tracked, 0.98);

@@ -2,13 +2,13 @@
 // vocabulary errors, the life cycle (Shutdown joins, is idempotent, forbids
 // further frames), the LoopClosing hand-off, featureless input and the TUM writer.
 
-#include <cstdio>
+#include <gtest/gtest.h>
+
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <functional>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "fwslam/core/error.h"
 #include "fwslam/slam/system.h"
@@ -22,7 +22,8 @@ SystemSettings TestSettings(bool deterministic) {
   intrinsics.fx = intrinsics.fy = 256;
   intrinsics.cx = 159.5;
   intrinsics.cy = 89.5;
-  settings.camera = std::make_shared<PinholeRadTanCamera>(intrinsics, PinholeRadTanCamera::Distortion{}, 320, 180);
+  settings.camera =
+      std::make_shared<PinholeRadTanCamera>(intrinsics, PinholeRadTanCamera::Distortion{}, 320, 180);
   settings.fps = 30;
   settings.orb.num_features = 300;
   settings.system.deterministic = deterministic;

@@ -29,13 +29,19 @@ int main(int argc, char** argv) {
     bool deterministic = false;
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
-      if (arg == "--features" && i + 1 < argc) features = std::stoi(argv[++i]);
-      else if (arg == "--no-frontend") frontend = false;
-      else if (arg == "--deterministic") deterministic = true;
-      else if (!arg.empty() && arg[0] != '-') dir = arg;
-      else throw fwslam::Error("fw_bench_slam: unknown option " + arg);
+      if (arg == "--features" && i + 1 < argc)
+        features = std::stoi(argv[++i]);
+      else if (arg == "--no-frontend")
+        frontend = false;
+      else if (arg == "--deterministic")
+        deterministic = true;
+      else if (!arg.empty() && arg[0] != '-')
+        dir = arg;
+      else
+        throw fwslam::Error("fw_bench_slam: unknown option " + arg);
     }
-    if (dir.empty()) throw fwslam::Error("usage: fw_bench_slam SEQUENCE [--features N] [--no-frontend] [--deterministic]");
+    if (dir.empty())
+      throw fwslam::Error("usage: fw_bench_slam SEQUENCE [--features N] [--no-frontend] [--deterministic]");
 
     const fwslam::Settings settings = fwslam::LoadSettings(dir + "/camera.yaml");
     fwslam::SystemSettings system_settings;
@@ -64,17 +70,17 @@ int main(int argc, char** argv) {
     system.Shutdown();
     const double total_s = wall.ElapsedMs() / 1000.0;
 
-    std::printf("sequence %s: %zu frames %dx%d, %d features, front-end %s, %s mode\n", dir.c_str(), images.size(),
-                settings.width, settings.height, system_settings.orb.num_features, frontend ? "on" : "off",
-                deterministic ? "deterministic" : "threaded");
+    std::printf("sequence %s: %zu frames %dx%d, %d features, front-end %s, %s mode\n", dir.c_str(),
+                images.size(), settings.width, settings.height, system_settings.orb.num_features,
+                frontend ? "on" : "off", deterministic ? "deterministic" : "threaded");
     const fwslam::StageStatistics& stats = system.GetTracking().Statistics();
     for (const char* stage : {"preprocess", "extract", "track"}) {
       std::printf("tracking %-12s median %8.2f ms  mean %8.2f ms per frame\n", stage, stats.Median(stage),
                   stats.Mean(stage));
     }
     const double median_total = stats.Median("preprocess") + stats.Median("extract") + stats.Median("track");
-    std::printf("tracking %-12s median %8.2f ms  (%.1f FPS); wall %.2f s for %.2f s of video (%.1f FPS)\n", "total",
-                median_total, 1000.0 / median_total, tracking_s, images.size() / settings.fps,
+    std::printf("tracking %-12s median %8.2f ms  (%.1f FPS); wall %.2f s for %.2f s of video (%.1f FPS)\n",
+                "total", median_total, 1000.0 / median_total, tracking_s, images.size() / settings.fps,
                 images.size() / tracking_s);
     const fwslam::StageStatistics mapping = system.GetLocalMapping().Statistics();
     for (const std::string& stage : mapping.Stages()) {
@@ -82,9 +88,10 @@ int main(int argc, char** argv) {
                   mapping.Median(stage), mapping.Mean(stage));
     }
     const size_t tracked = system.GetTrajectory().size();
-    std::printf("keyframes mapped %zu, in map %zu; tracked %zu of %zu frames (%.1f %%); shutdown wait %.2f s\n",
-                system.GetLocalMapping().NumProcessed(), system.GetAtlas().ActiveMap()->NumKeyFrames(), tracked,
-                images.size(), 100.0 * tracked / images.size(), total_s - tracking_s);
+    std::printf(
+        "keyframes mapped %zu, in map %zu; tracked %zu of %zu frames (%.1f %%); shutdown wait %.2f s\n",
+        system.GetLocalMapping().NumProcessed(), system.GetAtlas().ActiveMap()->NumKeyFrames(), tracked,
+        images.size(), 100.0 * tracked / images.size(), total_s - tracking_s);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << e.what() << '\n';

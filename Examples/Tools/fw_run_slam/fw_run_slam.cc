@@ -38,18 +38,27 @@ Arguments Parse(int argc, char** argv) {
       if (i + 1 >= argc) throw fwslam::Error("fw_run_slam: " + arg + " needs a value");
       return argv[++i];
     };
-    if (arg == "--settings") args.settings = value();
-    else if (arg == "--out") args.out = value();
-    else if (arg == "--no-frontend") args.frontend = false;
-    else if (arg == "--no-stabilizer") args.stabilizer = false;
-    else if (arg == "--deterministic") args.deterministic = true;
-    else if (arg == "--frames") args.max_frames = std::stol(value());
-    else if (!arg.empty() && arg[0] == '-') throw fwslam::Error("fw_run_slam: unknown option " + arg);
-    else args.sequence = arg;
+    if (arg == "--settings")
+      args.settings = value();
+    else if (arg == "--out")
+      args.out = value();
+    else if (arg == "--no-frontend")
+      args.frontend = false;
+    else if (arg == "--no-stabilizer")
+      args.stabilizer = false;
+    else if (arg == "--deterministic")
+      args.deterministic = true;
+    else if (arg == "--frames")
+      args.max_frames = std::stol(value());
+    else if (!arg.empty() && arg[0] == '-')
+      throw fwslam::Error("fw_run_slam: unknown option " + arg);
+    else
+      args.sequence = arg;
   }
   if (args.sequence.empty()) {
-    throw fwslam::Error("usage: fw_run_slam SEQUENCE [--settings FILE] [--out DIR] [--no-frontend] "
-                        "[--no-stabilizer] [--deterministic] [--frames N]");
+    throw fwslam::Error(
+        "usage: fw_run_slam SEQUENCE [--settings FILE] [--out DIR] [--no-frontend] "
+        "[--no-stabilizer] [--deterministic] [--frames N]");
   }
   if (args.settings.empty()) args.settings = args.sequence + "/camera.yaml";
   return args;
@@ -71,7 +80,8 @@ int main(int argc, char** argv) {
     system_settings.preprocess.enhancer_enable = args.frontend;
     system_settings.preprocess.color_balance_enable = false;
 
-    const std::unique_ptr<fwslam::ImageSequence> sequence = fwslam::ImageSequence::Open(args.sequence, settings.fps);
+    const std::unique_ptr<fwslam::ImageSequence> sequence =
+        fwslam::ImageSequence::Open(args.sequence, settings.fps);
     fwslam::System system("", system_settings);
     const size_t n = args.max_frames >= 0 ? std::min(sequence->size(), static_cast<size_t>(args.max_frames))
                                           : sequence->size();
@@ -88,8 +98,8 @@ int main(int argc, char** argv) {
 
     const fwslam::StageStatistics& stats = system.GetTracking().Statistics();
     for (const std::string& stage : stats.Stages()) {
-      std::printf("tracking %-14s median %7.2f ms  mean %7.2f ms per frame\n", stage.c_str(), stats.Median(stage),
-                  stats.Mean(stage));
+      std::printf("tracking %-14s median %7.2f ms  mean %7.2f ms per frame\n", stage.c_str(),
+                  stats.Median(stage), stats.Mean(stage));
     }
     const fwslam::StageStatistics mapping = system.GetLocalMapping().Statistics();
     for (const std::string& stage : mapping.Stages()) {
@@ -97,11 +107,12 @@ int main(int argc, char** argv) {
                   mapping.Median(stage), mapping.Mean(stage));
     }
     const size_t tracked = system.GetTrajectory().size();
-    std::printf("frames %zu tracked %zu (%.1f %%) keyframes %zu maps %zu initializations %d first tracked %d "
-                "wall %.1f s\n",
-                n, tracked, 100.0 * static_cast<double>(tracked) / static_cast<double>(n),
-                system.GetAtlas().ActiveMap()->NumKeyFrames(), system.GetAtlas().NumMaps(),
-                system.GetTracking().NumInitializations(), system.GetTracking().FirstTrackedIndex(), wall_s);
+    std::printf(
+        "frames %zu tracked %zu (%.1f %%) keyframes %zu maps %zu initializations %d first tracked %d "
+        "wall %.1f s\n",
+        n, tracked, 100.0 * static_cast<double>(tracked) / static_cast<double>(n),
+        system.GetAtlas().ActiveMap()->NumKeyFrames(), system.GetAtlas().NumMaps(),
+        system.GetTracking().NumInitializations(), system.GetTracking().FirstTrackedIndex(), wall_s);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << e.what() << '\n';

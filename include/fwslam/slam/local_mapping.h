@@ -74,7 +74,7 @@ class LocalMapping {
   ORBmatcher matcher_;
 
   BlockingQueue<MappedKeyFrame> queue_;
-  std::atomic<int> busy_{0};          ///< Keyframes queued or in processing.
+  std::atomic<int> busy_{0};  ///< Keyframes queued or in processing.
   std::atomic<bool> abort_ba_{false};
   std::atomic<size_t> processed_{0};
   std::deque<RecentPoint> recent_points_;  ///< Only touched by the mapping thread.

@@ -15,7 +15,7 @@
 namespace fwslam {
 
 struct MappedKeyFrame {
-  std::shared_ptr<Map> map;            ///< The map the keyframe belongs to.
+  std::shared_ptr<Map> map;  ///< The map the keyframe belongs to.
   std::shared_ptr<KeyFrame> keyframe;
 };
 

@@ -14,30 +14,35 @@ namespace fwslam {
 
 struct TrackingOptions {
   // ---- Monocular initialization ----
-  int init_min_features = 100;        ///< Keypoints a frame needs to start or complete initialization.
-  int init_min_matches = 60;          ///< Initialization matches needed to try a reconstruction (ORB-SLAM: 100 at
-                                      ///< level 0; blur leaves fewer, and the reconstruction checks its own support).
-  int init_max_match_failures = 3;    ///< Consecutive frames below init_min_matches before the initial frame is replaced.
-  double init_window_px = 100.0;      ///< Search window of the initialization matcher, pixels.
-  int init_max_frames = 30;           ///< Frames an initial frame is kept before it is replaced.
-  int init_min_map_points = 50;       ///< Points the initial map must keep after its full BA.
-  int init_ba_iterations = 20;        ///< LM iterations of the initial full BA.
+  int init_min_features = 100;  ///< Keypoints a frame needs to start or complete initialization.
+  /// Initialization matches needed to try a reconstruction (ORB-SLAM: 100 at
+  /// level 0; blur leaves fewer, and the reconstruction checks its own support).
+  int init_min_matches = 60;
+  /// Consecutive frames below init_min_matches before the initial frame is replaced.
+  int init_max_match_failures = 3;
+  double init_window_px = 100.0;  ///< Search window of the initialization matcher, pixels.
+  int init_max_frames = 30;       ///< Frames an initial frame is kept before it is replaced.
+  int init_min_map_points = 50;   ///< Points the initial map must keep after its full BA.
+  int init_ba_iterations = 20;    ///< LM iterations of the initial full BA.
   /// When the homography is selected but its decomposition is ambiguous (a
   /// plane), retry the same matches with the fundamental model.
   bool init_fundamental_fallback = true;
 
   // ---- Tracking ----
-  double motion_model_radius_px = 15.0;  ///< Motion-model projection search radius, level-0 px (ORB-SLAM mono: 15).
+  /// Motion-model projection search radius, level-0 px (ORB-SLAM mono: 15).
+  double motion_model_radius_px = 15.0;
   int motion_model_min_matches = 20;     ///< Below this the search is retried with twice the radius.
   int min_pose_inliers = 10;             ///< Motion-only BA inliers for a frame-to-frame track.
   double reference_radius_factor = 6.0;  ///< Reference-keyframe projection search radius factor (no BoW yet).
-  double local_map_radius_factor = 1.0;  ///< Local-map projection search radius factor.
-  double recovered_radius_factor = 3.0;  ///< Same, right after recovering from RECENTLY_LOST.
-  int local_map_min_inliers = 30;        ///< Inliers after local-map tracking to call a frame tracked.
-  size_t max_local_keyframes = 80;       ///< Local-map size cap, keyframes (ORB-SLAM: 80).
+  double recovery_reference_radius_factor = 12.0;  ///< Same in RECENTLY_LOST: the coasting pose drifts.
+  double local_map_radius_factor = 1.0;            ///< Local-map projection search radius factor.
+  double recovered_radius_factor = 3.0;            ///< Same after RECENTLY_LOST, and for the frames
+                                                   ///< registered after initialization.
+  int local_map_min_inliers = 30;             ///< Inliers after local-map tracking to call a frame tracked.
+  size_t max_local_keyframes = 80;            ///< Local-map size cap, keyframes (ORB-SLAM: 80).
   size_t local_neighbours_per_keyframe = 10;  ///< Best covisibles added per local keyframe.
-  double recently_lost_seconds = 1.0;    ///< RECENTLY_LOST this long before a new map is started, s.
-  int reset_max_keyframes = 5;           ///< A map this small is reset instead of kept when lost.
+  double recently_lost_seconds = 1.0;         ///< RECENTLY_LOST this long before a new map is started, s.
+  int reset_max_keyframes = 5;                ///< A map this small is reset instead of kept when lost.
 
   // ---- Keyframe insertion (ORB-SLAM3 monocular policy) ----
   double max_keyframe_interval_s = 1.0;  ///< Insert at least this often if tracking weakens, s.
@@ -49,23 +54,27 @@ struct TrackingOptions {
 };
 
 struct LocalMappingOptions {
-  int covisibility_min_weight = 15;      ///< Shared points for a covisibility edge (ORB-SLAM: 15).
-  size_t triangulation_neighbours = 20;  ///< Best covisibles triangulated against (ORB-SLAM mono: 20).
+  int covisibility_min_weight = 15;        ///< Shared points for a covisibility edge (ORB-SLAM: 15).
+  size_t triangulation_neighbours = 20;    ///< Best covisibles triangulated against (ORB-SLAM mono: 20).
   double min_baseline_depth_ratio = 0.01;  ///< Skip neighbours with baseline / median depth below this.
-  double max_parallax_cos = 0.9998;      ///< Triangulate only rays with cos(parallax) below this.
-  double reprojection_chi2 = 5.991;      ///< Chi-square 2 dof, 95 %, on |e|^2 / sigma^2 of the level.
-  double scale_consistency_factor = 1.5; ///< Times the pyramid scale factor: allowed distance/scale ratio mismatch.
-  double culling_found_ratio = 0.25;     ///< Recent points found in fewer of the frames that saw them are erased.
-  int culling_min_observations = 3;      ///< ... as are those with fewer observations 2 keyframes after creation.
-  size_t fuse_neighbours = 20;           ///< First-order neighbours searched for duplicates.
-  size_t fuse_second_neighbours = 5;     ///< Their best covisibles added to the search.
-  double fuse_radius_factor = 3.0;       ///< Fuse projection radius factor.
-  int local_ba_iterations = 5;           ///< LM iterations of local BA.
-  int local_ba_refine_iterations = 10;   ///< LM iterations after removing outliers.
-  double redundant_ratio = 0.9;          ///< Keyframe culled when this fraction of its points ...
-  int redundant_observers = 3;           ///< ... is seen by this many other keyframes at similar scale.
-  size_t queue_capacity = 8;             ///< Keyframes waiting for mapping (threaded mode).
-  int ceres_threads = 1;                 ///< Threads of local BA (1 in deterministic mode).
+  double max_parallax_cos = 0.9998;        ///< Triangulate only rays with cos(parallax) below this.
+  double reprojection_chi2 = 5.991;        ///< Chi-square 2 dof, 95 %, on |e|^2 / sigma^2 of the level.
+  /// Times the pyramid scale factor: allowed mismatch of distance ratio and level ratio.
+  double scale_consistency_factor = 1.5;
+  /// Recent points found in fewer of the frames that saw them are erased.
+  double culling_found_ratio = 0.25;
+  int culling_min_observations = 3;  ///< ... as are those with fewer observations 2 keyframes after creation.
+  size_t culling_check_age = 2;      ///< Keyframes after creation when the observation count is checked.
+  size_t culling_watch_age = 3;      ///< Keyframes after creation when a point stops being a recent one.
+  size_t fuse_neighbours = 20;       ///< First-order neighbours searched for duplicates.
+  size_t fuse_second_neighbours = 5;    ///< Their best covisibles added to the search.
+  double fuse_radius_factor = 3.0;      ///< Fuse projection radius factor.
+  int local_ba_iterations = 5;          ///< LM iterations of local BA.
+  int local_ba_refine_iterations = 10;  ///< LM iterations after removing outliers.
+  double redundant_ratio = 0.9;         ///< Keyframe culled when this fraction of its points ...
+  int redundant_observers = 3;          ///< ... is seen by this many other keyframes at similar scale.
+  size_t queue_capacity = 8;            ///< Keyframes waiting for mapping (threaded mode).
+  int ceres_threads = 1;                ///< Threads of local BA (1 in deterministic mode).
   void Check() const;
 };
 

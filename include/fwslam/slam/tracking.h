@@ -43,8 +43,8 @@ const char* ToString(TrackingState state);
 
 /// The outcome for one frame that left the preprocessing chain.
 struct TrackedFrame {
-  int index = 0;             ///< Frame number in push order.
-  double timestamp = 0.0;    ///< Seconds.
+  int index = 0;           ///< Frame number in push order.
+  double timestamp = 0.0;  ///< Seconds.
   TrackingState state = TrackingState::kNotInitialized;
   std::optional<SE3> T_c_w;  ///< Real camera pose when tracked.
   StageTimes times;          ///< preprocess, extract, track, total (ms).
@@ -56,8 +56,8 @@ struct FrameRecord {
   double timestamp = 0.0;
   bool tracked = false;
   MapId map;
-  std::shared_ptr<KeyFrame> reference;   ///< Keeps an erased keyframe's pose chain alive.
-  SE3 T_c_ref = SE3::Identity();         ///< Virtual camera from reference keyframe.
+  std::shared_ptr<KeyFrame> reference;  ///< Keeps an erased keyframe's pose chain alive.
+  SE3 T_c_ref = SE3::Identity();        ///< Virtual camera from reference keyframe.
   Mat3 R_virtual_real = Mat3::Identity();
 };
 
