@@ -2,7 +2,9 @@
 // (not a test). Runs the System in its threaded mode, as a camera would feed
 // it, and prints per-frame medians and means by stage (preprocess, extract,
 // track, total), the tracking frame rate, local-mapping time per keyframe,
-// and the tracked fraction.
+// and the tracked fraction. Wall times grow when other processes share the
+// cores, so the tracking thread's CPU time and the process CPU time are
+// printed too.
 //
 //   fw_synth --preset straight --seconds 4 --width 1920 --height 1080 --out /tmp/seq1080
 //   fw_bench_slam /tmp/seq1080 --features 2000
@@ -11,7 +13,11 @@
 //
 // Options: --features N (ORBextractor.nFeatures), --no-frontend, --deterministic.
 
+#include <sys/resource.h>
+
+#include <algorithm>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -20,6 +26,25 @@
 #include "fwslam/io/image_sequence.h"
 #include "fwslam/io/settings.h"
 #include "fwslam/slam/system.h"
+
+namespace {
+
+/// CPU time of the calling thread, ms: unlike wall time it does not grow when
+/// other processes share the cores.
+double ThreadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+double ProcessCpuS() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
+         1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   try {
@@ -65,10 +90,17 @@ int main(int argc, char** argv) {
     }
     fwslam::System system("", system_settings);
     fwslam::Timer wall;
-    for (size_t i = 0; i < images.size(); ++i) system.TrackMonocular(images[i], sequence->timestamp(i));
+    const double cpu_start_s = ProcessCpuS();
+    std::vector<double> tracking_cpu_ms;
+    for (size_t i = 0; i < images.size(); ++i) {
+      const double before = ThreadCpuMs();
+      system.TrackMonocular(images[i], sequence->timestamp(i));
+      tracking_cpu_ms.push_back(ThreadCpuMs() - before);
+    }
     const double tracking_s = wall.ElapsedMs() / 1000.0;
     system.Shutdown();
     const double total_s = wall.ElapsedMs() / 1000.0;
+    const double process_cpu_s = ProcessCpuS() - cpu_start_s;
 
     std::printf("sequence %s: %zu frames %dx%d, %d features, front-end %s, %s mode\n", dir.c_str(),
                 images.size(), settings.width, settings.height, system_settings.orb.num_features,
@@ -82,6 +114,11 @@ int main(int argc, char** argv) {
     std::printf("tracking %-12s median %8.2f ms  (%.1f FPS); wall %.2f s for %.2f s of video (%.1f FPS)\n",
                 "total", median_total, 1000.0 / median_total, tracking_s, images.size() / settings.fps,
                 images.size() / tracking_s);
+    std::printf(
+        "tracking thread CPU  median %8.2f ms per frame (%.1f FPS on one core); process CPU %.2f s "
+        "(tracking + mapping) = %.2f ms per frame\n",
+        fwslam::Median(tracking_cpu_ms), 1000.0 / fwslam::Median(tracking_cpu_ms), process_cpu_s,
+        1000.0 * process_cpu_s / images.size());
     const fwslam::StageStatistics mapping = system.GetLocalMapping().Statistics();
     for (const std::string& stage : mapping.Stages()) {
       std::printf("mapping  %-14s median %8.2f ms  mean %8.2f ms per keyframe\n", stage.c_str(),
