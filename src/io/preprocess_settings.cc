@@ -25,11 +25,13 @@ void ReadPreprocessorConfig(SettingsReader& reader, PreprocessorConfig* config) 
   reader.Read("Stabilizer.enable", &config->stabilizer_enable);
   reader.Read("Stabilizer.flow_width", &s.flow_width_px, 32, 4096);
   reader.Read("Stabilizer.flow_global_init", &s.flow_global_init);
+  reader.Read("Stabilizer.flow_normalize_exposure", &s.flow_normalize_exposure);
   reader.Read("Stabilizer.flow_levels", &s.flow_levels, 1, 8);
   reader.Read("Stabilizer.flow_window", &s.flow_window_px, 3, 63);
   reader.Read("Stabilizer.flow_iterations", &s.flow_iterations, 1, 20);
   reader.Read("Stabilizer.grid_cols", &s.grid_cols, 3, 200);
   reader.Read("Stabilizer.grid_rows", &s.grid_rows, 3, 200);
+  reader.Read("Stabilizer.min_texture", &s.min_texture, 0.0, 255.0);
   ReadPositive(reader, "Stabilizer.huber_px", &s.fit.huber_px, 100.0);
   reader.Read("Stabilizer.lookahead_frames", &s.lookahead_frames, 0, 60);
   reader.Read("Stabilizer.window_s", &s.path_window_s, 0.2, 30.0);

@@ -26,11 +26,13 @@ TEST(PreprocessSettings, ReadsEveryField) {
   EXPECT_FALSE(c.stabilizer_enable);
   EXPECT_EQ(s.flow_width_px, 256);
   EXPECT_FALSE(s.flow_global_init);
+  EXPECT_FALSE(s.flow_normalize_exposure);
   EXPECT_EQ(s.flow_levels, 5);
   EXPECT_EQ(s.flow_window_px, 21);
   EXPECT_EQ(s.flow_iterations, 4);
   EXPECT_EQ(s.grid_cols, 30);
   EXPECT_EQ(s.grid_rows, 17);
+  EXPECT_DOUBLE_EQ(s.min_texture, 3.5);
   EXPECT_DOUBLE_EQ(s.fit.huber_px, 1.5);
   EXPECT_EQ(s.lookahead_frames, 5);
   EXPECT_DOUBLE_EQ(s.path_window_s, 2.5);

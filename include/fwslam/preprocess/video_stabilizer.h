@@ -42,6 +42,7 @@ struct StabilizerConfig {
   int flow_width_px = 320;          ///< Width of the downscaled grey image the flow runs on, pixels.
   // Farneback parameters (cv::calcOpticalFlowFarneback), at the flow resolution.
   double flow_pyramid_scale = 0.5;  ///< Scale between pyramid levels.
+  bool flow_normalize_exposure = true; ///< Normalise each flow image's mean and std (exposure changes).
   bool flow_global_init = true;     ///< Start Farneback from a phase-correlation global shift.
   int flow_levels = 3;              ///< Pyramid levels (after the global initialisation).
   int flow_window_px = 15;          ///< Averaging window, pixels.
@@ -50,6 +51,8 @@ struct StabilizerConfig {
   double flow_poly_sigma = 1.1;     ///< Gaussian sigma of the polynomial expansion.
   int grid_cols = 24;               ///< Flow samples across (rotation fit and a(t)).
   int grid_rows = 14;               ///< Flow samples down.
+  double min_texture = 2.0;         ///< Samples need this RMS gradient along their weakest direction
+                                    ///< (grey levels/pixel at flow resolution, exposure-normalised).
   double grid_margin = 0.05;        ///< Samples kept this fraction of the size away from the border.
   int lookahead_frames = 3;         ///< Frames of delay; 0 = causal. Half a flapping period suffices.
   double path_window_s = 2.0;       ///< Sliding window of the path filter, seconds.

@@ -2,6 +2,15 @@
 // Options of the synthetic flapping-wing sequence renderer (fw_synth). Every
 // quantity has its unit in the comment; defaults give a 640x360, 30 fps
 // sequence shaped like the paper's FW-01..04 flights (Table II).
+//
+// Presets (the base path starts at the world origin heading east, 25 m up):
+//   straight  FW-01: straight line.
+//   slight    FW-02: a 35 deg left turn over the middle 60 % of the flight.
+//   sharp     FW-03: a 110 deg left turn over the middle 30 % of the flight.
+//   circle    FW-04: one full left circle over the flight.
+// Shapes scale with the duration (the turn happens within any --seconds), at
+// the preset's Table II speed; turns are widened when the coordinated-turn
+// bank would exceed max_bank_deg, so a short circle flies part of a circle.
 
 #include <cstdint>
 #include <string>
@@ -40,6 +49,8 @@ struct SynthOptions {
   double altitude_m = 25.0;          ///< Mean altitude above the ground, m.
   double altitude_wave_m = 1.0;      ///< Amplitude of a slow altitude undulation, m.
   double altitude_wave_period_s = 12.0;  ///< Period of that undulation, s.
+  double max_bank_deg = 30.0;        ///< Turns are widened so the coordinated-turn bank stays below this, deg
+                                     ///< (a short circle flies part of a circle of the smallest such radius).
 
   // --- Flapping-wing jitter (camera frame: x right, y down, z forward) ---
   bool jitter = true;                ///< false: no flapping and no motor vibration (--no-jitter).

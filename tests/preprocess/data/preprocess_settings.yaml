@@ -4,11 +4,13 @@ Camera.fx: 500.0
 Stabilizer.enable: 0
 Stabilizer.flow_width: 256
 Stabilizer.flow_global_init: false
+Stabilizer.flow_normalize_exposure: 0
 Stabilizer.flow_levels: 5
 Stabilizer.flow_window: 21
 Stabilizer.flow_iterations: 4
 Stabilizer.grid_cols: 30
 Stabilizer.grid_rows: 17
+Stabilizer.min_texture: 3.5
 Stabilizer.huber_px: 1.5
 Stabilizer.lookahead_frames: 5
 Stabilizer.window_s: 2.5
