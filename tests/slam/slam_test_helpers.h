@@ -45,9 +45,9 @@ inline SystemSettings SequenceSettings(const std::string& dir, bool frontend, bo
   out.orb = settings.orb;
   out.system = settings.system;
   out.system.deterministic = deterministic;
+  out.preprocess = settings.preprocess;  // Stabilizer.*, Enhancer.*; the switches below override.
   out.preprocess.stabilizer_enable = frontend;
   out.preprocess.enhancer_enable = frontend;
-  out.preprocess.color_balance_enable = false;
   return out;
 }
 

@@ -76,9 +76,10 @@ int main(int argc, char** argv) {
     if (features > 0) system_settings.orb.num_features = features;
     system_settings.system = settings.system;
     system_settings.system.deterministic = deterministic;
+    system_settings.preprocess =
+        settings.preprocess;  // Stabilizer.*, Enhancer.*; the switches below override.
     system_settings.preprocess.stabilizer_enable = frontend;
     system_settings.preprocess.enhancer_enable = frontend;
-    system_settings.preprocess.color_balance_enable = false;
 
     const std::unique_ptr<fwslam::ImageSequence> sequence = fwslam::ImageSequence::Open(dir, settings.fps);
     // Decoding is not part of the pipeline: read every frame first.

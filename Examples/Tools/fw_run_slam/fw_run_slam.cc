@@ -76,9 +76,10 @@ int main(int argc, char** argv) {
     system_settings.orb = settings.orb;
     system_settings.system = settings.system;
     system_settings.system.deterministic = system_settings.system.deterministic || args.deterministic;
+    system_settings.preprocess =
+        settings.preprocess;  // Stabilizer.*, Enhancer.*; the switches below override.
     system_settings.preprocess.stabilizer_enable = args.frontend && args.stabilizer;
     system_settings.preprocess.enhancer_enable = args.frontend;
-    system_settings.preprocess.color_balance_enable = false;
 
     const std::unique_ptr<fwslam::ImageSequence> sequence =
         fwslam::ImageSequence::Open(args.sequence, settings.fps);
