@@ -4,6 +4,8 @@
 #   2. render a jittered 640x360 flight with fw_synth (8 Hz flapping, motor
 #      vibration, blur, outdoor illumination),
 #   3. run the stabilizer alone and print its before/after table (fw_stabilize),
+#   4. run the SLAM system on the raw images and evaluate its trajectory against
+#      the sequence's GPS log and ground truth (scripts/evaluate_ate.py).
 # Usage: scripts/demo.sh [OUT_DIR]   (default: ./fwslam_demo)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -21,4 +23,14 @@ rm -rf "$sequence"
 echo "== Stabilizer alone (fw_stabilize)"
 "$bin/fw_stabilize" "$sequence/camera.yaml" "$sequence" --out "$out/stabilized"
 
-echo "== Done: stabilized frames and stabilization.json in $out/stabilized"
+echo "== SLAM: stabilizer + enhancer + ORB tracking + local mapping (fw_run_slam)"
+"$bin/fw_run_slam" "$sequence" --out "$out/slam"
+
+echo "== ATE against GPS (Sim(3) alignment)"
+/usr/bin/python3 "$root/scripts/evaluate_ate.py" --est "$out/slam/CameraTrajectory.txt" \
+  --gps "$sequence/gps.csv" --geodetic-tool "$bin/fw_geodetic" \
+  --json "$out/ate_gps.json" --plot "$out/ate_gps.png"
+echo "== ATE against ground truth (Sim(3) alignment)"
+/usr/bin/python3 "$root/scripts/evaluate_ate.py" --est "$out/slam/CameraTrajectory.txt" \
+  --gt "$sequence/groundtruth.txt" --json "$out/ate_gt.json" --plot "$out/ate_gt.png"
+echo "== Plots: $out/ate_gps.png $out/ate_gt.png"

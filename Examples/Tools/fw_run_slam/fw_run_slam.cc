@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
@@ -78,8 +79,8 @@ int main(int argc, char** argv) {
     system_settings.system.deterministic = system_settings.system.deterministic || args.deterministic;
     system_settings.preprocess =
         settings.preprocess;  // Stabilizer.*, Enhancer.*; the switches below override.
-    system_settings.preprocess.stabilizer_enable = args.frontend && args.stabilizer;
-    system_settings.preprocess.enhancer_enable = args.frontend;
+    system_settings.preprocess.stabilizer_enable &= args.frontend && args.stabilizer;
+    system_settings.preprocess.enhancer_enable &= args.frontend;
 
     const std::unique_ptr<fwslam::ImageSequence> sequence =
         fwslam::ImageSequence::Open(args.sequence, settings.fps);
@@ -94,6 +95,7 @@ int main(int argc, char** argv) {
     }
     system.Shutdown();
     const double wall_s = wall.ElapsedMs() / 1000.0;
+    std::filesystem::create_directories(args.out);
     system.SaveTrajectoryTUM(args.out + "/CameraTrajectory.txt");
     system.SaveKeyFrameTrajectoryTUM(args.out + "/KeyFrameTrajectory.txt");
 
