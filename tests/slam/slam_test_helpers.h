@@ -17,6 +17,7 @@
 #include "fwslam/core/error.h"
 #include "fwslam/io/image_sequence.h"
 #include "fwslam/io/settings.h"
+#include "fwslam/io/system_settings.h"
 #include "fwslam/slam/system.h"
 
 namespace fwslam::test {
@@ -39,13 +40,8 @@ inline std::string SequenceDir(const std::string& name) {
 /// Settings of a rendered sequence with the front-end (stabilizer + enhancer) on or off.
 inline SystemSettings SequenceSettings(const std::string& dir, bool frontend, bool deterministic) {
   const Settings settings = LoadSettings(dir + "/camera.yaml");
-  SystemSettings out;
-  out.camera = settings.camera;
-  out.fps = settings.fps;
-  out.orb = settings.orb;
-  out.system = settings.system;
+  SystemSettings out = ToSystemSettings(settings);
   out.system.deterministic = deterministic;
-  out.preprocess = settings.preprocess;  // Stabilizer.*, Enhancer.*; the switches below override.
   out.preprocess.stabilizer_enable = frontend;
   out.preprocess.enhancer_enable = frontend;
   return out;

@@ -25,6 +25,7 @@
 #include "fwslam/core/error.h"
 #include "fwslam/io/image_sequence.h"
 #include "fwslam/io/settings.h"
+#include "fwslam/io/system_settings.h"
 #include "fwslam/slam/system.h"
 
 namespace {
@@ -69,15 +70,9 @@ int main(int argc, char** argv) {
       throw fwslam::Error("usage: fw_bench_slam SEQUENCE [--features N] [--no-frontend] [--deterministic]");
 
     const fwslam::Settings settings = fwslam::LoadSettings(dir + "/camera.yaml");
-    fwslam::SystemSettings system_settings;
-    system_settings.camera = settings.camera;
-    system_settings.fps = settings.fps;
-    system_settings.orb = settings.orb;
+    fwslam::SystemSettings system_settings = fwslam::ToSystemSettings(settings);
     if (features > 0) system_settings.orb.num_features = features;
-    system_settings.system = settings.system;
     system_settings.system.deterministic = deterministic;
-    system_settings.preprocess =
-        settings.preprocess;  // Stabilizer.*, Enhancer.*; the switches below override.
     system_settings.preprocess.stabilizer_enable = frontend;
     system_settings.preprocess.enhancer_enable = frontend;
 

@@ -17,6 +17,7 @@
 #include "fwslam/core/error.h"
 #include "fwslam/io/image_sequence.h"
 #include "fwslam/io/settings.h"
+#include "fwslam/io/system_settings.h"
 #include "fwslam/slam/system.h"
 
 namespace {
@@ -71,14 +72,8 @@ int main(int argc, char** argv) {
   try {
     const Arguments args = Parse(argc, argv);
     const fwslam::Settings settings = fwslam::LoadSettings(args.settings);
-    fwslam::SystemSettings system_settings;
-    system_settings.camera = settings.camera;
-    system_settings.fps = settings.fps;
-    system_settings.orb = settings.orb;
-    system_settings.system = settings.system;
+    fwslam::SystemSettings system_settings = fwslam::ToSystemSettings(settings);
     system_settings.system.deterministic = system_settings.system.deterministic || args.deterministic;
-    system_settings.preprocess =
-        settings.preprocess;  // Stabilizer.*, Enhancer.*; the switches below override.
     system_settings.preprocess.stabilizer_enable &= args.frontend && args.stabilizer;
     system_settings.preprocess.enhancer_enable &= args.frontend;
 

@@ -1,0 +1,15 @@
+#include "fwslam/io/system_settings.h"
+
+namespace fwslam {
+
+SystemSettings ToSystemSettings(const Settings& settings) {
+  SystemSettings out;
+  out.camera = settings.camera;
+  out.fps = settings.fps;
+  out.orb = settings.orb;
+  out.preprocess = settings.preprocess;
+  out.system = settings.system;
+  return out;
+}
+
+}  // namespace fwslam
