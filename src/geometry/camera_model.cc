@@ -24,14 +24,19 @@ cv::Mat PinholeIntrinsics::CvK() const {
   return K;
 }
 
-PinholeRadTanCamera::PinholeRadTanCamera(const PinholeIntrinsics& intrinsics,
-                                         const Distortion& distortion, int width_px,
-                                         int height_px)
-    : intrinsics_(intrinsics), distortion_(distortion) {
+void CameraModel::InitPinholeAndSize(const PinholeIntrinsics& intrinsics, int width_px,
+                                     int height_px) {
   if (!(intrinsics.fx > 0 && intrinsics.fy > 0)) throw Error("camera: focal lengths must be positive");
   if (width_px <= 0 || height_px <= 0) throw Error("camera: image size must be positive");
   width = width_px;
   height = height_px;
+}
+
+PinholeRadTanCamera::PinholeRadTanCamera(const PinholeIntrinsics& intrinsics,
+                                         const Distortion& distortion, int width_px,
+                                         int height_px)
+    : intrinsics_(intrinsics), distortion_(distortion) {
+  InitPinholeAndSize(intrinsics, width_px, height_px);
 }
 
 cv::Mat PinholeRadTanCamera::CvDistortion() const {

@@ -23,10 +23,7 @@ KannalaBrandt8Camera::KannalaBrandt8Camera(const PinholeIntrinsics& intrinsics,
                                            const Distortion& distortion, int width_px,
                                            int height_px)
     : intrinsics_(intrinsics), distortion_(distortion) {
-  if (!(intrinsics.fx > 0 && intrinsics.fy > 0)) throw Error("camera: focal lengths must be positive");
-  if (width_px <= 0 || height_px <= 0) throw Error("camera: image size must be positive");
-  width = width_px;
-  height = height_px;
+  InitPinholeAndSize(intrinsics, width_px, height_px);
 }
 
 cv::Mat KannalaBrandt8Camera::CvDistortion() const {

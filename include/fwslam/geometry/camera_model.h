@@ -39,6 +39,11 @@ class CameraModel {
   virtual std::unique_ptr<CameraModel> Clone() const = 0;
   int width = 0;
   int height = 0;
+
+ protected:
+  /// Validates the pinhole part and the image size shared by every lens model
+  /// and sets width/height; throws Error otherwise.
+  void InitPinholeAndSize(const PinholeIntrinsics& intrinsics, int width_px, int height_px);
 };
 
 /// Pinhole with OpenCV's radial-tangential (Brown-Conrady) distortion
