@@ -33,9 +33,7 @@ void WriteTrajectoryTUM(const std::string& path, const std::vector<StampedPoseTU
 
 System::System(const std::string& vocabulary_path, const SystemSettings& settings) : settings_(settings) {
   settings_.Check();
-  if (!vocabulary_path.empty() && !std::ifstream(vocabulary_path)) {
-    throw Error(vocabulary_path + ": cannot read the vocabulary file");
-  }
+  if (!vocabulary_path.empty()) vocabulary_ = OrbVocabulary::Load(vocabulary_path);
   const bool threaded = !settings_.system.deterministic;
   atlas_ = std::make_shared<Atlas>();
   loop_closing_ = std::make_unique<LoopClosing>(threaded, settings_.mapping.queue_capacity);
@@ -51,14 +49,17 @@ std::optional<SE3> System::TrackMonocular(const cv::Mat& image, double timestamp
   if (shut_down_) throw Error("System::TrackMonocular: called after Shutdown()");
   ++frames_pushed_;
   std::optional<SE3> pose;
-  for (const TrackedFrame& frame : tracking_->GrabImageMonocular(image, timestamp)) pose = frame.T_c_w;
+  for (TrackedFrame& frame : tracking_->GrabImageMonocular(image, timestamp)) {
+    pose = frame.T_c_w;
+    tracked_frames_.push_back(std::move(frame));
+  }
   return pose;
 }
 
 void System::Shutdown() {
   if (shut_down_) return;
   shut_down_ = true;
-  tracking_->Flush();
+  for (TrackedFrame& frame : tracking_->Flush()) tracked_frames_.push_back(std::move(frame));
   local_mapping_->Shutdown();
   loop_closing_->Shutdown();
 }

@@ -77,6 +77,8 @@ TrackedFrame Tracking::Track(PreprocessedFrame input) {
   Timer timer;
   Frame frame = MakeFrame(input);
   result.times.Add("extract", timer.ElapsedMs());
+  result.num_features = static_cast<int>(frame.NumFeatures());
+  if (input.diagnostics.flapping.flapping) result.flapping_hz = input.diagnostics.flapping.frequency_hz;
   timer.Restart();
 
   bool tracked = false;
@@ -136,6 +138,10 @@ TrackedFrame Tracking::Track(PreprocessedFrame input) {
   }
   records_.push_back(record);
   result.state = state_;
+  if (record.tracked) result.num_map_matches = frame.NumTrackedPoints();
+  const std::shared_ptr<Map> map = atlas_->ActiveMap();
+  result.map_keyframes = map->NumKeyFrames();
+  result.map_points = map->NumMapPoints();
   result.times.Add("track", timer.ElapsedMs());
 
   if (state_ != TrackingState::kNotInitialized && state_ != TrackingState::kLost && frame.HasPose()) {

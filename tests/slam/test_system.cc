@@ -6,9 +6,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <vector>
 
 #include "fwslam/core/error.h"
 #include "fwslam/slam/system.h"
@@ -53,7 +55,24 @@ TEST(SlamSystem, RejectsMissingCameraAndBadOptions) {
 
 TEST(SlamSystem, RejectsUnreadableVocabulary) {
   EXPECT_EQ(ErrorOf([&] { System system("/nonexistent/ORBvoc.txt", TestSettings(true)); }),
-            "/nonexistent/ORBvoc.txt: cannot read the vocabulary file");
+            "/nonexistent/ORBvoc.txt: cannot open vocabulary file");
+}
+
+TEST(SlamSystem, RejectsTruncatedVocabularyAndLoadsTheProjectOne) {
+  const std::string good = std::string(FWSLAM_SOURCE_DIR) + "/Vocabulary/fw_orb_vocab.bin";
+  const std::string truncated = std::string(FWSLAM_TEST_DATA_DIR) + "/truncated_vocab.bin";
+  std::filesystem::create_directories(FWSLAM_TEST_DATA_DIR);
+  {
+    std::ifstream in(good, std::ios::binary);
+    std::vector<char> bytes(1000);
+    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    std::ofstream(truncated, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  }
+  EXPECT_NE(ErrorOf([&] { System system(truncated, TestSettings(true)); }).find(truncated + ": truncated"),
+            std::string::npos);
+  System system(good, TestSettings(true));
+  ASSERT_NE(system.GetVocabulary(), nullptr);
+  EXPECT_GT(system.GetVocabulary()->WordCount(), 50000u);
 }
 
 TEST(SlamSystem, FeaturelessFramesNeverInitializeAndShutdownJoins) {
@@ -70,6 +89,14 @@ TEST(SlamSystem, FeaturelessFramesNeverInitializeAndShutdownJoins) {
     EXPECT_TRUE(system.GetKeyFrameTrajectory().empty());
     // Every pushed frame left the stabilizer (Flush at Shutdown) and got a record.
     EXPECT_EQ(system.GetTracking().Records().size(), 10u);
+    ASSERT_EQ(system.GetTrackedFrames().size(), 10u);
+    for (size_t i = 0; i < 10; ++i) {
+      const TrackedFrame& frame = system.GetTrackedFrames()[i];
+      EXPECT_EQ(frame.index, static_cast<int>(i));
+      EXPECT_EQ(frame.num_features, 0);
+      EXPECT_EQ(frame.num_map_matches, 0);
+      EXPECT_FALSE(frame.T_c_w.has_value());
+    }
     EXPECT_EQ(ErrorOf([&] { system.TrackMonocular(blank, 1.0); }),
               "System::TrackMonocular: called after Shutdown()");
   }

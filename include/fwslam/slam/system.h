@@ -4,14 +4,16 @@
 // caller's thread), LocalMapping and LoopClosing (own threads, or run
 // synchronously in deterministic mode, System.deterministic).
 //
-// The settings come from the io module's loader (SystemSettings); the
-// vocabulary path may be empty until place recognition lands.
+// The settings come from the io module's loader (SystemSettings). The
+// vocabulary (Vocabulary/fw_orb_vocab.bin) enables place recognition; an empty
+// path runs without it (tests of the geometric core do that).
 
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "fwslam/map/atlas.h"
+#include "fwslam/place_recognition/orb_vocabulary.h"
 #include "fwslam/slam/local_mapping.h"
 #include "fwslam/slam/loop_closing.h"
 #include "fwslam/slam/slam_options.h"
@@ -31,8 +33,8 @@ void WriteTrajectoryTUM(const std::string& path, const std::vector<StampedPoseTU
 
 class System {
  public:
-  /// Throws Error on invalid settings or a non-empty vocabulary path that does
-  /// not name a readable file.
+  /// Throws Error on invalid settings, or Error("<path>: <problem>") when a
+  /// non-empty vocabulary path names a missing, truncated or corrupt file.
   System(const std::string& vocabulary_path, const SystemSettings& settings);
   /// Calls Shutdown().
   ~System();
@@ -57,18 +59,25 @@ class System {
   TrackingState GetTrackingState() const { return tracking_->State(); }
   /// Frames pushed so far.
   int NumFramesPushed() const { return frames_pushed_; }
+  /// The outcome of every frame that left the preprocessing chain so far, in
+  /// order (Shutdown adds the frames the stabilizer held back).
+  const std::vector<TrackedFrame>& GetTrackedFrames() const { return tracked_frames_; }
+  /// Null when constructed without a vocabulary.
+  const std::shared_ptr<const OrbVocabulary>& GetVocabulary() const { return vocabulary_; }
   const Tracking& GetTracking() const { return *tracking_; }
   const LocalMapping& GetLocalMapping() const { return *local_mapping_; }
   const Atlas& GetAtlas() const { return *atlas_; }
 
  private:
   const SystemSettings settings_;
+  std::shared_ptr<const OrbVocabulary> vocabulary_;
   std::shared_ptr<Atlas> atlas_;
   std::unique_ptr<LoopClosing> loop_closing_;
   std::unique_ptr<LocalMapping> local_mapping_;
   std::unique_ptr<Tracking> tracking_;
   bool shut_down_ = false;
   int frames_pushed_ = 0;
+  std::vector<TrackedFrame> tracked_frames_;
 };
 
 }  // namespace fwslam

@@ -47,7 +47,14 @@ struct TrackedFrame {
   double timestamp = 0.0;  ///< Seconds.
   TrackingState state = TrackingState::kNotInitialized;
   std::optional<SE3> T_c_w;  ///< Real camera pose when tracked.
-  StageTimes times;          ///< preprocess, extract, track, total (ms).
+  StageTimes times;          ///< preprocess, extract, track (ms).
+  int num_features = 0;      ///< ORB keypoints extracted.
+  int num_map_matches = 0;   ///< Keypoints matched to map points after the last pose optimization.
+  /// Flapping frequency the stabilizer used for this frame (Hz); 0 when it
+  /// detected none or is off.
+  double flapping_hz = 0.0;
+  size_t map_keyframes = 0;  ///< Active map size after this frame.
+  size_t map_points = 0;
 };
 
 /// Per-frame trajectory record: the pose relative to a reference keyframe, so
