@@ -5,6 +5,7 @@
 #include <string>
 
 #include "fwslam/core/error.h"
+#include "fwslam/core/nearest_two.h"
 #include "fwslam/features/descriptor.h"
 #include "fwslam/matching/orb_matcher.h"
 
@@ -50,8 +51,7 @@ std::vector<std::pair<size_t, size_t>> ORBmatcher::SearchForTriangulation(const 
     const double norm2 = line.x() * line.x() + line.y() * line.y();
     if (!(norm2 > 0)) continue;
     const uint8_t* d1 = f1.Descriptor(i1);
-    int best = std::numeric_limits<int>::max(), second = std::numeric_limits<int>::max();
-    size_t best_i2 = 0;
+    NearestTwo nearest;
     for (size_t i2 : free2) {
       const cv::KeyPoint& kp2 = f2.UndistortedKeypoint(i2);
       const double residual = line.x() * kp2.pt.x + line.y() * kp2.pt.y + line.z();
@@ -62,20 +62,13 @@ std::vector<std::pair<size_t, size_t>> ORBmatcher::SearchForTriangulation(const 
         const double min_distance = options_.epipole_min_distance_px * pyramid2.scale_factors[level];
         if (ex * ex + ey * ey < min_distance * min_distance) continue;
       }
-      const int distance = DescriptorDistance(d1, f2.Descriptor(i2));
-      if (distance < best) {
-        second = best;
-        best = distance;
-        best_i2 = i2;
-      } else if (distance < second) {
-        second = distance;
-      }
+      nearest.Offer(DescriptorDistance(d1, f2.Descriptor(i2)), i2);
     }
-    if (best > options_.low_threshold) continue;
-    if (second != std::numeric_limits<int>::max() && best > options_.pair_nn_ratio * second) continue;
-    if (best < best_distance_2[best_i2]) {
-      best_distance_2[best_i2] = best;
-      best_for_2[best_i2] = static_cast<int>(i1);
+    if (nearest.best > options_.low_threshold) continue;
+    if (nearest.HasSecond() && nearest.best > options_.pair_nn_ratio * nearest.second) continue;
+    if (nearest.best < best_distance_2[nearest.best_index]) {
+      best_distance_2[nearest.best_index] = nearest.best;
+      best_for_2[nearest.best_index] = static_cast<int>(i1);
     }
   }
 
@@ -114,25 +107,18 @@ std::vector<int> ORBmatcher::SearchForInitialization(const Frame& first, const F
   for (size_t i1 = 0; i1 < first.NumFeatures(); ++i1) {
     if (first.UndistortedKeypoint(i1).octave != 0) continue;
     const Vec2& previous = (*previous_positions)[i1];
-    int best = std::numeric_limits<int>::max(), second_best = std::numeric_limits<int>::max();
-    size_t best_i2 = 0;
+    NearestTwo nearest;
     for (size_t i2 : second.GetFeaturesInArea(previous.x(), previous.y(), window_px, 0, 0)) {
-      const int distance = DescriptorDistance(first.Descriptor(i1), second.Descriptor(i2));
-      if (distance < best) {
-        second_best = best;
-        best = distance;
-        best_i2 = i2;
-      } else if (distance < second_best) {
-        second_best = distance;
-      }
+      nearest.Offer(DescriptorDistance(first.Descriptor(i1), second.Descriptor(i2)), i2);
     }
-    if (best > options_.low_threshold) continue;
-    if (second_best != std::numeric_limits<int>::max() && best > options_.pair_nn_ratio * second_best) continue;
-    if (best >= distance21[best_i2]) continue;  // kp2 already has a closer partner.
-    if (matches21[best_i2] != kNone) matches12[static_cast<size_t>(matches21[best_i2])] = kNone;
-    matches12[i1] = static_cast<int>(best_i2);
-    matches21[best_i2] = static_cast<int>(i1);
-    distance21[best_i2] = best;
+    if (nearest.best > options_.low_threshold) continue;
+    if (nearest.HasSecond() && nearest.best > options_.pair_nn_ratio * nearest.second) continue;
+    const size_t i2 = nearest.best_index;
+    if (nearest.best >= distance21[i2]) continue;  // kp2 already has a closer partner.
+    if (matches21[i2] != kNone) matches12[static_cast<size_t>(matches21[i2])] = kNone;
+    matches12[i1] = static_cast<int>(i2);
+    matches21[i2] = static_cast<int>(i1);
+    distance21[i2] = nearest.best;
   }
 
   std::vector<size_t> matched;

@@ -1,9 +1,9 @@
 #include "fwslam/place_recognition/bow_matcher.h"
 
 #include <algorithm>
-#include <limits>
 
 #include "fwslam/core/error.h"
+#include "fwslam/core/nearest_two.h"
 #include "fwslam/features/descriptor.h"
 
 namespace fwslam {
@@ -39,7 +39,7 @@ std::vector<BowMatcher::RawMatch> BowMatcher::Match(const FeatureSet& set1, cons
                                                     const std::vector<uint8_t>& usable1, const FeatureSet& set2,
                                                     const bow::FeatureVector& features2,
                                                     const std::vector<uint8_t>& usable2) const {
-  constexpr int kNone = std::numeric_limits<int>::max();
+  constexpr int kNone = NearestTwo::kNone;
   // Best match found so far for each keypoint of image 2 (index into image 1).
   std::vector<int> best_distance2(set2.NumFeatures(), kNone);
   std::vector<size_t> best_index1(set2.NumFeatures(), 0);
@@ -49,26 +49,16 @@ std::vector<BowMatcher::RawMatch> BowMatcher::Match(const FeatureSet& set1, cons
     for (const uint32_t i1 : range1) {
       if (!usable1[i1]) continue;
       const uint8_t* descriptor1 = set1.Descriptor(i1);
-      int best = kNone;
-      int second = kNone;
-      size_t best_i2 = 0;
+      NearestTwo nearest;
       for (const uint32_t i2 : range2) {
-        if (!usable2[i2]) continue;
-        const int distance = DescriptorDistance(descriptor1, set2.Descriptor(i2));
-        if (distance < best) {
-          second = best;
-          best = distance;
-          best_i2 = i2;
-        } else if (distance < second) {
-          second = distance;
-        }
+        if (usable2[i2]) nearest.Offer(DescriptorDistance(descriptor1, set2.Descriptor(i2)), i2);
       }
-      if (best > options_.max_distance) continue;
-      if (second != kNone && !(best < options_.nn_ratio * second)) continue;
+      if (nearest.best > options_.max_distance) continue;
+      if (nearest.HasSecond() && !(nearest.best < options_.nn_ratio * nearest.second)) continue;
       // One match per keypoint of image 2: the closest wins.
-      if (best < best_distance2[best_i2]) {
-        best_distance2[best_i2] = best;
-        best_index1[best_i2] = i1;
+      if (nearest.best < best_distance2[nearest.best_index]) {
+        best_distance2[nearest.best_index] = nearest.best;
+        best_index1[nearest.best_index] = i1;
       }
     }
   });
