@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "fwslam/core/error.h"
@@ -109,53 +110,81 @@ Accuracy Measure(const Scene& s, const TwoViewReconstruction::Result& r) {
   return a;
 }
 
+// Reconstruction of the scene's matches with the default options.
+TwoViewReconstruction::Summary Reconstruct(const Scene& s, TwoViewReconstruction::Result* result) {
+  const TwoViewReconstruction reconstruction(s.k, TwoViewReconstructionOptions());
+  return reconstruction.Reconstruct(s.keypoints1, s.keypoints2, s.matches12, result);
+}
+
+// Upper bounds on an Accuracy (infinity: not bounded) and the fraction of the
+// scene's points that must be triangulated.
+struct Bounds {
+  double rotation_deg, translation_deg, median_point_error;
+  double p90_point_error = kUnbounded, max_point_error = kUnbounded;
+  double min_triangulated_fraction = 0.0;
+  static constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+};
+
+void ExpectWithin(const Accuracy& a, const Bounds& b, size_t points) {
+  EXPECT_LT(a.rotation_deg, b.rotation_deg);
+  EXPECT_LT(a.translation_deg, b.translation_deg);
+  EXPECT_LT(a.median_point_error, b.median_point_error);
+  EXPECT_LT(a.p90_point_error, b.p90_point_error);
+  EXPECT_LT(a.max_point_error, b.max_point_error);
+  EXPECT_GE(a.triangulated, b.min_triangulated_fraction * static_cast<double>(points));
+}
+
+void PrintAccuracy(const char* scene, uint64_t seed, const TwoViewReconstruction::Summary& summary,
+                   const Accuracy& a, size_t points) {
+  std::printf("%s seed %d: %s | R %.4f deg, t %.3f deg, points median %.4f p90 %.4f max %.4f, %d of %zu\n", scene,
+              static_cast<int>(seed), summary.message.c_str(), a.rotation_deg, a.translation_deg,
+              a.median_point_error, a.p90_point_error, a.max_point_error, a.triangulated, points);
+}
+
+// Reconstructs make_scene(seed) for seeds 1-3: each must succeed with `model`
+// and stay within `bounds`.
+template <typename MakeScene>
+void ExpectSeedsWithin(const char* label, MakeScene make_scene, TwoViewReconstruction::Model model,
+                       const Bounds& bounds) {
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    const Scene s = make_scene(seed);
+    TwoViewReconstruction::Result result;
+    const auto summary = Reconstruct(s, &result);
+    ASSERT_TRUE(summary.success) << summary.message;
+    EXPECT_EQ(summary.model, model) << summary.ratio_homography;
+    EXPECT_NEAR(result.t21.norm(), 1.0, 1e-12);
+    const Accuracy a = Measure(s, result);
+    PrintAccuracy(label, seed, summary, a, s.points.size());
+    ExpectWithin(a, bounds, s.points.size());
+  }
+}
+
 // Camera 2 0.7 m to the side of camera 1 and turned 4 degrees; 0.5 px noise.
 // Over three seeds the pose must be within 0.1 deg / 1 deg and the points
 // within 2 % (median) and 6 % (90th percentile) of their distance, the depth
 // error the noise implies at these parallaxes (2-5 deg).
 TEST(TwoViewReconstruction, GeneralSceneSelectsTheFundamentalMatrix) {
-  for (uint64_t seed = 1; seed <= 3; ++seed) {
+  Bounds bounds{0.1, 1.0, 0.02};
+  bounds.p90_point_error = 0.06;
+  bounds.min_triangulated_fraction = 0.9;
+  ExpectSeedsWithin("general", [](uint64_t seed) {
     Scene s = GeneralScene(Motion(4.0, Vec3(0.1, 1.0, 0.05), Vec3(0.7, 0.05, 0.3)), 800, seed, 2.0, 20.0);
     s.Project(0.5, seed + 10);
-    const TwoViewReconstruction reconstruction(s.k, TwoViewReconstructionOptions());
-    TwoViewReconstruction::Result result;
-    const auto summary = reconstruction.Reconstruct(s.keypoints1, s.keypoints2, s.matches12, &result);
-    ASSERT_TRUE(summary.success) << summary.message;
-    EXPECT_EQ(summary.model, TwoViewReconstruction::Model::kFundamental) << summary.ratio_homography;
-    EXPECT_NEAR(result.t21.norm(), 1.0, 1e-12);
-    const Accuracy a = Measure(s, result);
-    std::printf("general seed %d: %s | R %.4f deg, t %.3f deg, points median %.4f p90 %.4f max %.4f, %d of %zu\n",
-                static_cast<int>(seed), summary.message.c_str(), a.rotation_deg, a.translation_deg,
-                a.median_point_error, a.p90_point_error, a.max_point_error, a.triangulated, s.points.size());
-    EXPECT_LT(a.rotation_deg, 0.1);
-    EXPECT_LT(a.translation_deg, 1.0);
-    EXPECT_LT(a.median_point_error, 0.02);
-    EXPECT_LT(a.p90_point_error, 0.06);
-    EXPECT_GE(a.triangulated, 0.9 * s.points.size());
-  }
+    return s;
+  }, TwoViewReconstruction::Model::kFundamental, bounds);
 }
 
 // A plane tilted 30 degrees 6 m ahead, camera 2 1 m to the side (so the twin
 // homography solution puts many points behind a camera and is rejected).
 TEST(TwoViewReconstruction, PlanarSceneSelectsTheHomography) {
-  for (uint64_t seed = 1; seed <= 3; ++seed) {
+  Bounds bounds{0.1, 1.0, 0.015};
+  bounds.max_point_error = 0.05;
+  bounds.min_triangulated_fraction = 0.9;
+  ExpectSeedsWithin("planar", [](uint64_t seed) {
     Scene s = PlanarScene(Motion(3.0, Vec3(0.2, 1.0, 0.0), Vec3(1.0, 0.05, -0.05)), 600, seed);
     s.Project(0.5, seed + 20);
-    const TwoViewReconstruction reconstruction(s.k, TwoViewReconstructionOptions());
-    TwoViewReconstruction::Result result;
-    const auto summary = reconstruction.Reconstruct(s.keypoints1, s.keypoints2, s.matches12, &result);
-    ASSERT_TRUE(summary.success) << summary.message;
-    EXPECT_EQ(summary.model, TwoViewReconstruction::Model::kHomography) << summary.ratio_homography;
-    const Accuracy a = Measure(s, result);
-    std::printf("planar seed %d: %s | R %.4f deg, t %.3f deg, points median %.4f p90 %.4f max %.4f, %d of %zu\n",
-                static_cast<int>(seed), summary.message.c_str(), a.rotation_deg, a.translation_deg,
-                a.median_point_error, a.p90_point_error, a.max_point_error, a.triangulated, s.points.size());
-    EXPECT_LT(a.rotation_deg, 0.1);
-    EXPECT_LT(a.translation_deg, 1.0);
-    EXPECT_LT(a.median_point_error, 0.015);
-    EXPECT_LT(a.max_point_error, 0.05);
-    EXPECT_GE(a.triangulated, 0.9 * s.points.size());
-  }
+    return s;
+  }, TwoViewReconstruction::Model::kHomography, bounds);
 }
 
 TEST(TwoViewReconstruction, SurvivesOutliers) {
@@ -168,18 +197,15 @@ TEST(TwoViewReconstruction, SurvivesOutliers) {
     s.matches12[i] = static_cast<int>(rng() % s.keypoints2.size());
     corrupted[i] = true;
   }
-  const TwoViewReconstruction reconstruction(s.k, TwoViewReconstructionOptions());
   TwoViewReconstruction::Result result;
-  const auto summary = reconstruction.Reconstruct(s.keypoints1, s.keypoints2, s.matches12, &result);
+  const auto summary = Reconstruct(s, &result);
   ASSERT_TRUE(summary.success) << summary.message;
   EXPECT_EQ(summary.model, TwoViewReconstruction::Model::kFundamental);
   for (size_t i = 0; i < corrupted.size(); ++i) {
     if (corrupted[i]) result.triangulated[i] = false;  // Measure only the true matches...
   }
   const Accuracy a = Measure(s, result);
-  EXPECT_LT(a.rotation_deg, 0.1);
-  EXPECT_LT(a.translation_deg, 1.0);
-  EXPECT_LT(a.median_point_error, 0.02);
+  ExpectWithin(a, Bounds{0.1, 1.0, 0.02}, s.points.size());
   EXPECT_GE(summary.num_inliers, 0.75 * s.points.size());
   EXPECT_LE(summary.num_inliers, 0.85 * s.points.size());
 }
@@ -190,9 +216,8 @@ TEST(TwoViewReconstruction, RefusesPureRotationAndTinyBaselines) {
       const SE3 motion = Motion(5.0, Vec3(0.3, 1.0, 0.1), Vec3(baseline, 0.0, 0.0));
       Scene s = planar ? PlanarScene(motion, 300, 11) : GeneralScene(motion, 300, 11);
       s.Project(0.5, 12);
-      const TwoViewReconstruction reconstruction(s.k, TwoViewReconstructionOptions());
       TwoViewReconstruction::Result result;
-      const auto summary = reconstruction.Reconstruct(s.keypoints1, s.keypoints2, s.matches12, &result);
+      const auto summary = Reconstruct(s, &result);
       EXPECT_FALSE(summary.success) << "baseline " << baseline << " planar " << planar << ": " << summary.message;
       EXPECT_FALSE(summary.message.empty());
       EXPECT_EQ(std::count(result.triangulated.begin(), result.triangulated.end(), true), 0);
@@ -204,9 +229,8 @@ TEST(TwoViewReconstruction, RefusesPureRotationAndTinyBaselines) {
 TEST(TwoViewReconstruction, RefusesTooFewMatches) {
   Scene s = GeneralScene(Motion(4.0, Vec3(0, 1, 0), Vec3(0.6, 0, 0)), 30, 13);
   s.Project(0.5, 14);
-  const TwoViewReconstruction reconstruction(s.k, TwoViewReconstructionOptions());
   TwoViewReconstruction::Result result;
-  const auto summary = reconstruction.Reconstruct(s.keypoints1, s.keypoints2, s.matches12, &result);
+  const auto summary = Reconstruct(s, &result);
   EXPECT_FALSE(summary.success);
   EXPECT_EQ(summary.message, "too few matches: " + std::to_string(s.points.size()));
 }
