@@ -22,19 +22,9 @@
 #include "fwslam/map/map.h"
 #include "fwslam/place_recognition/orb_vocabulary.h"
 
+#include "../map/map_test_helpers.h"
+
 namespace fwslam::test {
-
-constexpr int kWidth = 640;
-constexpr int kHeight = 360;
-
-inline PinholeIntrinsics Intrinsics() {
-  PinholeIntrinsics K;
-  K.fx = 500;
-  K.fy = 500;
-  K.cx = 320;
-  K.cy = 180;
-  return K;
-}
 
 /// The project's committed vocabulary, loaded once per test binary.
 inline std::shared_ptr<const OrbVocabulary> ProjectVocabulary() {
@@ -67,7 +57,7 @@ inline void FlipBits(std::array<uint8_t, kDescriptorBytes>* descriptor, int bits
 inline std::vector<Feature> RandomFeatures(size_t n, std::mt19937& rng, const bow::Vocabulary* vocabulary = nullptr,
                                            int spread_bits = 0) {
   std::uniform_int_distribution<int> byte(0, 255);
-  std::uniform_real_distribution<float> x(1.f, kWidth - 1.f), y(1.f, kHeight - 1.f), angle(0.f, 360.f);
+  std::uniform_real_distribution<float> x(1.f, kTestWidth - 1.f), y(1.f, kTestHeight - 1.f), angle(0.f, 360.f);
   std::vector<Feature> out(n);
   for (Feature& f : out) {
     f.keypoint = cv::KeyPoint(x(rng), y(rng), 31.f, angle(rng));
@@ -104,18 +94,17 @@ inline std::vector<Feature> PerturbAll(const std::vector<Feature>& features, int
   return out;
 }
 
+/// A frame at the world origin holding `features`.
 inline Frame MakeFrame(uint64_t id, const std::vector<Feature>& features) {
-  FrameFeatures ff;
-  ff.descriptors = cv::Mat(static_cast<int>(features.size()), kDescriptorBytes, CV_8U);
-  for (size_t i = 0; i < features.size(); ++i) {
-    ff.keypoints.push_back(features[i].keypoint);
-    std::copy(features[i].descriptor.begin(), features[i].descriptor.end(),
-              ff.descriptors.ptr<uint8_t>(static_cast<int>(i)));
+  std::vector<cv::KeyPoint> keypoints;
+  std::vector<cv::Mat> descriptors;
+  for (const Feature& f : features) {
+    keypoints.push_back(f.keypoint);
+    cv::Mat row(1, kDescriptorBytes, CV_8U);
+    std::copy(f.descriptor.begin(), f.descriptor.end(), row.ptr<uint8_t>());
+    descriptors.push_back(row);
   }
-  ff.pyramid = ScalePyramid::Make(8, 1.2);
-  Frame frame(FrameId(id), static_cast<double>(id), std::move(ff), Intrinsics(), kWidth, kHeight);
-  frame.SetPose(SE3::Identity());
-  return frame;
+  return MakeFrame(id, keypoints, descriptors, SE3::Identity());
 }
 
 /// A map with helpers to add keyframes whose keypoints all carry a map point.

@@ -24,8 +24,8 @@ namespace {
 /// of many scales and contrasts, different for every seed.
 cv::Mat ProceduralImage(uint32_t seed) {
   std::mt19937 rng(seed);
-  std::uniform_int_distribution<int> x(0, test::kWidth), y(0, test::kHeight), grey(0, 255), radius(4, 40);
-  cv::Mat image(test::kHeight, test::kWidth, CV_8UC1, cv::Scalar(grey(rng)));
+  std::uniform_int_distribution<int> x(0, test::kTestWidth), y(0, test::kTestHeight), grey(0, 255), radius(4, 40);
+  cv::Mat image(test::kTestHeight, test::kTestWidth, CV_8UC1, cv::Scalar(grey(rng)));
   for (int i = 0; i < 260; ++i) {
     const cv::Scalar colour(grey(rng));
     if (i % 2 == 0) {
@@ -55,8 +55,8 @@ Frame FrameOf(uint64_t id, const Extracted& e, const ORBextractor& extractor) {
   features.keypoints = e.keypoints;
   features.descriptors = e.descriptors;
   features.pyramid = ScalePyramid::Make(extractor.NumLevels(), extractor.ScaleFactor());
-  Frame frame(FrameId(id), static_cast<double>(id), std::move(features), test::Intrinsics(), test::kWidth,
-              test::kHeight);
+  Frame frame(FrameId(id), static_cast<double>(id), std::move(features), test::TestIntrinsics(), test::kTestWidth,
+              test::kTestHeight);
   frame.SetPose(SE3::Identity());
   return frame;
 }
@@ -84,7 +84,8 @@ TEST(RealOrbPlaceRecognition, RotatedShiftedBrighterViewFindsItsKeyFrameWithGeom
     keyframes.push_back(keyframe);
   }
 
-  cv::Mat warp = cv::getRotationMatrix2D(cv::Point2f(test::kWidth / 2.f, test::kHeight / 2.f), kRotationDeg, 1.0);
+  const cv::Point2f centre(test::kTestWidth / 2.f, test::kTestHeight / 2.f);
+  cv::Mat warp = cv::getRotationMatrix2D(centre, kRotationDeg, 1.0);
   warp.at<double>(0, 2) += kShiftX;
   warp.at<double>(1, 2) += kShiftY;
   cv::Mat view;
