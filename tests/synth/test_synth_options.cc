@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <string>
+#include <utility>
 
 #include "fwslam/core/error.h"
 #include "fwslam/synth/synth_options.h"
@@ -69,21 +70,20 @@ TEST(SynthOptions, ToolRejectsBadArguments) {
     return std::make_pair(status, text);
   };
   const std::string out = std::string(FWSLAM_TEST_DATA_DIR) + "/fw_synth_bad";
-  auto [status, text] = run("--preset zigzag --out " + out);
-  EXPECT_NE(status, 0);
-  EXPECT_EQ(text, "fw_synth options: unknown preset 'zigzag' (expected straight, slight, sharp or circle)\n");
-  std::tie(status, text) = run("--preset straight --width -5 --out " + out);
-  EXPECT_NE(status, 0);
-  EXPECT_EQ(text, "fw_synth options: image size must be at least 16x16, got -5x360\n");
-  std::tie(status, text) = run("--preset straight --flap-hz 9:7 --out " + out);
-  EXPECT_NE(status, 0);
-  EXPECT_EQ(text, "fw_synth options: flap-hz A:B needs A <= B\n");
-  std::tie(status, text) = run("--preset straight --texture /nonexistent.png --out " + out);
-  EXPECT_NE(status, 0);
-  EXPECT_EQ(text, "fw_synth options: cannot read texture '/nonexistent.png'\n");
-  std::tie(status, text) = run("--preset straight --seconds abc --out " + out);
-  EXPECT_NE(status, 0);
-  EXPECT_EQ(text, "fw_synth: --seconds expects a number, got 'abc'\n");
+  const std::pair<std::string, std::string> cases[] = {
+      {"--preset zigzag",
+       "fw_synth options: unknown preset 'zigzag' (expected straight, slight, sharp or circle)\n"},
+      {"--preset straight --width -5", "fw_synth options: image size must be at least 16x16, got -5x360\n"},
+      {"--preset straight --flap-hz 9:7", "fw_synth options: flap-hz A:B needs A <= B\n"},
+      {"--preset straight --texture /nonexistent.png",
+       "fw_synth options: cannot read texture '/nonexistent.png'\n"},
+      {"--preset straight --seconds abc", "fw_synth: --seconds expects a number, got 'abc'\n"},
+  };
+  for (const auto& [args, message] : cases) {
+    const auto [status, text] = run(args + " --out " + out);
+    EXPECT_NE(status, 0) << args;
+    EXPECT_EQ(text, message) << args;
+  }
 }
 
 }  // namespace
