@@ -48,6 +48,40 @@ const KannalaBrandt8Camera& Fisheye(const Settings& settings) {
   return *camera;
 }
 
+// Input frame size, working size (after Camera.imageScale or newWidth) and the
+// camera model's size, which is the working size.
+void ExpectSizes(const Settings& s, int input_width, int input_height, int width, int height) {
+  EXPECT_EQ(s.input_width, input_width);
+  EXPECT_EQ(s.input_height, input_height);
+  EXPECT_EQ(s.width, width);
+  EXPECT_EQ(s.height, height);
+  EXPECT_EQ(s.camera->width, width);
+  EXPECT_EQ(s.camera->height, height);
+}
+
+// To the last bit: values read from the file, or resized by factors exact in binary.
+void ExpectIntrinsics(const CameraModel& camera, double fx, double fy, double cx, double cy) {
+  EXPECT_EQ(camera.Intrinsics().fx, fx);
+  EXPECT_EQ(camera.Intrinsics().fy, fy);
+  EXPECT_EQ(camera.Intrinsics().cx, cx);
+  EXPECT_EQ(camera.Intrinsics().cy, cy);
+}
+
+void ExpectDistortion(const PinholeRadTanCamera& camera, const PinholeRadTanCamera::Distortion& d) {
+  EXPECT_EQ(camera.Coefficients().k1, d.k1);
+  EXPECT_EQ(camera.Coefficients().k2, d.k2);
+  EXPECT_EQ(camera.Coefficients().p1, d.p1);
+  EXPECT_EQ(camera.Coefficients().p2, d.p2);
+  EXPECT_EQ(camera.Coefficients().k3, d.k3);
+}
+
+void ExpectDistortion(const KannalaBrandt8Camera& camera, const KannalaBrandt8Camera::Distortion& d) {
+  EXPECT_EQ(camera.Coefficients().k1, d.k1);
+  EXPECT_EQ(camera.Coefficients().k2, d.k2);
+  EXPECT_EQ(camera.Coefficients().k3, d.k3);
+  EXPECT_EQ(camera.Coefficients().k4, d.k4);
+}
+
 void ExpectDefaultOrbAndSystem(const Settings& s) {
   EXPECT_EQ(s.orb.num_features, ORBextractorConfig().num_features);
   EXPECT_EQ(s.orb.scale_factor, ORBextractorConfig().scale_factor);
@@ -66,22 +100,10 @@ TEST(Settings, CameraSectionOldStyleEveryField) {
   const auto& camera = RadTan(s);
   EXPECT_EQ(camera.Name(), "PinHole");
   // Camera.imageScale 0.5: 1280x720 -> 640x360, pixel centres kept aligned.
-  EXPECT_EQ(s.input_width, 1280);
-  EXPECT_EQ(s.input_height, 720);
-  EXPECT_EQ(s.width, 640);
-  EXPECT_EQ(s.height, 360);
+  ExpectSizes(s, 1280, 720, 640, 360);
   EXPECT_TRUE(s.NeedsResize());
-  EXPECT_EQ(camera.width, 640);
-  EXPECT_EQ(camera.height, 360);
-  EXPECT_DOUBLE_EQ(camera.Intrinsics().fx, 405.75);
-  EXPECT_DOUBLE_EQ(camera.Intrinsics().fy, 404.625);
-  EXPECT_DOUBLE_EQ(camera.Intrinsics().cx, 327.625);
-  EXPECT_DOUBLE_EQ(camera.Intrinsics().cy, 175.5);
-  EXPECT_EQ(camera.Coefficients().k1, -0.081);
-  EXPECT_EQ(camera.Coefficients().k2, 0.0125);
-  EXPECT_EQ(camera.Coefficients().p1, 0.0007);
-  EXPECT_EQ(camera.Coefficients().p2, -0.0004);
-  EXPECT_EQ(camera.Coefficients().k3, -0.0021);
+  ExpectIntrinsics(camera, 405.75, 404.625, 327.625, 175.5);
+  ExpectDistortion(camera, {-0.081, 0.0125, 0.0007, -0.0004, -0.0021});
   EXPECT_EQ(s.fps, 24.5);
   EXPECT_TRUE(s.rgb);
   EXPECT_TRUE(s.warnings.empty());
@@ -93,20 +115,9 @@ TEST(Settings, CameraSectionFisheyeResizedEveryField) {
   EXPECT_TRUE(s.version_1_0);
   const auto& camera = Fisheye(s);
   EXPECT_EQ(camera.Name(), "KannalaBrandt8");
-  EXPECT_EQ(s.input_width, 1024);
-  EXPECT_EQ(s.input_height, 768);
-  EXPECT_EQ(s.width, 640);
-  EXPECT_EQ(s.height, 480);
-  EXPECT_EQ(camera.width, 640);
-  EXPECT_EQ(camera.height, 480);
-  EXPECT_DOUBLE_EQ(camera.Intrinsics().fx, 237.8125);
-  EXPECT_DOUBLE_EQ(camera.Intrinsics().fy, 237.34375);
-  EXPECT_DOUBLE_EQ(camera.Intrinsics().cx, 319.34375);
-  EXPECT_DOUBLE_EQ(camera.Intrinsics().cy, 240.125);
-  EXPECT_EQ(camera.Coefficients().k1, 0.021);
-  EXPECT_EQ(camera.Coefficients().k2, -0.0042);
-  EXPECT_EQ(camera.Coefficients().k3, 0.0013);
-  EXPECT_EQ(camera.Coefficients().k4, -0.00021);
+  ExpectSizes(s, 1024, 768, 640, 480);
+  ExpectIntrinsics(camera, 237.8125, 237.34375, 319.34375, 240.125);
+  ExpectDistortion(camera, {0.021, -0.0042, 0.0013, -0.00021});
   EXPECT_EQ(s.fps, 15);
   EXPECT_FALSE(s.rgb);
   EXPECT_TRUE(s.warnings.empty());
@@ -136,22 +147,13 @@ TEST(Settings, OrbSlam3EuRoCLoadsUnchanged) {
   EXPECT_TRUE(s.version_1_0);
   const auto& camera = RadTan(s);
   EXPECT_EQ(camera.Name(), "PinHole");
-  EXPECT_EQ(s.input_width, 752);
-  EXPECT_EQ(s.input_height, 480);
-  EXPECT_EQ(s.width, 600);
-  EXPECT_EQ(s.height, 350);
-  EXPECT_EQ(camera.width, 600);
-  EXPECT_EQ(camera.height, 350);
+  ExpectSizes(s, 752, 480, 600, 350);
   const double sx = 600.0 / 752.0, sy = 350.0 / 480.0;
   EXPECT_DOUBLE_EQ(camera.Intrinsics().fx, 458.654 * sx);
   EXPECT_DOUBLE_EQ(camera.Intrinsics().fy, 457.296 * sy);
   EXPECT_DOUBLE_EQ(camera.Intrinsics().cx, (367.215 + 0.5) * sx - 0.5);
   EXPECT_DOUBLE_EQ(camera.Intrinsics().cy, (248.375 + 0.5) * sy - 0.5);
-  EXPECT_EQ(camera.Coefficients().k1, -0.28340811);
-  EXPECT_EQ(camera.Coefficients().k2, 0.07395907);
-  EXPECT_EQ(camera.Coefficients().p1, 0.00019359);
-  EXPECT_EQ(camera.Coefficients().p2, 1.76187114e-05);
-  EXPECT_EQ(camera.Coefficients().k3, 0.0);
+  ExpectDistortion(camera, {-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05, 0.0});
   EXPECT_EQ(s.fps, 20);
   EXPECT_TRUE(s.rgb);
   ExpectDefaultOrbAndSystem(s);  // EuRoC's ORBextractor values are ORB-SLAM3's defaults.
@@ -162,20 +164,10 @@ TEST(Settings, OrbSlam3TUM1LoadsUnchanged) {
   const Settings s = LoadSettings(kOrbSlam3 + "TUM1.yaml");
   EXPECT_TRUE(s.version_1_0);
   const auto& camera = RadTan(s);
-  EXPECT_EQ(s.input_width, 640);
-  EXPECT_EQ(s.input_height, 480);
-  EXPECT_EQ(s.width, 640);
-  EXPECT_EQ(s.height, 480);
+  ExpectSizes(s, 640, 480, 640, 480);
   EXPECT_FALSE(s.NeedsResize());
-  EXPECT_EQ(camera.Intrinsics().fx, 517.306408);
-  EXPECT_EQ(camera.Intrinsics().fy, 516.469215);
-  EXPECT_EQ(camera.Intrinsics().cx, 318.643040);
-  EXPECT_EQ(camera.Intrinsics().cy, 255.313989);
-  EXPECT_EQ(camera.Coefficients().k1, 0.262383);
-  EXPECT_EQ(camera.Coefficients().k2, -0.953104);
-  EXPECT_EQ(camera.Coefficients().p1, -0.005358);
-  EXPECT_EQ(camera.Coefficients().p2, 0.002628);
-  EXPECT_EQ(camera.Coefficients().k3, 1.163314);
+  ExpectIntrinsics(camera, 517.306408, 516.469215, 318.643040, 255.313989);
+  ExpectDistortion(camera, {0.262383, -0.953104, -0.005358, 0.002628, 1.163314});
   EXPECT_EQ(s.fps, 30);
   EXPECT_TRUE(s.rgb);
   ExpectDefaultOrbAndSystem(s);
@@ -186,20 +178,9 @@ TEST(Settings, OrbSlam3TUMVIFisheyeLoadsUnchanged) {
   const Settings s = LoadSettings(kOrbSlam3 + "TUM-VI.yaml");
   EXPECT_TRUE(s.version_1_0);
   const auto& camera = Fisheye(s);
-  EXPECT_EQ(s.input_width, 512);
-  EXPECT_EQ(s.input_height, 512);
-  EXPECT_EQ(s.width, 512);
-  EXPECT_EQ(s.height, 512);
-  EXPECT_EQ(camera.width, 512);
-  EXPECT_EQ(camera.height, 512);
-  EXPECT_EQ(camera.Intrinsics().fx, 190.978477);
-  EXPECT_EQ(camera.Intrinsics().fy, 190.973307);
-  EXPECT_EQ(camera.Intrinsics().cx, 254.931706);
-  EXPECT_EQ(camera.Intrinsics().cy, 256.897442);
-  EXPECT_EQ(camera.Coefficients().k1, 0.003482389402);
-  EXPECT_EQ(camera.Coefficients().k2, 0.000715034845);
-  EXPECT_EQ(camera.Coefficients().k3, -0.002053236141);
-  EXPECT_EQ(camera.Coefficients().k4, 0.000202936736);
+  ExpectSizes(s, 512, 512, 512, 512);
+  ExpectIntrinsics(camera, 190.978477, 190.973307, 254.931706, 256.897442);
+  ExpectDistortion(camera, {0.003482389402, 0.000715034845, -0.002053236141, 0.000202936736});
   EXPECT_EQ(s.fps, 20);
   EXPECT_TRUE(s.rgb);
   EXPECT_EQ(s.orb.num_features, 1500);
@@ -343,12 +324,8 @@ TEST(Settings, VersionAndResizeErrors) {
 TEST(Settings, NewWidthAloneKeepsTheOtherSide) {
   const std::string path = WriteTemp("new_width_only.yaml", kMinimalCamera + "Camera.newWidth: 320\n");
   const Settings s = LoadSettings(path);
-  EXPECT_EQ(s.width, 320);
-  EXPECT_EQ(s.height, 480);
-  EXPECT_DOUBLE_EQ(s.camera->Intrinsics().fx, 250.0);
-  EXPECT_DOUBLE_EQ(s.camera->Intrinsics().fy, 500.0);
-  EXPECT_DOUBLE_EQ(s.camera->Intrinsics().cx, 159.75);
-  EXPECT_DOUBLE_EQ(s.camera->Intrinsics().cy, 240.0);
+  ExpectSizes(s, 640, 480, 320, 480);
+  ExpectIntrinsics(*s.camera, 250.0, 500.0, 159.75, 240.0);
 }
 
 TEST(Settings, CheckCatchesHandBuiltInconsistencies) {
@@ -412,10 +389,7 @@ TEST(Settings, ConfigFilesLoadWithoutWarnings) {
   EXPECT_EQ(synth.height, 360);
   EXPECT_EQ(synth.camera->Intrinsics().fx, 512.0);
   EXPECT_EQ(synth.camera->Intrinsics().cx, 319.5);
-  EXPECT_EQ(RadTan(synth).Coefficients().k1, -0.08);
-  EXPECT_EQ(RadTan(synth).Coefficients().k2, 0.012);
-  EXPECT_EQ(RadTan(synth).Coefficients().p1, 0.0004);
-  EXPECT_EQ(RadTan(synth).Coefficients().p2, -0.0003);
+  ExpectDistortion(RadTan(synth), {-0.08, 0.012, 0.0004, -0.0003, 0.0});
   EXPECT_EQ(synth.fps, 30);
   EXPECT_TRUE(synth.warnings.empty()) << synth.warnings.front();
 
