@@ -10,6 +10,8 @@
 #include "fwslam/core/error.h"
 #include "fwslam/io/gps_csv.h"
 
+#include "../testing/error_message.h"
+
 namespace fwslam {
 namespace {
 
@@ -19,22 +21,12 @@ std::vector<GeodeticFix> Parse(const std::string& text) {
 }
 
 std::string ParseError(const std::string& text) {
-  try {
-    Parse(text);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::ErrorMessage([&] { Parse(text); });
 }
 
 std::string EnuError(const std::string& text) {
   std::istringstream in(text);
-  try {
-    ParseEnuTrack(in, "enu.txt");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::ErrorMessage([&] { ParseEnuTrack(in, "enu.txt"); });
 }
 
 TEST(GpsCsv, ReadsColumnsByNameInAnyOrder) {

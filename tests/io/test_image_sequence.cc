@@ -12,6 +12,8 @@
 #include "fwslam/core/error.h"
 #include "fwslam/io/image_sequence.h"
 
+#include "../testing/error_message.h"
+
 namespace fwslam {
 namespace {
 
@@ -47,12 +49,7 @@ void WriteFrames(const fs::path& dir, int count, const std::string& extension = 
 }
 
 std::string OpenError(const std::string& path, double fps = 30.0) {
-  try {
-    ImageSequence::Open(path, fps);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::ErrorMessage([&] { ImageSequence::Open(path, fps); });
 }
 
 void ExpectFramesInOrder(ImageSequence& sequence, int count) {

@@ -9,6 +9,8 @@
 #include "fwslam/geometry/kannala_brandt_camera.h"
 #include "fwslam/io/settings.h"
 
+#include "../testing/error_message.h"
+
 namespace fwslam {
 namespace {
 
@@ -28,12 +30,7 @@ const std::string kMinimalCamera =
     "Camera.width: 640\nCamera.height: 480\nCamera.fps: 30\n";
 
 std::string LoadError(const std::string& path) {
-  try {
-    LoadSettings(path);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::ErrorMessage([&] { LoadSettings(path); });
 }
 
 const PinholeRadTanCamera& RadTan(const Settings& settings) {

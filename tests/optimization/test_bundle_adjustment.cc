@@ -18,6 +18,8 @@
 #include "fwslam/optimization/bundle_adjustment.h"
 #include "fwslam/optimization/synthetic_scene.h"
 
+#include "../testing/error_message.h"
+
 namespace fwslam {
 namespace {
 
@@ -296,12 +298,7 @@ TEST(BundleAdjustment, FixedAndUnobservedBlocksAreReturnedUnchanged) {
 }
 
 std::string ErrorOf(const BundleAdjustmentProblem& problem, const BundleAdjustmentOptions& options = {}) {
-  try {
-    BundleAdjustment(problem, options);
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "no error";
+  return test::ErrorMessage([&] { BundleAdjustment(problem, options); });
 }
 
 TEST(BundleAdjustment, RejectsBadInputWithOneLineErrors) {

@@ -12,6 +12,8 @@
 #include "fwslam/optimization/pose_optimization.h"
 #include "fwslam/optimization/synthetic_scene.h"
 
+#include "../testing/error_message.h"
+
 namespace fwslam {
 namespace {
 
@@ -168,12 +170,7 @@ TEST(PoseOptimization, TooFewMatchesReportsFailureAndKeepsPose) {
 }
 
 std::string ErrorOf(const PoseOptimizationProblem& problem, const PoseOptimizationOptions& options = {}) {
-  try {
-    PoseOptimization(problem, options);
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "no error";
+  return test::ErrorMessage([&] { PoseOptimization(problem, options); });
 }
 
 TEST(PoseOptimization, RejectsBadInputWithOneLineErrors) {

@@ -7,16 +7,13 @@
 #include "fwslam/core/error.h"
 #include "fwslam/synth/synth_options.h"
 
+#include "../testing/error_message.h"
+
 namespace fwslam {
 namespace {
 
 std::string CheckError(const SynthOptions& options) {
-  try {
-    options.Check();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::ErrorMessage([&] { options.Check(); });
 }
 
 TEST(SynthOptions, DefaultsAreValidAndFollowTableII) {

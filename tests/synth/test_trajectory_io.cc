@@ -7,6 +7,8 @@
 #include "fwslam/core/error.h"
 #include "fwslam/io/trajectory_io.h"
 
+#include "../testing/error_message.h"
+
 namespace fwslam {
 namespace {
 
@@ -19,12 +21,7 @@ std::string TempPath(const std::string& name) {
 void WriteText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 std::string ErrorOf(const std::string& path) {
-  try {
-    ReadTumTrajectory(path);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::ErrorMessage([&] { ReadTumTrajectory(path); });
 }
 
 TEST(TrajectoryIo, RoundTripKeepsFullPrecision) {
