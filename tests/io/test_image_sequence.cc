@@ -52,6 +52,13 @@ std::string OpenError(const std::string& path, double fps = 30.0) {
   return test::ErrorMessage([&] { ImageSequence::Open(path, fps); });
 }
 
+// An MJPG AVI of TestFrame(0 .. count-1) at 25 fps.
+void WriteVideo(const std::string& path, int count) {
+  cv::VideoWriter writer(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25.0, cv::Size(kWidth, kHeight));
+  ASSERT_TRUE(writer.isOpened()) << path;
+  for (int i = 0; i < count; ++i) writer.write(TestFrame(i));
+}
+
 void ExpectFramesInOrder(ImageSequence& sequence, int count) {
   ASSERT_EQ(sequence.size(), static_cast<size_t>(count));
   for (int i = 0; i < count; ++i) {
@@ -178,12 +185,7 @@ TEST(ImageSequence, CorruptImageInTheMiddleIsReportedNotFatal) {
 TEST(ImageSequence, VideoFileReadsFramesAndContainerTimestamps) {
   const fs::path folder = Folder("video");
   const std::string video = (folder / "clip.avi").string();
-  {
-    cv::VideoWriter writer(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25.0,
-                           cv::Size(kWidth, kHeight));
-    ASSERT_TRUE(writer.isOpened());
-    for (int i = 0; i < 6; ++i) writer.write(TestFrame(i));
-  }
+  ASSERT_NO_FATAL_FAILURE(WriteVideo(video, 6));
   const auto sequence = ImageSequence::Open(video, 30.0);
   EXPECT_EQ(sequence->source(), ImageSequence::Source::kVideo);
   ASSERT_EQ(sequence->size(), 6u);
@@ -203,12 +205,7 @@ TEST(ImageSequence, VideoFileReadsFramesAndContainerTimestamps) {
 TEST(ImageSequence, TruncatedVideoKeepsTheReadableFramesAndWarns) {
   const fs::path folder = Folder("truncated_video");
   const std::string video = (folder / "clip.avi").string();
-  {
-    cv::VideoWriter writer(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25.0,
-                           cv::Size(kWidth, kHeight));
-    ASSERT_TRUE(writer.isOpened());
-    for (int i = 0; i < 10; ++i) writer.write(TestFrame(i));
-  }
+  ASSERT_NO_FATAL_FAILURE(WriteVideo(video, 10));
   // Cut off the last tenth: the end of the last frames and the AVI index.
   fs::resize_file(video, fs::file_size(video) * 9 / 10);
   const auto sequence = ImageSequence::Open(video, 30.0);
