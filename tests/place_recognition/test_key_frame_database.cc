@@ -37,6 +37,15 @@ class KeyFrameDatabaseTest : public ::testing::Test {
   bow::BowVector BowOf(const std::vector<test::Feature>& features) {
     return vocabulary_->Compute(test::MakeFrame(999, features).Features()).bow;
   }
+  /// n new places, each added to the database as one keyframe seeing a view of it.
+  void AddPlaces(int n, std::vector<std::vector<test::Feature>>* places,
+                 std::vector<std::shared_ptr<KeyFrame>>* keyframes) {
+    for (int p = 0; p < n; ++p) {
+      places->push_back(Place());
+      keyframes->push_back(map_.AddKeyFrame(View(places->back())));
+      database_.Add(keyframes->back());
+    }
+  }
   /// Makes keyframes a and b covisible through `n` shared map points (their
   /// last n keypoints), then updates both connections.
   void Connect(const std::vector<std::shared_ptr<KeyFrame>>& keyframes, size_t n) {
@@ -57,11 +66,7 @@ class KeyFrameDatabaseTest : public ::testing::Test {
 TEST_F(KeyFrameDatabaseTest, TopRelocalizationCandidateIsTheSamePlace) {
   std::vector<std::vector<test::Feature>> places;
   std::vector<std::shared_ptr<KeyFrame>> keyframes;
-  for (int p = 0; p < 20; ++p) {
-    places.push_back(Place());
-    keyframes.push_back(map_.AddKeyFrame(View(places.back())));
-    database_.Add(keyframes.back());
-  }
+  AddPlaces(20, &places, &keyframes);
   EXPECT_EQ(database_.Size(), 20u);
   for (const int p : {0, 7, 19}) {
     const std::vector<PlaceCandidate> candidates = database_.DetectRelocalizationCandidates(BowOf(View(places[p])));
@@ -138,11 +143,7 @@ TEST_F(KeyFrameDatabaseTest, TwoEquallyGoodPlacesAreBothReturnedByGroupScore) {
 TEST_F(KeyFrameDatabaseTest, ErasedKeyFramesNeverComeBack) {
   std::vector<std::vector<test::Feature>> places;
   std::vector<std::shared_ptr<KeyFrame>> keyframes;
-  for (int p = 0; p < 6; ++p) {
-    places.push_back(Place());
-    keyframes.push_back(map_.AddKeyFrame(View(places.back())));
-    database_.Add(keyframes.back());
-  }
+  AddPlaces(6, &places, &keyframes);
   const auto contains = [](const std::vector<PlaceCandidate>& candidates, const std::shared_ptr<KeyFrame>& kf) {
     for (const PlaceCandidate& c : candidates) {
       if (c.keyframe == kf) return true;
