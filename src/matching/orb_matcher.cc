@@ -69,6 +69,7 @@ void ORBmatcherOptions::Check() const {
   if (!(frontal_radius_px > 0 && oblique_radius_px > 0)) fail("search radii must be positive");
   if (!(fuse_chi2 > 0 && epipolar_chi2 > 0)) fail("chi-square bounds must be positive");
   if (!(epipole_min_distance_px >= 0)) fail("epipole_min_distance_px must be >= 0");
+  if (!(triangulation_keypoints_per_cell > 0)) fail("triangulation_keypoints_per_cell must be > 0");
 }
 
 ORBmatcher::ORBmatcher(const ORBmatcherOptions& options) : options_(options) { options_.Check(); }

@@ -1,6 +1,8 @@
 // ORBmatcher's searches between two views without a map point to project:
 // epipolar search for triangulation and the windowed search of initialization.
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -9,6 +11,102 @@
 #include "fwslam/matching/orb_matcher.h"
 
 namespace fwslam {
+
+namespace {
+
+// Slack (pixels) added to the band the buckets are collected over, so that
+// floating-point rounding near the band's edge never drops a candidate the
+// exact gate would accept.
+constexpr double kBandMarginPx = 1.0;
+
+/// A free keypoint of the second view, packed for the band scan.
+struct BucketMember {
+  float x, y;  ///< Undistorted pixel (the same floats as the keypoint's).
+  int level;
+  size_t index;  ///< Keypoint index in the view.
+};
+
+/// The free keypoints of one view in square buckets, so that an epipolar
+/// search visits only the buckets its band crosses instead of every keypoint.
+class EpipolarBuckets {
+ public:
+  /// Buckets sized to hold about `keypoints_per_cell` keypoints each on
+  /// average (the scan's cost balances empty buckets visited against spare
+  /// candidates compared), but never narrower than `min_cell_px`.
+  EpipolarBuckets(const FeatureSet& features, const std::vector<size_t>& indices, double keypoints_per_cell,
+                  double min_cell_px) {
+    if (indices.empty()) return;
+    double max_x = -std::numeric_limits<double>::infinity(), max_y = max_x;
+    min_x_ = min_y_ = std::numeric_limits<double>::infinity();
+    for (size_t i : indices) {
+      const cv::Point2f& p = features.UndistortedKeypoint(i).pt;
+      min_x_ = std::min(min_x_, static_cast<double>(p.x));
+      min_y_ = std::min(min_y_, static_cast<double>(p.y));
+      max_x = std::max(max_x, static_cast<double>(p.x));
+      max_y = std::max(max_y, static_cast<double>(p.y));
+    }
+    const double area = std::max(1.0, (max_x - min_x_) * (max_y - min_y_));
+    cell_px_ = std::max(min_cell_px, std::sqrt(area * keypoints_per_cell / static_cast<double>(indices.size())));
+    cols_ = static_cast<int>((max_x - min_x_) / cell_px_) + 1;
+    rows_ = static_cast<int>((max_y - min_y_) / cell_px_) + 1;
+    // Counting sort into one flat array: cell c holds cell_start_[c] .. [c + 1].
+    cell_start_.assign(static_cast<size_t>(cols_ * rows_) + 1, 0);
+    std::vector<int> cell_of(indices.size());
+    for (size_t k = 0; k < indices.size(); ++k) {
+      const cv::Point2f& p = features.UndistortedKeypoint(indices[k]).pt;
+      cell_of[k] = Row(p.y) * cols_ + Col(p.x);
+      ++cell_start_[static_cast<size_t>(cell_of[k]) + 1];
+    }
+    for (size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+    members_.resize(indices.size());
+    std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (size_t k = 0; k < indices.size(); ++k) {
+      const cv::KeyPoint& kp = features.UndistortedKeypoint(indices[k]);
+      members_[static_cast<size_t>(fill[static_cast<size_t>(cell_of[k])]++)] = {kp.pt.x, kp.pt.y, kp.octave,
+                                                                                indices[k]};
+    }
+  }
+
+  /// Calls visit(member) once for every keypoint in a bucket that the band
+  /// |a x + b y + c| <= half_width of the unit-normal line (a, b, c) overlaps
+  /// (a superset of the keypoints in the band).
+  template <typename Visit>
+  void ForEachNearLine(const Vec3& line, double half_width, Visit&& visit) const {
+    if (members_.empty()) return;
+    // Walk the buckets along the line's dominant axis: per column (or row) of
+    // buckets, the band covers a contiguous run of rows (or columns).
+    const bool along_x = std::abs(line.y()) >= std::abs(line.x());
+    const double u_coef = along_x ? line.x() : line.y(), v_coef = along_x ? line.y() : line.x();
+    const double u_origin = along_x ? min_x_ : min_y_, v_origin = along_x ? min_y_ : min_x_;
+    const int num_u = along_x ? cols_ : rows_, num_v = along_x ? rows_ : cols_;
+    // In bucket units: the line's v at the strip's start and its change per strip.
+    const double slope = -u_coef / v_coef;
+    const double v_at_origin = (-(u_coef * u_origin + line.z()) / v_coef - v_origin) / cell_px_;
+    const double slack = half_width / std::abs(v_coef) / cell_px_;
+    for (int u = 0; u < num_u; ++u) {
+      const double va = v_at_origin + slope * u, vb = va + slope;
+      // Clamped as doubles: a line far outside the buckets gives huge v.
+      const int first = static_cast<int>(std::clamp(std::floor(std::min(va, vb) - slack), 0.0, double(num_v)));
+      const int last = static_cast<int>(std::clamp(std::floor(std::max(va, vb) + slack), -1.0, double(num_v - 1)));
+      for (int v = first; v <= last; ++v) {
+        const size_t cell = static_cast<size_t>(along_x ? v * cols_ + u : u * cols_ + v);
+        for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) visit(members_[static_cast<size_t>(k)]);
+      }
+    }
+  }
+
+ private:
+  int Col(double x) const { return std::min(cols_ - 1, static_cast<int>((x - min_x_) / cell_px_)); }
+  int Row(double y) const { return std::min(rows_ - 1, static_cast<int>((y - min_y_) / cell_px_)); }
+
+  double cell_px_ = 1;
+  double min_x_ = 0, min_y_ = 0;
+  int cols_ = 0, rows_ = 0;
+  std::vector<int> cell_start_;
+  std::vector<BucketMember> members_;
+};
+
+}  // namespace
 
 Mat3 ORBmatcher::ComputeF12(const KeyFrame& kf1, const KeyFrame& kf2) {
   // x1 ~ K1 (R12 X2 + t12) with T_1_2 = T_1_w T_w_2, so the essential matrix
@@ -34,6 +132,12 @@ std::vector<std::pair<size_t, size_t>> ORBmatcher::SearchForTriangulation(const 
   };
   const std::vector<size_t> free1 = free_keypoints(kf1);
   const std::vector<size_t> free2 = free_keypoints(kf2);
+  // The widest band any level allows (the exact per-level gate is applied to
+  // every candidate below), plus a margin for rounding.
+  double max_sigma2 = 0;
+  for (double sigma2 : pyramid2.level_sigma2) max_sigma2 = std::max(max_sigma2, sigma2);
+  const double band_half_width = std::sqrt(options_.epipolar_chi2 * max_sigma2) + kBandMarginPx;
+  const EpipolarBuckets buckets(f2, free2, options_.triangulation_keypoints_per_cell, band_half_width);
 
   // Epipole in image 2: the projection of camera 1's centre.
   const Vec3 c1_in_2 = kf2.T_c_w() * kf1.CameraCenter();
@@ -52,25 +156,27 @@ std::vector<std::pair<size_t, size_t>> ORBmatcher::SearchForTriangulation(const 
     const uint8_t* d1 = f1.Descriptor(i1);
     int best = std::numeric_limits<int>::max(), second = std::numeric_limits<int>::max();
     size_t best_i2 = 0;
-    for (size_t i2 : free2) {
-      const cv::KeyPoint& kp2 = f2.UndistortedKeypoint(i2);
-      const double residual = line.x() * kp2.pt.x + line.y() * kp2.pt.y + line.z();
-      const auto level = static_cast<size_t>(kp2.octave);
-      if (residual * residual > options_.epipolar_chi2 * pyramid2.level_sigma2[level] * norm2) continue;
+    buckets.ForEachNearLine(line / std::sqrt(norm2), band_half_width, [&](const BucketMember& kp2) {
+      const double residual = line.x() * kp2.x + line.y() * kp2.y + line.z();
+      const auto level = static_cast<size_t>(kp2.level);
+      if (residual * residual > options_.epipolar_chi2 * pyramid2.level_sigma2[level] * norm2) return;
+      const size_t i2 = kp2.index;
       if (has_epipole) {
-        const double ex = kp2.pt.x - epipole.x(), ey = kp2.pt.y - epipole.y();
+        const double ex = kp2.x - epipole.x(), ey = kp2.y - epipole.y();
         const double min_distance = options_.epipole_min_distance_px * pyramid2.scale_factors[level];
-        if (ex * ex + ey * ey < min_distance * min_distance) continue;
+        if (ex * ex + ey * ey < min_distance * min_distance) return;
       }
       const int distance = DescriptorDistance(d1, f2.Descriptor(i2));
-      if (distance < best) {
+      // Buckets come in no index order: equal distances go to the lower index,
+      // so the result does not depend on the traversal.
+      if (distance < best || (distance == best && i2 < best_i2)) {
         second = best;
         best = distance;
         best_i2 = i2;
       } else if (distance < second) {
         second = distance;
       }
-    }
+    });
     if (best > options_.low_threshold) continue;
     if (second != std::numeric_limits<int>::max() && best > options_.pair_nn_ratio * second) continue;
     if (best < best_distance_2[best_i2]) {

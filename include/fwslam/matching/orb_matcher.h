@@ -66,6 +66,11 @@ struct ORBmatcherOptions {
   /// Triangulation: keypoints closer than this (pixels x level scale) to the
   /// epipole are skipped: rays through them are nearly parallel to the baseline.
   double epipole_min_distance_px = 10.0;
+  /// Triangulation: the second keyframe's free keypoints are sorted into square
+  /// buckets holding this many on average (dimensionless), and a search visits
+  /// only the buckets its epipolar band crosses. A few per bucket balances the
+  /// empty buckets walked against the spare candidates compared.
+  double triangulation_keypoints_per_cell = 2.0;
 
   /// Throws Error naming the first inconsistent option.
   void Check() const;
@@ -116,7 +121,9 @@ class ORBmatcher {
 
   /// Pairs (index in kf1, index in kf2) of keypoints without a map point in
   /// either keyframe that satisfy the epipolar constraint x1^T F12 x2 = 0
-  /// (undistorted pixels), one-to-one, by increasing index in kf1.
+  /// (undistorted pixels), one-to-one, by increasing index in kf1. Only the
+  /// keypoints in buckets along each epipolar band are compared, which gives
+  /// the same pairs as comparing every free keypoint of kf2.
   std::vector<std::pair<size_t, size_t>> SearchForTriangulation(const KeyFrame& kf1, const KeyFrame& kf2,
                                                                 const Mat3& F12) const;
 
