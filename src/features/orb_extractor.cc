@@ -131,10 +131,23 @@ void ORBextractor::BuildInvalidIntegral(const cv::Mat& mask) {
   cv::integral(invalid, invalid_integral_, CV_32S);
 }
 
-bool ORBextractor::TouchesMask(int level, float x, float y, int radius_level) const {
+bool ORBextractor::CornerTouchesMask(int level, int x, int y) {
   if (invalid_integral_.empty()) return false;
-  const float r = static_cast<float>(radius_level);
-  return CountInvalid(level, cv::Rect2f(x - r, y - r, 2.f * r, 2.f * r), nullptr) > 0;
+  LevelScratch& scratch = scratch_[static_cast<size_t>(level)];
+  const auto box_around = [](int x0, int y0, int side) {
+    // The squares of half-side kEdgeThreshold around the pixels [x0, x0 + side) x [y0, y0 + side).
+    return cv::Rect2f(static_cast<float>(x0 - kEdgeThreshold), static_cast<float>(y0 - kEdgeThreshold),
+                      static_cast<float>(side - 1 + 2 * kEdgeThreshold),
+                      static_cast<float>(side - 1 + 2 * kEdgeThreshold));
+  };
+  uint8_t& block =
+      scratch.mask_blocks[static_cast<size_t>((y / kMaskBlock) * scratch.mask_block_cols + x / kMaskBlock)];
+  if (block == 0) {
+    // CountInvalid grows with the box, so a clear block's corners are all clear.
+    block = CountInvalid(level, box_around(x - x % kMaskBlock, y - y % kMaskBlock, kMaskBlock), nullptr) == 0 ? 1 : 2;
+  }
+  if (block == 1) return false;
+  return CountInvalid(level, box_around(x, y, 1), nullptr) > 0;
 }
 
 long ORBextractor::CountInvalid(int level, const cv::Rect2f& box, long* area) const {
@@ -161,6 +174,11 @@ void ORBextractor::DetectCorners(int level) {
   const int x_end = image.cols - kEdgeThreshold, y_end = image.rows - kEdgeThreshold;
   scratch.corners.clear();
   if (x_end - x_min < 1 || y_end - y_min < 1) return;
+  if (!invalid_integral_.empty()) {
+    scratch.mask_block_cols = (image.cols + kMaskBlock - 1) / kMaskBlock;
+    scratch.mask_blocks.assign(
+        static_cast<size_t>(scratch.mask_block_cols * ((image.rows + kMaskBlock - 1) / kMaskBlock)), 0);
+  }
   const cv::Rect detect_area(x_min - kFastRadius, y_min - kFastRadius, x_end - x_min + 2 * kFastRadius,
                              y_end - y_min + 2 * kFastRadius);
 
@@ -181,37 +199,52 @@ void ORBextractor::DetectCorners(int level) {
     corner.pt.x += detect_area.x;
     corner.pt.y += detect_area.y;
     if (corner.pt.x < x_min || corner.pt.x >= x_end || corner.pt.y < y_min || corner.pt.y >= y_end) continue;
-    if (TouchesMask(level, corner.pt.x, corner.pt.y, kEdgeThreshold)) continue;
+    if (CornerTouchesMask(level, static_cast<int>(corner.pt.x), static_cast<int>(corner.pt.y))) continue;
     ++scratch.cell_counts[static_cast<size_t>(cell_of(corner.pt.x, corner.pt.y))];
     scratch.corners.push_back(corner);
   }
 
   // Low-contrast cells retry at the minimum threshold.
+  // Consecutive retried cells of a row share one FAST call: a call costs a few
+  // microseconds before it sees a pixel, more than a 30 px cell's pixels do.
+  // Inside a run, non-maximum suppression then also sees across cell borders,
+  // as in the first pass.
+  auto cell_x = [&](int cx) { return cx == cells_x ? x_end : x_min + static_cast<int>(std::ceil(cx * cell_w)); };
+  auto retry_run = [&](int run_x0, int run_x1, int cell_y0, int cell_y1) {
+    const cv::Rect roi(run_x0 - kFastRadius, cell_y0 - kFastRadius, run_x1 - run_x0 + 2 * kFastRadius,
+                       cell_y1 - cell_y0 + 2 * kFastRadius);
+    cv::FAST(image(roi), scratch.cell_corners, config_.min_fast_threshold, true);
+    for (cv::KeyPoint corner : scratch.cell_corners) {
+      corner.pt.x += roi.x;
+      corner.pt.y += roi.y;
+      if (corner.pt.x < run_x0 || corner.pt.x >= run_x1 || corner.pt.y < cell_y0 || corner.pt.y >= cell_y1) continue;
+      if (CornerTouchesMask(level, static_cast<int>(corner.pt.x), static_cast<int>(corner.pt.y))) continue;
+      scratch.corners.push_back(corner);
+    }
+  };
   for (int cy = 0; cy < cells_y; ++cy) {
-    for (int cx = 0; cx < cells_x; ++cx) {
-      if (scratch.cell_counts[static_cast<size_t>(cy * cells_x + cx)] > 0) continue;
-      const int cell_x0 = x_min + static_cast<int>(std::ceil(cx * cell_w));
-      const int cell_y0 = y_min + static_cast<int>(std::ceil(cy * cell_h));
-      const int cell_x1 = cx + 1 == cells_x ? x_end : x_min + static_cast<int>(std::ceil((cx + 1) * cell_w));
-      const int cell_y1 = cy + 1 == cells_y ? y_end : y_min + static_cast<int>(std::ceil((cy + 1) * cell_h));
-      if (cell_x1 <= cell_x0 || cell_y1 <= cell_y0) continue;
-      // A cell wholly inside the masked area cannot hold a keypoint.
-      if (!invalid_integral_.empty()) {
-        const cv::Rect2f box(static_cast<float>(cell_x0), static_cast<float>(cell_y0),
-                             static_cast<float>(cell_x1 - cell_x0 - 1), static_cast<float>(cell_y1 - cell_y0 - 1));
-        long area = 0;
-        if (CountInvalid(level, box, &area) >= area) continue;
+    const int cell_y0 = y_min + static_cast<int>(std::ceil(cy * cell_h));
+    const int cell_y1 = cy + 1 == cells_y ? y_end : y_min + static_cast<int>(std::ceil((cy + 1) * cell_h));
+    if (cell_y1 <= cell_y0) continue;
+    int run_start = -1;  // First cell of the current run of cells to retry.
+    for (int cx = 0; cx <= cells_x; ++cx) {
+      bool retry = false;
+      if (cx < cells_x && scratch.cell_counts[static_cast<size_t>(cy * cells_x + cx)] == 0 &&
+          cell_x(cx + 1) > cell_x(cx)) {
+        retry = true;
+        // A cell wholly inside the masked area cannot hold a keypoint.
+        if (!invalid_integral_.empty()) {
+          const cv::Rect2f box(static_cast<float>(cell_x(cx)), static_cast<float>(cell_y0),
+                               static_cast<float>(cell_x(cx + 1) - cell_x(cx) - 1),
+                               static_cast<float>(cell_y1 - cell_y0 - 1));
+          long area = 0;
+          retry = CountInvalid(level, box, &area) < area;
+        }
       }
-      const cv::Rect roi(cell_x0 - kFastRadius, cell_y0 - kFastRadius, cell_x1 - cell_x0 + 2 * kFastRadius,
-                         cell_y1 - cell_y0 + 2 * kFastRadius);
-      cv::FAST(image(roi), scratch.cell_corners, config_.min_fast_threshold, true);
-      for (cv::KeyPoint corner : scratch.cell_corners) {
-        corner.pt.x += roi.x;
-        corner.pt.y += roi.y;
-        if (corner.pt.x < cell_x0 || corner.pt.x >= cell_x1 || corner.pt.y < cell_y0 || corner.pt.y >= cell_y1)
-          continue;
-        if (TouchesMask(level, corner.pt.x, corner.pt.y, kEdgeThreshold)) continue;
-        scratch.corners.push_back(corner);
+      if (retry && run_start < 0) run_start = cx;
+      if (!retry && run_start >= 0) {
+        retry_run(cell_x(run_start), cell_x(cx), cell_y0, cell_y1);
+        run_start = -1;
       }
     }
   }

@@ -2,7 +2,8 @@
 //
 //   fw_bench_features [--repetitions N] [--threads T] [--image PATH]
 //
-// Prints, for 1920x1080 with 2000 features and 640x480 with 1000, the median
+// Prints, for 1920x1080 with 2000 features and 640x480 with 1000, each without
+// a mask and with a stabilizer-like one (the image rolled 3 degrees), the median
 // and the 90th percentile of the wall-clock extraction time over N repetitions
 // (after one warm-up call), the median process CPU time (all threads; less
 // sensitive to other load on a shared machine) and the keypoint count.
@@ -39,7 +40,21 @@ double ProcessCpuMs() {
 struct Case {
   cv::Size size;
   int features;
+  bool masked;  ///< With a valid mask like the stabilizer's: the image rotated by kMaskRollDeg.
 };
+
+/// Roll of the virtual camera behind the benchmark's mask, degrees: a typical
+/// stabilizer correction, which leaves invalid wedges along every border.
+constexpr double kMaskRollDeg = 3.0;
+
+cv::Mat RolledValidMask(const cv::Size& size) {
+  const cv::Mat rotation =
+      cv::getRotationMatrix2D(cv::Point2f(0.5f * size.width, 0.5f * size.height), kMaskRollDeg, 1.0);
+  cv::Mat mask;
+  cv::warpAffine(cv::Mat(size, CV_8UC1, cv::Scalar(255)), mask, rotation, size, cv::INTER_NEAREST,
+                 cv::BORDER_CONSTANT, cv::Scalar(0));
+  return mask;
+}
 
 void RunCase(const Case& c, int repetitions, const cv::Mat& source) {
   cv::Mat image;
@@ -48,24 +63,25 @@ void RunCase(const Case& c, int repetitions, const cv::Mat& source) {
   } else {
     cv::resize(source, image, c.size, 0, 0, cv::INTER_AREA);
   }
+  const cv::Mat mask = c.masked ? RolledValidMask(c.size) : cv::Mat();
   fwslam::ORBextractorConfig config;
   config.num_features = c.features;
   fwslam::ORBextractor extractor(config);
   std::vector<cv::KeyPoint> keypoints;
   cv::Mat descriptors;
-  extractor.Extract(image, cv::Mat(), &keypoints, &descriptors);  // Warm-up.
+  extractor.Extract(image, mask, &keypoints, &descriptors);  // Warm-up.
   std::vector<double> times, cpu_times;
   for (int r = 0; r < repetitions; ++r) {
     const double cpu_start = ProcessCpuMs();
     fwslam::Timer timer;
-    extractor.Extract(image, cv::Mat(), &keypoints, &descriptors);
+    extractor.Extract(image, mask, &keypoints, &descriptors);
     times.push_back(timer.ElapsedMs());
     cpu_times.push_back(ProcessCpuMs() - cpu_start);
   }
   std::sort(times.begin(), times.end());
   const double p90 = times[static_cast<size_t>(0.9 * (times.size() - 1))];
-  std::printf("%dx%d  nFeatures=%d  keypoints=%zu  median=%.2f ms  p90=%.2f ms  cpu=%.2f ms  (%d reps, %d threads)\n",
-              c.size.width, c.size.height, c.features, keypoints.size(), fwslam::Median(times), p90,
+  std::printf("%dx%d  nFeatures=%d %s keypoints=%zu  median=%.2f ms  p90=%.2f ms  cpu=%.2f ms  (%d reps, %d threads)\n",
+              c.size.width, c.size.height, c.features, c.masked ? "masked  " : "no mask ", keypoints.size(), fwslam::Median(times), p90,
               fwslam::Median(cpu_times), repetitions, cv::getNumThreads());
 }
 
@@ -102,8 +118,10 @@ int main(int argc, char** argv) {
       source = cv::imread(image_path, cv::IMREAD_GRAYSCALE);
       if (source.empty()) throw fwslam::Error(image_path + ": cannot read the image");
     }
-    RunCase({{1920, 1080}, 2000}, repetitions, source);
-    RunCase({{640, 480}, 1000}, repetitions, source);
+    RunCase({{1920, 1080}, 2000, false}, repetitions, source);
+    RunCase({{1920, 1080}, 2000, true}, repetitions, source);
+    RunCase({{640, 480}, 1000, false}, repetitions, source);
+    RunCase({{640, 480}, 1000, true}, repetitions, source);
     return 0;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "fw_bench_features: %s\n", error.what());

@@ -42,6 +42,9 @@ class ORBextractor {
   static constexpr int kEdgeThreshold = 19;
   /// Side of the cells in which the FAST threshold adapts, level pixels.
   static constexpr int kCellSize = 30;
+  /// Side of the blocks, level pixels, whose whole neighbourhood is tested
+  /// against the mask once, so corners in clear blocks skip their own test.
+  static constexpr int kMaskBlock = 16;
 
   explicit ORBextractor(const ORBextractorConfig& config);
 
@@ -70,6 +73,10 @@ class ORBextractor {
     std::vector<cv::KeyPoint> corners;      // FAST candidates, level pixels.
     std::vector<cv::KeyPoint> cell_corners;  // Reused per-cell FAST output.
     std::vector<int> cell_counts;
+    // Per kMaskBlock-square of the level: 0 not yet known, 1 no keypoint in it
+    // can touch the mask, 2 keypoints in it need their own test.
+    std::vector<uint8_t> mask_blocks;
+    int mask_block_cols = 0;
     std::vector<cv::KeyPoint> kept;         // After distribution, level pixels.
     cv::Mat descriptors;
   };
@@ -79,9 +86,10 @@ class ORBextractor {
   /// Quadtree selection of `budget` of the level's corners into its `kept`.
   void Distribute(int level, int budget);
   void BuildInvalidIntegral(const cv::Mat& mask);
-  /// True when the square of half-side `radius_level` (level pixels) around
-  /// (x, y) at `level` touches a masked level-0 pixel.
-  bool TouchesMask(int level, float x, float y, int radius_level) const;
+  /// True when the square of half-side kEdgeThreshold (level pixels) around
+  /// the integer corner (x, y) at `level` touches a masked level-0 pixel.
+  /// Decided per block of corners where the block's neighbourhood is clear.
+  bool CornerTouchesMask(int level, int x, int y);
   /// Masked level-0 pixels under a box given in level pixels; `area` (may be
   /// null) receives the number of level-0 pixels examined.
   long CountInvalid(int level, const cv::Rect2f& box, long* area) const;
