@@ -10,8 +10,9 @@
 namespace fwslam {
 
 /// Offer each candidate's distance; keeps the two smallest distances and the
-/// index of the smallest. On a tie with the best, the earlier candidate stays
-/// best and the later one becomes the second (so the ratio test sees the tie).
+/// index of the smallest. On a tie with the best, the lower index is best and
+/// the other becomes the second (so the ratio test sees the tie, and the result
+/// does not depend on the order the candidates come in, e.g. from buckets).
 struct NearestTwo {
   /// Distance of a place not filled yet.
   static constexpr int kNone = std::numeric_limits<int>::max();
@@ -21,7 +22,7 @@ struct NearestTwo {
   size_t best_index = 0;  ///< index of the candidate at `best` (valid once HasBest())
 
   void Offer(int distance, size_t index) {
-    if (distance < best) {
+    if (distance < best || (distance == best && index < best_index)) {
       second = best;
       best = distance;
       best_index = index;
