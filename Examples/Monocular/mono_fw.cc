@@ -1,0 +1,312 @@
+// mono_fw: FW-ORB-SLAM on a monocular sequence, ORB-SLAM3's mono examples'
+// argument order (vocabulary, settings, sequence). See kUsage below.
+//
+// Runs System over every frame, then writes the trajectories, the map points
+// and stats.json into the output folder. Ctrl-C (SIGINT) or SIGTERM stops the
+// loop after the current frame; the frames the stabilizer still holds are
+// tracked and everything is written, then the exit status tells the signal.
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <system_error>
+
+#include <opencv2/core/utils/logger.hpp>
+
+#include "fwslam/core/error.h"
+#include "fwslam/core/timer.h"
+#include "fwslam/io/image_sequence.h"
+#include "fwslam/io/ply_writer.h"
+#include "fwslam/io/run_stats.h"
+#include "fwslam/io/settings.h"
+#include "fwslam/io/system_settings.h"
+#include "fwslam/slam/system.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kUsage =
+    "usage: mono_fw VOCABULARY SETTINGS SEQUENCE [--out DIR] [--no-stabilizer] [--no-enhancer]\n"
+    "               [--max-frames N] [--save-frames] [--quiet]\n"
+    "\n"
+    "  VOCABULARY  bag-of-words vocabulary (Vocabulary/fw_orb_vocab.bin)\n"
+    "  SETTINGS    ORB-SLAM3 monocular settings file (+ Stabilizer.*, Enhancer.*, System.*;\n"
+    "              config/reference.yaml documents every key)\n"
+    "  SEQUENCE    a sequence folder (images/ + times.txt or rgb.txt), a folder of images\n"
+    "              (timestamps from Camera.fps) or a video file OpenCV can open\n"
+    "\n"
+    "  --out DIR        output folder, created if missing (default: the current folder)\n"
+    "  --no-stabilizer  turn the FFT video stabilizer off (the settings' Stabilizer.enable)\n"
+    "  --no-enhancer    turn the contrast enhancer off (the settings' Enhancer.enable)\n"
+    "  --max-frames N   process only the first N frames\n"
+    "  --save-frames    write the stabilized+enhanced frames ORB saw (not yet supported)\n"
+    "  --quiet          no progress line (it is shown only when stderr is a terminal)\n"
+    "\n"
+    "Writes DIR/CameraTrajectory.txt (TUM, every tracked frame of the active map, real camera\n"
+    "pose), DIR/KeyFrameTrajectory.txt (TUM), DIR/MapPoints.ply (ASCII, world frame) and\n"
+    "DIR/stats.json (per frame and summary). A frame that cannot be decoded is reported and\n"
+    "skipped. Ctrl-C or SIGTERM stops after the current frame and still writes every output.\n"
+    "\n"
+    "Exit status: 0 done, 1 bad input or failure (one line on stderr naming the file),\n"
+    "2 bad command line, 130 stopped by SIGINT (Ctrl-C), 143 stopped by SIGTERM.\n";
+
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;
+constexpr int kExitSignalBase = 128;  ///< Shell convention: 128 + signal number.
+constexpr double kProgressInterval_s = 0.1;  ///< Progress line refresh period, s.
+constexpr double kMsPerSecond = 1000.0;
+
+// The one piece of global state: written by the signal handler only, read by
+// the frame loop (sig_atomic_t is what a handler may write).
+volatile std::sig_atomic_t stop_signal = 0;
+
+extern "C" void OnStopSignal(int signal) { stop_signal = signal; }
+
+/// SIGINT/SIGTERM set stop_signal once; SA_RESETHAND restores the default, so a
+/// second Ctrl-C ends the program at once.
+void InstallStopHandlers() {
+  struct sigaction action {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+const char* SignalName(int signal) {
+  if (signal == SIGINT) return "SIGINT";
+  if (signal == SIGTERM) return "SIGTERM";
+  return "signal";
+}
+
+class UsageError : public fwslam::Error {
+ public:
+  using fwslam::Error::Error;
+};
+
+struct Arguments {
+  std::string vocabulary;
+  std::string settings;
+  std::string sequence;
+  std::string out = ".";
+  bool stabilizer = true;
+  bool enhancer = true;
+  long max_frames = -1;
+  bool save_frames = false;
+  bool quiet = false;
+  bool help = false;
+};
+
+long ParseFrameCount(const std::string& text) {
+  size_t used = 0;
+  long value = 0;
+  try {
+    value = std::stol(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || value < 1) {
+    throw UsageError("--max-frames: expected a positive integer, got '" + text + "'");
+  }
+  return value;
+}
+
+Arguments Parse(int argc, char** argv) {
+  Arguments args;
+  std::vector<std::string> positional;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError(arg + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--help" || arg == "-h") {
+      args.help = true;
+    } else if (arg == "--out") {
+      args.out = value();
+    } else if (arg == "--no-stabilizer") {
+      args.stabilizer = false;
+    } else if (arg == "--no-enhancer") {
+      args.enhancer = false;
+    } else if (arg == "--max-frames") {
+      args.max_frames = ParseFrameCount(value());
+    } else if (arg == "--save-frames") {
+      args.save_frames = true;
+    } else if (arg == "--quiet") {
+      args.quiet = true;
+    } else if (arg.size() > 1 && arg[0] == '-') {
+      throw UsageError("unknown option " + arg);
+    } else {
+      positional.push_back(arg);
+    }
+  }
+  if (args.help) return args;
+  if (positional.size() != 3) {
+    throw UsageError("expected VOCABULARY SETTINGS SEQUENCE, got " + std::to_string(positional.size()) +
+                     " argument" + (positional.size() == 1 ? "" : "s"));
+  }
+  args.vocabulary = positional[0];
+  args.settings = positional[1];
+  args.sequence = positional[2];
+  if (args.out.empty()) throw UsageError("--out: empty folder name");
+  return args;
+}
+
+/// Creates the output folder and proves it writable before any work is done.
+void PrepareOutputFolder(const std::string& dir) {
+  std::error_code error;
+  if (fs::exists(dir, error) && !fs::is_directory(dir, error)) {
+    fwslam::ThrowInputError(dir, "output path is not a folder");
+  }
+  fs::create_directories(dir, error);
+  if (error) fwslam::ThrowInputError(dir, "cannot create the output folder (" + error.message() + ")");
+  const fs::path probe = fs::path(dir) / ".mono_fw_write_test";
+  {
+    std::ofstream out(probe);
+    if (!out || !(out << "x") || !out.flush()) {
+      fwslam::ThrowInputError(dir, "output folder is not writable");
+    }
+  }
+  fs::remove(probe, error);
+}
+
+/// One line rewritten in place on the terminal.
+class ProgressLine {
+ public:
+  explicit ProgressLine(bool enabled) : enabled_(enabled) {}
+  void Update(size_t done, size_t total, const fwslam::System& system, double elapsed_s, bool force) {
+    if (!enabled_ || (!force && last_.ElapsedMs() < kProgressInterval_s * kMsPerSecond)) return;
+    last_.Restart();
+    const auto& frames = system.GetTrackedFrames();
+    const size_t keyframes = frames.empty() ? 0 : frames.back().map_keyframes;
+    const size_t points = frames.empty() ? 0 : frames.back().map_points;
+    const double fps = elapsed_s > 0 ? static_cast<double>(done) / elapsed_s : 0.0;
+    std::fprintf(stderr, "\rframe %zu/%zu  %5.1f FPS  %-15s  keyframes %zu  map points %zu   ", done, total,
+                 fps, fwslam::ToString(system.GetTrackingState()), keyframes, points);
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  /// Ends the line so later output starts on a fresh one.
+  void Finish() {
+    if (shown_) std::fputc('\n', stderr);
+    shown_ = false;
+  }
+
+ private:
+  const bool enabled_;
+  bool shown_ = false;
+  fwslam::Timer last_;
+};
+
+int Run(const Arguments& args) {
+  if (args.save_frames) {
+    throw fwslam::Error(
+        "--save-frames: not yet supported (System does not expose the preprocessed frames; "
+        "fw_stabilize --out DIR writes the stabilized frames)");
+  }
+  InstallStopHandlers();
+  PrepareOutputFolder(args.out);
+
+  const fwslam::Settings settings = fwslam::LoadSettings(args.settings);
+  for (const std::string& warning : settings.warnings) std::cerr << "mono_fw: warning: " << warning << '\n';
+  fwslam::SystemSettings system_settings = fwslam::ToSystemSettings(settings);
+  system_settings.preprocess.stabilizer_enable &= args.stabilizer;
+  system_settings.preprocess.enhancer_enable &= args.enhancer;
+
+  fwslam::System system(args.vocabulary, system_settings);
+  const std::unique_ptr<fwslam::ImageSequence> sequence =
+      fwslam::ImageSequence::Open(args.sequence, settings.fps);
+  for (const std::string& warning : sequence->warnings()) std::cerr << "mono_fw: warning: " << warning << '\n';
+
+  const size_t n = args.max_frames > 0 ? std::min(sequence->size(), static_cast<size_t>(args.max_frames))
+                                       : sequence->size();
+  fwslam::RunInfo info;
+  info.settings_path = args.settings;
+  info.vocabulary_path = args.vocabulary;
+  info.sequence = sequence->Describe();
+  info.stabilizer = system_settings.preprocess.stabilizer_enable;
+  info.enhancer = system_settings.preprocess.enhancer_enable;
+  info.max_frames = args.max_frames;
+  info.sequence_frames = sequence->size();
+
+  ProgressLine progress(!args.quiet && isatty(STDERR_FILENO) == 1);
+  const fwslam::Timer wall;
+  for (size_t i = 0; i < n && stop_signal == 0; ++i) {
+    const fwslam::ImageSequence::Frame frame = sequence->Read(i);
+    if (!frame.ok()) {
+      progress.Finish();
+      std::cerr << "mono_fw: warning: " << frame.error << "; frame " << i << " skipped\n";
+      info.skipped.push_back({i, frame.error});
+      continue;
+    }
+    cv::Mat image;
+    try {
+      image = settings.ToWorkingSize(frame.image);
+    } catch (const fwslam::Error& e) {
+      throw fwslam::Error(sequence->FrameName(i) + ": " + e.what());
+    }
+    system.TrackMonocular(image, sequence->timestamp(i));
+    info.pushed.push_back(i);
+    progress.Update(i + 1, n, system, wall.ElapsedMs() / kMsPerSecond, i + 1 == n);
+  }
+  progress.Finish();
+  if (stop_signal != 0) {
+    std::cerr << "mono_fw: " << SignalName(stop_signal) << ": stopping after " << info.pushed.size()
+              << " frames, writing the outputs\n";
+    info.stopped_by = SignalName(stop_signal);
+  }
+  system.Shutdown();
+  info.wall_s = wall.ElapsedMs() / kMsPerSecond;
+
+  const fs::path out(args.out);
+  system.SaveTrajectoryTUM((out / "CameraTrajectory.txt").string());
+  system.SaveKeyFrameTrajectoryTUM((out / "KeyFrameTrajectory.txt").string());
+  fwslam::WritePointCloudPly((out / "MapPoints.ply").string(), fwslam::ActiveMapPoints(system),
+                             "FW-ORB-SLAM map points of the active map, world frame");
+  const fwslam::RunSummary summary = fwslam::SummarizeRun(system, info);
+  fwslam::WriteRunStatsJson((out / "stats.json").string(), system, info, summary);
+
+  std::cout << "sequence    " << info.sequence << '\n' << fwslam::FormatRunSummary(summary);
+  std::cout << "outputs     " << (out / "CameraTrajectory.txt").string() << ' '
+            << (out / "KeyFrameTrajectory.txt").string() << ' ' << (out / "MapPoints.ply").string() << ' '
+            << (out / "stats.json").string() << '\n';
+  const int signal = stop_signal;
+  return signal != 0 ? kExitSignalBase + signal : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // mono_fw reports unreadable frames itself, one line naming the file;
+  // OpenCV's own decoder warnings would only repeat them.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+  // Likewise FFmpeg's messages about a file it cannot open (AV_LOG_QUIET is
+  // -8); read by OpenCV when it first opens a video; a user's setting wins.
+  setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
+  Arguments args;
+  try {
+    args = Parse(argc, argv);
+  } catch (const UsageError& e) {
+    std::cerr << "mono_fw: " << e.what() << '\n' << kUsage;
+    return kExitUsage;
+  }
+  if (args.help) {
+    std::cout << kUsage;
+    return 0;
+  }
+  try {
+    return Run(args);
+  } catch (const std::exception& e) {
+    std::cerr << "mono_fw: " << e.what() << '\n';
+    return kExitFailure;
+  }
+}

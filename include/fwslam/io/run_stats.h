@@ -1,0 +1,85 @@
+#pragma once
+// The record of one SLAM run over a sequence (mono_fw): what System kept for
+// every frame (TrackedFrame) plus what only the caller knows (which sequence
+// frame each push was, the frames skipped as unreadable, the wall time, an
+// interruption), summarized once (RunSummary) and written as stats.json or
+// printed as the end-of-run summary.
+//
+// stats.json (version 1):
+//   "settings", "vocabulary", "sequence" (ImageSequence::Describe()),
+//   "options" {stabilizer, enhancer, max_frames},
+//   "summary" {see RunSummary, same names}, "skipped" [{index, reason}],
+//   "frames" [{index, timestamp, state, tracked, features, map_matches,
+//              flapping_hz, map_keyframes, map_points, times_ms {stage: ms}}].
+// Frame "index" is the frame's position in the sequence (0-based); numbers
+// that do not exist are null (no initialization: initialization_frame null).
+
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fwslam/slam/system.h"
+
+namespace fwslam {
+
+struct SkippedFrame {
+  size_t index = 0;    ///< Position in the sequence.
+  std::string reason;  ///< One line naming the file (ImageSequence::Frame::error).
+};
+
+/// What the caller of System knows about a run.
+struct RunInfo {
+  std::string settings_path;
+  std::string vocabulary_path;
+  std::string sequence;       ///< ImageSequence::Describe().
+  bool stabilizer = true;     ///< Stabilizer enabled for the run.
+  bool enhancer = true;       ///< Enhancer enabled for the run.
+  long max_frames = -1;       ///< --max-frames, -1 for all.
+  size_t sequence_frames = 0; ///< Frames in the sequence.
+  /// Sequence index of every frame given to System, in push order
+  /// (TrackedFrame::index counts pushes).
+  std::vector<size_t> pushed;
+  std::vector<SkippedFrame> skipped;
+  double wall_s = 0.0;        ///< From the first frame read to the end of Shutdown, s.
+  std::string stopped_by;     ///< "SIGINT" / "SIGTERM" when interrupted, else empty.
+};
+
+/// The figures of a run, as stats.json's "summary" names them.
+struct RunSummary {
+  size_t frames = 0;            ///< Frames read: pushed + skipped.
+  size_t frames_processed = 0;  ///< Frames that left the front-end and were tracked or tried.
+  size_t skipped_frames = 0;    ///< Unreadable frames, reported and skipped.
+  size_t tracked_frames = 0;    ///< Frames that had a pose when tracked (any map).
+  size_t trajectory_poses = 0;  ///< Poses in CameraTrajectory.txt (the active map's frames).
+  double tracked_fraction = 0;  ///< trajectory_poses / frames pushed, in [0, 1].
+  long initialization_frame = -1;  ///< Sequence index of the first frame tracked, -1 if none.
+  int initializations = 0;      ///< Maps initialized (1 when tracking was never lost).
+  size_t maps = 0;              ///< Maps in the Atlas.
+  size_t keyframes = 0;         ///< Keyframes of the active map.
+  size_t map_points = 0;        ///< Valid map points of the active map.
+  /// Median ms per processed frame of each tracking stage (preprocess,
+  /// extract, track) and of their sum ("total").
+  std::vector<std::pair<std::string, double>> median_ms;
+  /// Median ms per keyframe of each local-mapping stage.
+  std::vector<std::pair<std::string, double>> mapping_median_ms;
+  double wall_s = 0.0;
+  double fps = 0.0;             ///< Frames pushed / wall_s (the whole run, threads included).
+  bool interrupted = false;
+  std::string stopped_by;
+};
+
+/// Summarizes a run after System::Shutdown().
+RunSummary SummarizeRun(const System& system, const RunInfo& info);
+
+/// Writes stats.json; throws Error("<path>: ...") when it cannot.
+void WriteRunStatsJson(const std::string& path, const System& system, const RunInfo& info,
+                       const RunSummary& summary);
+
+/// The end-of-run summary, a few lines for stdout.
+std::string FormatRunSummary(const RunSummary& summary);
+
+/// World positions of the active map's valid (not bad) points.
+std::vector<Vec3> ActiveMapPoints(const System& system);
+
+}  // namespace fwslam

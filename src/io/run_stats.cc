@@ -1,0 +1,206 @@
+#include "fwslam/io/run_stats.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "fwslam/core/error.h"
+#include "fwslam/core/timer.h"
+#include "fwslam/io/json_writer.h"
+
+namespace fwslam {
+namespace {
+
+constexpr int kStatsVersion = 1;
+constexpr double kPercent = 100.0;
+
+/// Sequence index of push number `push`; the push number itself if unknown.
+size_t SequenceIndex(const RunInfo& info, int push) {
+  const auto i = static_cast<size_t>(push);
+  return i < info.pushed.size() ? info.pushed[i] : i;
+}
+
+void WritePairs(JsonWriter& json, const std::string& key,
+                const std::vector<std::pair<std::string, double>>& pairs) {
+  json.Key(key).BeginObject();
+  for (const auto& [name, value] : pairs) json.Field(name, value);
+  json.EndObject();
+}
+
+void WriteSummary(JsonWriter& json, const RunInfo& info, const RunSummary& s) {
+  json.Key("summary").BeginObject();
+  json.Field("frames", s.frames)
+      .Field("sequence_frames", info.sequence_frames)
+      .Field("frames_processed", s.frames_processed)
+      .Field("skipped_frames", s.skipped_frames)
+      .Field("tracked_frames", s.tracked_frames)
+      .Field("trajectory_poses", s.trajectory_poses)
+      .Field("tracked_fraction", s.tracked_fraction);
+  json.Key("initialization_frame");
+  if (s.initialization_frame >= 0) {
+    json.Value(s.initialization_frame);
+  } else {
+    json.Null();
+  }
+  json.Field("initializations", s.initializations)
+      .Field("maps", s.maps)
+      .Field("keyframes", s.keyframes)
+      .Field("map_points", s.map_points);
+  WritePairs(json, "median_ms", s.median_ms);
+  WritePairs(json, "mapping_median_ms", s.mapping_median_ms);
+  json.Field("wall_s", s.wall_s).Field("fps", s.fps).Field("interrupted", s.interrupted);
+  json.Key("stopped_by");
+  if (s.interrupted) {
+    json.Value(s.stopped_by);
+  } else {
+    json.Null();
+  }
+  json.EndObject();
+}
+
+void WriteFrame(JsonWriter& json, const RunInfo& info, const TrackedFrame& frame) {
+  json.BeginObject()
+      .Field("index", SequenceIndex(info, frame.index))
+      .Field("timestamp", frame.timestamp)
+      .Field("state", ToString(frame.state))
+      .Field("tracked", frame.T_c_w.has_value())
+      .Field("features", frame.num_features)
+      .Field("map_matches", frame.num_map_matches)
+      .Field("flapping_hz", frame.flapping_hz)
+      .Field("map_keyframes", frame.map_keyframes)
+      .Field("map_points", frame.map_points);
+  json.Key("times_ms").BeginObject();
+  for (const auto& [stage, ms] : frame.times.Entries()) json.Field(stage, ms);
+  json.EndObject();
+  json.EndObject();
+}
+
+/// Medians of the stages named in `first` (those recorded), then of the
+/// others in recording order, "total" last.
+std::vector<std::pair<std::string, double>> OrderedMedians(const StageStatistics& stats,
+                                                           std::vector<std::string> first) {
+  constexpr const char* kTotal = "total";
+  for (const std::string& stage : stats.Stages()) {
+    if (stage != kTotal && std::find(first.begin(), first.end(), stage) == first.end()) first.push_back(stage);
+  }
+  first.push_back(kTotal);
+  std::vector<std::pair<std::string, double>> medians;
+  for (const std::string& stage : first) {
+    if (stats.Count(stage) > 0) medians.emplace_back(stage, stats.Median(stage));
+  }
+  return medians;
+}
+
+}  // namespace
+
+std::vector<Vec3> ActiveMapPoints(const System& system) {
+  std::vector<Vec3> points;
+  for (const std::shared_ptr<MapPoint>& point : system.GetAtlas().ActiveMap()->GetAllMapPoints()) {
+    if (point && !point->IsBad()) points.push_back(point->Position());
+  }
+  return points;
+}
+
+RunSummary SummarizeRun(const System& system, const RunInfo& info) {
+  RunSummary s;
+  const std::vector<TrackedFrame>& frames = system.GetTrackedFrames();
+  s.skipped_frames = info.skipped.size();
+  s.frames = info.pushed.size() + s.skipped_frames;
+  s.frames_processed = frames.size();
+  StageStatistics stages;
+  std::vector<double> totals;
+  for (const TrackedFrame& frame : frames) {
+    if (frame.T_c_w) ++s.tracked_frames;
+    stages.Add(frame.times);
+    totals.push_back(frame.times.Total());
+  }
+  // Pipeline order (Tracking records "preprocess" last: it is charged to the
+  // frame the stabilizer releases).
+  s.median_ms = OrderedMedians(stages, {"preprocess", "extract", "track"});
+  s.median_ms.emplace_back("total", Median(totals));
+  s.mapping_median_ms = OrderedMedians(system.GetLocalMapping().Statistics(), {});
+
+  s.trajectory_poses = system.GetTrajectory().size();
+  s.tracked_fraction = info.pushed.empty() ? 0.0
+                                           : static_cast<double>(s.trajectory_poses) /
+                                                 static_cast<double>(info.pushed.size());
+  const int first = system.GetTracking().FirstTrackedIndex();
+  s.initialization_frame = first < 0 ? -1 : static_cast<long>(SequenceIndex(info, first));
+  s.initializations = system.GetTracking().NumInitializations();
+  s.maps = system.GetAtlas().NumMaps();
+  s.keyframes = system.GetAtlas().ActiveMap()->NumKeyFrames();
+  s.map_points = ActiveMapPoints(system).size();
+  s.wall_s = info.wall_s;
+  s.fps = info.wall_s > 0 ? static_cast<double>(info.pushed.size()) / info.wall_s : 0.0;
+  s.interrupted = !info.stopped_by.empty();
+  s.stopped_by = info.stopped_by;
+  return s;
+}
+
+void WriteRunStatsJson(const std::string& path, const System& system, const RunInfo& info,
+                       const RunSummary& summary) {
+  std::ofstream out(path);
+  if (!out) ThrowInputError(path, "cannot open for writing");
+  JsonWriter json(out);
+  json.BeginObject()
+      .Field("version", kStatsVersion)
+      .Field("settings", info.settings_path)
+      .Field("vocabulary", info.vocabulary_path)
+      .Field("sequence", info.sequence);
+  json.Key("options")
+      .BeginObject()
+      .Field("stabilizer", info.stabilizer)
+      .Field("enhancer", info.enhancer)
+      .Field("max_frames", info.max_frames)
+      .EndObject();
+  WriteSummary(json, info, summary);
+  json.Key("skipped").BeginArray();
+  for (const SkippedFrame& skipped : info.skipped) {
+    json.BeginObject().Field("index", skipped.index).Field("reason", skipped.reason).EndObject();
+  }
+  json.EndArray();
+  json.Key("frames").BeginArray();
+  for (const TrackedFrame& frame : system.GetTrackedFrames()) WriteFrame(json, info, frame);
+  json.EndArray();
+  json.EndObject();
+  out.flush();
+  if (!out) ThrowInputError(path, "write failed");
+}
+
+std::string FormatRunSummary(const RunSummary& s) {
+  std::ostringstream text;
+  char line[256];
+  std::snprintf(line, sizeof(line), "frames      %zu read, %zu skipped, %zu tracked (%.1f %%)%s\n", s.frames,
+                s.skipped_frames, s.trajectory_poses, kPercent * s.tracked_fraction,
+                s.interrupted ? (", interrupted by " + s.stopped_by).c_str() : "");
+  text << line;
+  if (s.initialization_frame >= 0) {
+    std::snprintf(line, sizeof(line), "initialized at frame %ld (%d initialization%s, %zu map%s)\n",
+                  s.initialization_frame, s.initializations, s.initializations == 1 ? "" : "s", s.maps,
+                  s.maps == 1 ? "" : "s");
+  } else {
+    std::snprintf(line, sizeof(line), "never initialized\n");
+  }
+  text << line;
+  text << "map         " << s.keyframes << " keyframes, " << s.map_points << " map points\n";
+  text << "median ms   per frame:";
+  for (const auto& [stage, ms] : s.median_ms) {
+    std::snprintf(line, sizeof(line), " %s %.1f", stage.c_str(), ms);
+    text << line;
+  }
+  text << '\n';
+  if (!s.mapping_median_ms.empty()) {
+    text << "median ms   local mapping per keyframe:";
+    for (const auto& [stage, ms] : s.mapping_median_ms) {
+      std::snprintf(line, sizeof(line), " %s %.1f", stage.c_str(), ms);
+      text << line;
+    }
+    text << '\n';
+  }
+  std::snprintf(line, sizeof(line), "speed       %.1f FPS (%.1f s wall)\n", s.fps, s.wall_s);
+  text << line;
+  return text.str();
+}
+
+}  // namespace fwslam

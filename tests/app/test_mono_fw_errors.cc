@@ -1,0 +1,172 @@
+// mono_fw on bad input: every case exits non-zero with exactly one line on
+// stderr that names the file at fault and the problem (no crash, no usage
+// dump); a bad command line exits 2 with the usage text. Inputs are built
+// here (tiny images, copies of the repository's settings and vocabulary), so
+// no rendered sequence is needed.
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "app_test_helpers.h"
+
+namespace fwslam::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;
+
+std::string SettingsPath() { return std::string(FWSLAM_SOURCE_DIR) + "/config/fw_synth_640x360.yaml"; }
+
+/// A sequence folder of `images` grey 640x360 PNGs (or `width` x `height`) and
+/// `times` lines in times.txt (none when negative).
+std::string MakeSequence(const std::string& dir, int images, int times, int width = 640, int height = 360) {
+  fs::create_directories(dir + "/images");
+  for (int i = 0; i < images; ++i) {
+    cv::Mat image(height, width, CV_8UC1, cv::Scalar(16 * i));
+    char name[32];
+    std::snprintf(name, sizeof(name), "/images/%06d.png", i);
+    cv::imwrite(dir + name, image);
+  }
+  if (times >= 0) {
+    std::string text;
+    for (int i = 0; i < times; ++i) text += std::to_string(i / 30.0) + "\n";
+    WriteText(dir + "/times.txt", text);
+  }
+  return dir;
+}
+
+class MonoFwErrors : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = FreshDir(std::string("errors_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    sequence_ = MakeSequence(dir_ + "/seq", 3, 3);
+  }
+
+  /// Runs mono_fw, expects `exit_code` and one stderr line "mono_fw: <message>".
+  void ExpectError(const std::vector<std::string>& args, int exit_code, const std::string& message) {
+    const CommandResult result = RunCommand(MonoFwCommand(args), dir_);
+    EXPECT_EQ(result.exit_code, exit_code) << result.err;
+    EXPECT_EQ(result.err, "mono_fw: " + message + "\n");
+    EXPECT_EQ(result.out, "");
+  }
+
+  std::string dir_;
+  std::string sequence_;
+};
+
+TEST_F(MonoFwErrors, MissingVocabulary) {
+  const std::string vocabulary = dir_ + "/missing.bin";
+  ExpectError({vocabulary, SettingsPath(), sequence_, "--out", dir_ + "/out"}, kExitFailure,
+              vocabulary + ": cannot open vocabulary file");
+}
+
+TEST_F(MonoFwErrors, TruncatedVocabulary) {
+  const std::string vocabulary = dir_ + "/truncated.bin";
+  const std::string bytes = ReadText(VocabularyPath());
+  ASSERT_GT(bytes.size(), 100000u);
+  WriteText(vocabulary, bytes.substr(0, bytes.size() / 2));
+  const CommandResult result =
+      RunCommand(MonoFwCommand({vocabulary, SettingsPath(), sequence_, "--out", dir_ + "/out"}), dir_);
+  EXPECT_EQ(result.exit_code, kExitFailure);
+  EXPECT_EQ(result.err.rfind("mono_fw: " + vocabulary + ": truncated", 0), 0u) << result.err;
+  EXPECT_EQ(CountLines(result.err), 1) << result.err;
+}
+
+TEST_F(MonoFwErrors, MissingSettings) {
+  const std::string settings = dir_ + "/missing.yaml";
+  ExpectError({VocabularyPath(), settings, sequence_, "--out", dir_ + "/out"}, kExitFailure,
+              settings + ": cannot open settings file");
+}
+
+TEST_F(MonoFwErrors, BadKeyValuesAreAllNamed) {
+  std::string text = ReadText(SettingsPath());
+  text.replace(text.find("Camera.fx: 512.0"), 16, "Camera.fx: -5.0");
+  text.replace(text.find("ORBextractor.nFeatures: 1000"), 28, "ORBextractor.nFeatures: many");
+  const std::string settings = dir_ + "/bad.yaml";
+  WriteText(settings, text);
+  ExpectError({VocabularyPath(), settings, sequence_, "--out", dir_ + "/out"}, kExitFailure,
+              settings + ": key 'Camera.fx': value -5 must be in [1, 1e+06]; "
+                         "key 'ORBextractor.nFeatures': expected an integer");
+}
+
+TEST_F(MonoFwErrors, EmptyFolder) {
+  const std::string empty = dir_ + "/empty";
+  fs::create_directories(empty);
+  ExpectError({VocabularyPath(), SettingsPath(), empty, "--out", dir_ + "/out"}, kExitFailure,
+              empty + ": no images found (nor an images/ folder)");
+}
+
+TEST_F(MonoFwErrors, TimesCountMismatch) {
+  const std::string sequence = MakeSequence(dir_ + "/mismatch", 3, 2);
+  ExpectError({VocabularyPath(), SettingsPath(), sequence, "--out", dir_ + "/out"}, kExitFailure,
+              sequence + "/times.txt: 2 timestamps for 3 images in " + sequence + "/images");
+}
+
+TEST_F(MonoFwErrors, MissingSequence) {
+  const std::string sequence = dir_ + "/nowhere";
+  ExpectError({VocabularyPath(), SettingsPath(), sequence, "--out", dir_ + "/out"}, kExitFailure,
+              sequence + ": no such file or folder");
+}
+
+TEST_F(MonoFwErrors, UnreadableVideo) {
+  const std::string video = dir_ + "/broken.mp4";
+  WriteText(video, std::string(4096, 'x'));
+  ExpectError({VocabularyPath(), SettingsPath(), video, "--out", dir_ + "/out"}, kExitFailure,
+              video + ": cannot open as a video (unknown format or codec)");
+}
+
+TEST_F(MonoFwErrors, FrameOfTheWrongSize) {
+  const std::string sequence = MakeSequence(dir_ + "/small", 3, 3, 320, 180);
+  ExpectError({VocabularyPath(), SettingsPath(), sequence, "--out", dir_ + "/out"}, kExitFailure,
+              sequence + "/images/000000.png: " + SettingsPath() +
+                  ": frame is 320x180 but Camera.width x Camera.height is 640x360");
+}
+
+TEST_F(MonoFwErrors, OutputFolderNotWritable) {
+  const std::string file = dir_ + "/a_file";
+  WriteText(file, "x");
+  const std::string out = file + "/out";
+  ExpectError({VocabularyPath(), SettingsPath(), sequence_, "--out", out}, kExitFailure,
+              out + ": cannot create the output folder (Not a directory)");
+  ExpectError({VocabularyPath(), SettingsPath(), sequence_, "--out", file}, kExitFailure,
+              file + ": output path is not a folder");
+}
+
+TEST_F(MonoFwErrors, SaveFramesIsNotYetSupported) {
+  ExpectError({VocabularyPath(), SettingsPath(), sequence_, "--out", dir_ + "/out", "--save-frames"},
+              kExitFailure,
+              "--save-frames: not yet supported (System does not expose the preprocessed frames; "
+              "fw_stabilize --out DIR writes the stabilized frames)");
+}
+
+TEST_F(MonoFwErrors, BadCommandLinePrintsUsage) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{}, "expected VOCABULARY SETTINGS SEQUENCE, got 0 arguments"},
+      {{VocabularyPath(), SettingsPath()}, "expected VOCABULARY SETTINGS SEQUENCE, got 2 arguments"},
+      {{VocabularyPath(), SettingsPath(), sequence_, "extra"},
+       "expected VOCABULARY SETTINGS SEQUENCE, got 4 arguments"},
+      {{VocabularyPath(), SettingsPath(), sequence_, "--frames", "3"}, "unknown option --frames"},
+      {{VocabularyPath(), SettingsPath(), sequence_, "--max-frames", "0"},
+       "--max-frames: expected a positive integer, got '0'"},
+      {{VocabularyPath(), SettingsPath(), sequence_, "--max-frames", "3x"},
+       "--max-frames: expected a positive integer, got '3x'"},
+      {{VocabularyPath(), SettingsPath(), sequence_, "--out"}, "--out needs a value"},
+  };
+  for (const auto& [args, message] : cases) {
+    const CommandResult result = RunCommand(MonoFwCommand(args), dir_);
+    EXPECT_EQ(result.exit_code, kExitUsage) << message;
+    EXPECT_EQ(result.err.rfind("mono_fw: " + message + "\nusage: mono_fw VOCABULARY SETTINGS SEQUENCE", 0), 0u)
+        << result.err;
+    EXPECT_NE(result.err.find("130 stopped by SIGINT"), std::string::npos);
+  }
+  const CommandResult help = RunCommand(MonoFwCommand({"--help"}), dir_);
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_EQ(help.out.rfind("usage: mono_fw VOCABULARY SETTINGS SEQUENCE", 0), 0u);
+  EXPECT_EQ(help.err, "");
+}
+
+}  // namespace
+}  // namespace fwslam::test
