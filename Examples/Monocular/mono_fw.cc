@@ -54,7 +54,8 @@ constexpr const char* kUsage =
     "Writes DIR/CameraTrajectory.txt (TUM, every tracked frame of the active map, real camera\n"
     "pose), DIR/KeyFrameTrajectory.txt (TUM), DIR/MapPoints.ply (ASCII, world frame) and\n"
     "DIR/stats.json (per frame and summary). A frame that cannot be decoded is reported and\n"
-    "skipped. Ctrl-C or SIGTERM stops after the current frame and still writes every output.\n"
+    "skipped. Ctrl-C or SIGTERM stops after the current frame and still writes every output\n"
+    "(a second Ctrl-C aborts at once, without them).\n"
     "\n"
     "Exit status: 0 done, 1 bad input or failure (one line on stderr naming the file),\n"
     "2 bad command line, 130 stopped by SIGINT (Ctrl-C), 143 stopped by SIGTERM.\n";
@@ -214,9 +215,8 @@ int Run(const Arguments& args) {
         "fw_stabilize --out DIR writes the stabilized frames)");
   }
   InstallStopHandlers();
-  PrepareOutputFolder(args.out);
-
   const fwslam::Settings settings = fwslam::LoadSettings(args.settings);
+  PrepareOutputFolder(args.out);
   for (const std::string& warning : settings.warnings) std::cerr << "mono_fw: warning: " << warning << '\n';
   fwslam::SystemSettings system_settings = fwslam::ToSystemSettings(settings);
   system_settings.preprocess.stabilizer_enable &= args.stabilizer;

@@ -4,8 +4,8 @@
 fwslam_add_gtest(test_app_writers SOURCES test_writers.cc LIBS fwslam_io TIMEOUT 60)
 
 if(TARGET mono_fw)
-  fwslam_add_gtest(test_app_mono_fw_errors SOURCES test_mono_fw_errors.cc LIBS fwslam_io TIMEOUT 120)
-  add_dependencies(test_app_mono_fw_errors mono_fw)
+  fwslam_add_gtest(test_app_mono_fw_inputs SOURCES test_mono_fw_inputs.cc LIBS fwslam_io TIMEOUT 120)
+  add_dependencies(test_app_mono_fw_inputs mono_fw)
 
   fwslam_add_gtest(test_app_mono_fw SOURCES test_mono_fw.cc LIBS fwslam_io LABELS e2e TIMEOUT 300)
   add_dependencies(test_app_mono_fw mono_fw fw_geodetic)

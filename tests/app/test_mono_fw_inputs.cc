@@ -1,12 +1,15 @@
-// mono_fw on bad input: every case exits non-zero with exactly one line on
-// stderr that names the file at fault and the problem (no crash, no usage
-// dump); a bad command line exits 2 with the usage text. Inputs are built
-// here (tiny images, copies of the repository's settings and vocabulary), so
-// no rendered sequence is needed.
+// mono_fw's inputs. Bad input: every case exits non-zero with exactly one
+// line on stderr that names the file at fault and the problem (no crash, no
+// usage dump); a bad command line exits 2 with the usage text. The two other
+// sequence kinds run: a video file (timestamps from the container) and a plain
+// folder of images (timestamps from Camera.fps). Inputs are built here (small
+// images, copies of the repository's settings and vocabulary), so no rendered
+// sequence is needed; SLAM does not initialize on them and need not.
 
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "app_test_helpers.h"
 
@@ -38,10 +41,10 @@ std::string MakeSequence(const std::string& dir, int images, int times, int widt
   return dir;
 }
 
-class MonoFwErrors : public ::testing::Test {
+class MonoFwInputs : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = FreshDir(std::string("errors_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = FreshDir(std::string("inputs_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     sequence_ = MakeSequence(dir_ + "/seq", 3, 3);
   }
 
@@ -57,13 +60,13 @@ class MonoFwErrors : public ::testing::Test {
   std::string sequence_;
 };
 
-TEST_F(MonoFwErrors, MissingVocabulary) {
+TEST_F(MonoFwInputs, MissingVocabulary) {
   const std::string vocabulary = dir_ + "/missing.bin";
   ExpectError({vocabulary, SettingsPath(), sequence_, "--out", dir_ + "/out"}, kExitFailure,
               vocabulary + ": cannot open vocabulary file");
 }
 
-TEST_F(MonoFwErrors, TruncatedVocabulary) {
+TEST_F(MonoFwInputs, TruncatedVocabulary) {
   const std::string vocabulary = dir_ + "/truncated.bin";
   const std::string bytes = ReadText(VocabularyPath());
   ASSERT_GT(bytes.size(), 100000u);
@@ -75,13 +78,13 @@ TEST_F(MonoFwErrors, TruncatedVocabulary) {
   EXPECT_EQ(CountLines(result.err), 1) << result.err;
 }
 
-TEST_F(MonoFwErrors, MissingSettings) {
+TEST_F(MonoFwInputs, MissingSettings) {
   const std::string settings = dir_ + "/missing.yaml";
   ExpectError({VocabularyPath(), settings, sequence_, "--out", dir_ + "/out"}, kExitFailure,
               settings + ": cannot open settings file");
 }
 
-TEST_F(MonoFwErrors, BadKeyValuesAreAllNamed) {
+TEST_F(MonoFwInputs, BadKeyValuesAreAllNamed) {
   std::string text = ReadText(SettingsPath());
   text.replace(text.find("Camera.fx: 512.0"), 16, "Camera.fx: -5.0");
   text.replace(text.find("ORBextractor.nFeatures: 1000"), 28, "ORBextractor.nFeatures: many");
@@ -92,40 +95,40 @@ TEST_F(MonoFwErrors, BadKeyValuesAreAllNamed) {
                          "key 'ORBextractor.nFeatures': expected an integer");
 }
 
-TEST_F(MonoFwErrors, EmptyFolder) {
+TEST_F(MonoFwInputs, EmptyFolder) {
   const std::string empty = dir_ + "/empty";
   fs::create_directories(empty);
   ExpectError({VocabularyPath(), SettingsPath(), empty, "--out", dir_ + "/out"}, kExitFailure,
               empty + ": no images found (nor an images/ folder)");
 }
 
-TEST_F(MonoFwErrors, TimesCountMismatch) {
+TEST_F(MonoFwInputs, TimesCountMismatch) {
   const std::string sequence = MakeSequence(dir_ + "/mismatch", 3, 2);
   ExpectError({VocabularyPath(), SettingsPath(), sequence, "--out", dir_ + "/out"}, kExitFailure,
               sequence + "/times.txt: 2 timestamps for 3 images in " + sequence + "/images");
 }
 
-TEST_F(MonoFwErrors, MissingSequence) {
+TEST_F(MonoFwInputs, MissingSequence) {
   const std::string sequence = dir_ + "/nowhere";
   ExpectError({VocabularyPath(), SettingsPath(), sequence, "--out", dir_ + "/out"}, kExitFailure,
               sequence + ": no such file or folder");
 }
 
-TEST_F(MonoFwErrors, UnreadableVideo) {
+TEST_F(MonoFwInputs, UnreadableVideo) {
   const std::string video = dir_ + "/broken.mp4";
   WriteText(video, std::string(4096, 'x'));
   ExpectError({VocabularyPath(), SettingsPath(), video, "--out", dir_ + "/out"}, kExitFailure,
               video + ": cannot open as a video (unknown format or codec)");
 }
 
-TEST_F(MonoFwErrors, FrameOfTheWrongSize) {
+TEST_F(MonoFwInputs, FrameOfTheWrongSize) {
   const std::string sequence = MakeSequence(dir_ + "/small", 3, 3, 320, 180);
   ExpectError({VocabularyPath(), SettingsPath(), sequence, "--out", dir_ + "/out"}, kExitFailure,
               sequence + "/images/000000.png: " + SettingsPath() +
                   ": frame is 320x180 but Camera.width x Camera.height is 640x360");
 }
 
-TEST_F(MonoFwErrors, OutputFolderNotWritable) {
+TEST_F(MonoFwInputs, OutputFolderNotWritable) {
   const std::string file = dir_ + "/a_file";
   WriteText(file, "x");
   const std::string out = file + "/out";
@@ -135,14 +138,14 @@ TEST_F(MonoFwErrors, OutputFolderNotWritable) {
               file + ": output path is not a folder");
 }
 
-TEST_F(MonoFwErrors, SaveFramesIsNotYetSupported) {
+TEST_F(MonoFwInputs, SaveFramesIsNotYetSupported) {
   ExpectError({VocabularyPath(), SettingsPath(), sequence_, "--out", dir_ + "/out", "--save-frames"},
               kExitFailure,
               "--save-frames: not yet supported (System does not expose the preprocessed frames; "
               "fw_stabilize --out DIR writes the stabilized frames)");
 }
 
-TEST_F(MonoFwErrors, BadCommandLinePrintsUsage) {
+TEST_F(MonoFwInputs, BadCommandLinePrintsUsage) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{}, "expected VOCABULARY SETTINGS SEQUENCE, got 0 arguments"},
       {{VocabularyPath(), SettingsPath()}, "expected VOCABULARY SETTINGS SEQUENCE, got 2 arguments"},
@@ -166,6 +169,66 @@ TEST_F(MonoFwErrors, BadCommandLinePrintsUsage) {
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_EQ(help.out.rfind("usage: mono_fw VOCABULARY SETTINGS SEQUENCE", 0), 0u);
   EXPECT_EQ(help.err, "");
+}
+
+/// Noise images, so that ORB finds features; fixed seed.
+std::vector<cv::Mat> NoiseImages(int count) {
+  cv::RNG rng(5);
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < count; ++i) {
+    cv::Mat image(360, 640, CV_8UC3);
+    rng.fill(image, cv::RNG::UNIFORM, 0, 256);
+    images.push_back(image);
+  }
+  return images;
+}
+
+TEST_F(MonoFwInputs, VideoFileRuns) {
+  constexpr int kFrames = 12;
+  constexpr double kVideoFps = 25.0;
+  const std::string video = dir_ + "/flight.avi";
+  {
+    cv::VideoWriter writer(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), kVideoFps, cv::Size(640, 360));
+    ASSERT_TRUE(writer.isOpened());
+    for (const cv::Mat& image : NoiseImages(kFrames)) writer.write(image);
+  }
+  const std::string out = dir_ + "/out";
+  const CommandResult result =
+      RunCommand(MonoFwCommand({VocabularyPath(), SettingsPath(), video, "--out", out, "--max-frames", "10"}), dir_);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(result.err, "");
+  const std::vector<std::string> v = JsonQuery(
+      out + "/stats.json",
+      {"sequence", "summary.frames", "summary.sequence_frames", "frames.#", "frames.9.timestamp", "options.max_frames"},
+      dir_);
+  EXPECT_EQ(v[0], "\"" + video + ": video, 12 frames, timestamps from the video container\"");
+  EXPECT_EQ(v[1], "10");
+  EXPECT_EQ(v[2], std::to_string(kFrames));
+  EXPECT_EQ(v[3], "10");
+  EXPECT_NEAR(std::stod(v[4]), 9 / kVideoFps, 1e-6);
+  EXPECT_EQ(v[5], "10");
+  EXPECT_NE(result.out.find("frames      10 read, 0 skipped"), std::string::npos) << result.out;
+}
+
+TEST_F(MonoFwInputs, ImageFolderRuns) {
+  const std::string folder = dir_ + "/pictures";
+  fs::create_directories(folder);
+  const std::vector<cv::Mat> images = NoiseImages(6);
+  for (size_t i = 0; i < images.size(); ++i) {
+    cv::imwrite(folder + "/shot_" + std::to_string(i) + ".jpg", images[i]);
+  }
+  const std::string out = dir_ + "/out";
+  const CommandResult result =
+      RunCommand(MonoFwCommand({VocabularyPath(), SettingsPath(), folder, "--out", out, "--no-stabilizer"}), dir_);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::vector<std::string> v = JsonQuery(
+      out + "/stats.json", {"sequence", "frames.#", "frames.5.timestamp", "options.stabilizer", "options.enhancer"},
+      dir_);
+  EXPECT_EQ(v[0], "\"" + folder + ": image folder, 6 frames, timestamps from the fallback frame rate (30 fps)\"");
+  EXPECT_EQ(v[1], "6");
+  EXPECT_NEAR(std::stod(v[2]), 5 / 30.0, 1e-9);  // Camera.fps 30.
+  EXPECT_EQ(v[3], "false");
+  EXPECT_EQ(v[4], "true");
 }
 
 }  // namespace
