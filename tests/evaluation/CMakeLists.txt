@@ -5,7 +5,7 @@ if(NOT TARGET fw_geodetic)
 endif()
 
 set(FWSLAM_EVAL_PYTHON /usr/bin/python3)  # the interpreter with numpy and matplotlib
-set(FWSLAM_EVAL_PYTHON_TESTS test_alignment test_association test_evaluate_ate test_gps
+set(FWSLAM_EVAL_PYTHON_TESTS test_alignment test_association test_benchmark test_evaluate_ate test_gps
     test_input_errors)
 foreach(module ${FWSLAM_EVAL_PYTHON_TESTS})
   add_test(NAME eval_${module}

@@ -1,7 +1,10 @@
 // fw_synth: renders a synthetic flapping-wing sequence folder.
 //   fw_synth --preset straight|slight|sharp|circle --out DIR [--width W --height H
-//            --seconds S --fps F --seed N --no-jitter --no-blur
+//            --seconds S --fps F --speed M_PER_S --max-bank DEG --seed N --no-jitter --no-blur
 //            --illumination none|outdoor|dark-alternating --flap-hz A:B --texture IMAGE...]
+// --speed and --max-bank set a flight's length and how tight its turns may be
+// (e.g. a full 461 m circle in 17.8 s); without them the preset's Table II
+// speed and a 30 deg bank limit apply.
 
 #include <cstdio>
 #include <cstdlib>
@@ -15,7 +18,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: fw_synth --preset straight|slight|sharp|circle --out DIR [--width W --height H --seconds S "
-    "--fps F --seed N --no-jitter --no-blur --illumination none|outdoor|dark-alternating --flap-hz A:B "
+    "--fps F --speed M_PER_S --max-bank DEG --seed N --no-jitter --no-blur --illumination none|outdoor|dark-alternating --flap-hz A:B "
     "--texture IMAGE...]";
 
 double ParseNumber(const std::string& flag, const std::string& text) {
@@ -65,6 +68,11 @@ int main(int argc, char** argv) {
         if (options.seconds <= 0) throw fwslam::Error("fw_synth options: seconds must be positive");
       } else if (flag == "--fps") {
         options.fps = ParseNumber(flag, value());
+      } else if (flag == "--speed") {
+        options.speed_mps = ParseNumber(flag, value());
+        if (options.speed_mps <= 0) throw fwslam::Error("fw_synth options: speed must be positive");
+      } else if (flag == "--max-bank") {
+        options.max_bank_deg = ParseNumber(flag, value());
       } else if (flag == "--seed") {
         const std::string& text = value();
         char* end = nullptr;

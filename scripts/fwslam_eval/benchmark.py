@@ -1,0 +1,326 @@
+"""Tables of scripts/run_benchmark.sh: reads what the benchmark left in its
+output folder (fw_synth sequences, fw_stabilize reports, SLAM runs and
+evaluate_ate.py results) and prints the paper's Tables III, IV and VI, or the
+ORB-SLAM3 comparison ("the bar", issue 3), and writes results.json.
+
+  benchmark.py paper --out DIR --flights FW-01,FW-02,... [--modes none,stab,full]
+  benchmark.py bar   --out DIR --flights straight,circle,...
+
+Layout under DIR (written by run_benchmark.sh):
+  sequences/FLIGHT/            fw_synth output (meta.json, times.txt, ...)
+  FLIGHT/stabilize/stabilization.json
+  FLIGHT/MODE/run.log          the SLAM run's standard output
+  FLIGHT/MODE/stats.json       mono_fw's statistics (used when present)
+  FLIGHT/MODE/CameraTrajectory.txt
+  FLIGHT/MODE/ate_gt.json, ate_gps.json
+
+A run counts as failed (the paper's 'x') when it tracked fewer than
+TRACKING_FAILED_BELOW of the frames in its final map.
+"""
+
+import argparse
+import json
+import os
+import re
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+from fwslam_eval import EvalError  # noqa: E402
+
+PROGRAM = "benchmark.py"
+# Below this fraction of frames tracked in the final map a run is a failure
+# ('x' in Table IV): less than half a flight is not a trajectory to score.
+TRACKING_FAILED_BELOW = 0.5
+# Front-end modes of Table IV, in column order: (key, column title).
+MODES = (("none", "no preprocessing"), ("stab", "stabilizer only"), ("full", "stabilizer+enhancer"))
+MODE_TITLES = dict(MODES)
+# Tracking stages that make up one frame's tracking time (fw_run_slam/Tracking).
+TRACKING_STAGES = ("preprocess", "extract", "track")
+
+# ORB-SLAM3 v1.0 on this machine, 1280x720 rendered flights with 2000 features
+# (issue 3, "The bar we measure against").
+ORBSLAM3_BAR = {
+    "clean": {"tracked_percent": "99.4-99.7", "maps_inits": "1 map", "ate_m": "0.04-0.07",
+              "median_tracking_ms": "27", "processing_s": "21-23"},
+    "jittered": {"tracked_percent": "8-58", "maps_inits": "3-17 re-inits",
+                 "ate_m": "x (segfaults saving)", "median_tracking_ms": "-", "processing_s": "-"},
+}
+
+_STAGE_LINE = re.compile(r"^(tracking|mapping)\s+(\S+)\s+median\s+([-\d.]+) ms\s+mean\s+([-\d.]+) ms")
+_SUMMARY_LINE = re.compile(
+    r"^frames (\d+) tracked (\d+) \(([-\d.]+) %\) keyframes (\d+) maps (\d+) initializations (-?\d+) "
+    r"first tracked (-?\d+) wall ([-\d.]+) s")
+
+
+def parse_run_log(text: str, name: str = "run.log") -> dict:
+    """fw_run_slam's standard output -> the run's summary and stage times (ms)."""
+    run = {"tracking_median_ms": {}, "tracking_mean_ms": {}, "mapping_median_ms": {},
+           "mapping_mean_ms": {}}
+    summary = None
+    for line in text.splitlines():
+        m = _STAGE_LINE.match(line.strip())
+        if m:
+            run[f"{m.group(1)}_median_ms"][m.group(2)] = float(m.group(3))
+            run[f"{m.group(1)}_mean_ms"][m.group(2)] = float(m.group(4))
+            continue
+        m = _SUMMARY_LINE.match(line.strip())
+        if m:
+            summary = m
+    if summary is None:
+        raise EvalError(f"{name}: no 'frames N tracked M ...' summary line (did the run crash?)")
+    run.update({
+        "frames": int(summary.group(1)), "tracked": int(summary.group(2)),
+        "keyframes": int(summary.group(4)), "maps": int(summary.group(5)),
+        "initializations": int(summary.group(6)), "first_tracked": int(summary.group(7)),
+        "wall_s": float(summary.group(8)),
+    })
+    return finish_run(run)
+
+
+def finish_run(run: dict) -> dict:
+    """Adds the derived figures: tracked fraction, failure flag, tracking time
+    per frame (sum of the stages) and FPS."""
+    frames = run["frames"]
+    run["tracked_fraction"] = run["tracked"] / frames if frames else 0.0
+    run["failed"] = run["tracked_fraction"] < TRACKING_FAILED_BELOW
+    # Without per-frame totals the median frame is approximated by the sum of
+    # the stage medians; the mean is exact.
+    if "tracking_frame_median_ms" not in run:
+        run["tracking_frame_median_ms"] = sum(run["tracking_median_ms"].get(s, 0.0) for s in TRACKING_STAGES)
+    mean_ms = sum(run["tracking_mean_ms"].get(s, 0.0) for s in TRACKING_STAGES)
+    run["tracking_frame_mean_ms"] = mean_ms
+    run["tracking_fps"] = 1000.0 / mean_ms if mean_ms > 0 else None
+    run["wall_fps"] = frames / run["wall_s"] if run["wall_s"] > 0 else None
+    return run
+
+
+def read_json(path: str) -> dict:
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except OSError as e:
+        raise EvalError(f"{path}: cannot read: {e.strerror}") from None
+    except ValueError as e:
+        raise EvalError(f"{path}: not valid JSON: {e}") from None
+
+
+def read_run(run_dir: str) -> dict:
+    """One SLAM run's summary from run.log (fw_run_slam's output)."""
+    path = os.path.join(run_dir, "run.log")
+    try:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except OSError as e:
+        raise EvalError(f"{path}: cannot read: {e.strerror}") from None
+    return parse_run_log(text, path)
+
+
+def read_ate(path: str):
+    """ATE RMSE (m) and scale from an evaluate_ate.py --json file; None when missing."""
+    if not os.path.exists(path):
+        return None
+    r = read_json(path)
+    return {"rmse_m": r["ate_m"]["rmse"], "scale": r["scale"], "pairs": r["pairs"],
+            "coverage": r["coverage"]}
+
+
+def read_timestamps(path: str):
+    """First column of a times.txt or TUM file (comments and blank lines skipped)."""
+    stamps = []
+    try:
+        with open(path, encoding="utf-8") as f:
+            for line in f:
+                fields = line.split()
+                if fields and not fields[0].startswith("#"):
+                    stamps.append(float(fields[0]))
+    except OSError as e:
+        raise EvalError(f"{path}: cannot read: {e.strerror}") from None
+    return stamps
+
+
+def untracked_spans(frame_times, tracked_times, tolerance_s=1e-6):
+    """Frame index ranges [first, last] with no pose in the trajectory."""
+    tracked = sorted(tracked_times)
+    spans, start, j = [], None, 0
+    for i, t in enumerate(frame_times):
+        while j < len(tracked) and tracked[j] < t - tolerance_s:
+            j += 1
+        has_pose = j < len(tracked) and abs(tracked[j] - t) <= tolerance_s
+        if not has_pose and start is None:
+            start = i
+        if has_pose and start is not None:
+            spans.append([start, i - 1])
+            start = None
+    if start is not None:
+        spans.append([start, len(frame_times) - 1])
+    return spans
+
+
+def format_table(header, rows) -> str:
+    """Left-aligned first column, right-aligned others, two spaces apart."""
+    cells = [list(map(str, header))] + [list(map(str, r)) for r in rows]
+    widths = [max(len(row[k]) for row in cells) for k in range(len(header))]
+    lines = []
+    for n, row in enumerate(cells):
+        parts = [row[0].ljust(widths[0])] + [c.rjust(w) for c, w in zip(row[1:], widths[1:])]
+        lines.append("  ".join(parts).rstrip())
+        if n == 0:
+            lines.append("  ".join("-" * w for w in widths))
+    return "\n".join(lines)
+
+
+def _num(value, fmt):
+    return "-" if value is None else format(value, fmt)
+
+
+def ate_cell(run: dict, key: str) -> str:
+    """ATE RMSE with the tracked percentage, or 'x' for a failed run."""
+    if run is None:
+        return "-"
+    if run["failed"] or run.get(key) is None:
+        return f"x ({100 * run['tracked_fraction']:.0f}%)"
+    return f"{run[key]['rmse_m']:.3f} ({100 * run['tracked_fraction']:.0f}%)"
+
+
+def table_iii(flights: dict) -> str:
+    rows = []
+    for name, f in flights.items():
+        p = f.get("psnr")
+        if p:
+            rows.append([name, f"{p['raw_db']:.2f}", f"{p['stabilized_db']:.2f}", f"{p['gain_percent']:+.1f}"])
+    return "Table III: mean inter-frame PSNR (dB), raw vs stabilized\n" + format_table(
+        ["Trajectory", "raw", "stabilized", "gain %"], rows)
+
+
+def table_iv(flights: dict, modes) -> str:
+    header = ["Trajectory", "length m"]
+    for ref in ("gt", "gps"):
+        header += [f"{MODE_TITLES[m]} vs {ref}" for m in modes]
+    rows = []
+    for name, f in flights.items():
+        row = [name, _num(f.get("path_length_m"), ".1f")]
+        for ref in ("gt", "gps"):
+            row += [ate_cell(f["runs"].get(m), f"ate_{ref}") for m in modes]
+        rows.append(row)
+    return (f"Table IV: ATE RMSE (m, Sim(3)-aligned) and tracked frames; 'x' = fewer than "
+            f"{100 * TRACKING_FAILED_BELOW:.0f}% of the frames tracked in the final map\n"
+            + format_table(header, rows))
+
+
+def table_vi(flights: dict, mode: str) -> str:
+    header = ["Trajectory", "track ms median", "track ms mean", "tracking FPS", "wall FPS", "wall s",
+              "flight s"]
+    rows = []
+    for name, f in flights.items():
+        r = f["runs"].get(mode)
+        if r is None:
+            continue
+        rows.append([name, f"{r['tracking_frame_median_ms']:.1f}", f"{r['tracking_frame_mean_ms']:.1f}",
+                     _num(r["tracking_fps"], ".1f"), _num(r["wall_fps"], ".1f"), f"{r['wall_s']:.1f}",
+                     _num(f.get("duration_s"), ".1f")])
+    return (f"Table VI: FPS of FW-ORB-SLAM ({MODE_TITLES[mode]}); tracking FPS from the run's own "
+            f"timers (1000 / mean preprocess+extract+track ms), wall FPS = frames / run time\n"
+            + format_table(header, rows))
+
+
+def bar_table(flights: dict) -> str:
+    header = ["Flight", "length m", "tracked %", "maps / inits", "ATE m", "median track ms",
+              "processing s", "flight s"]
+    rows = []
+    for name, f in flights.items():
+        r = f["runs"].get("full")
+        if r is None:
+            rows.append([name, _num(f.get("path_length_m"), ".1f"), "x (run failed)"] + ["-"] * 5)
+            continue
+        ate = "x" if r["failed"] or r.get("ate_gt") is None else f"{r['ate_gt']['rmse_m']:.3f}"
+        rows.append([name, _num(f.get("path_length_m"), ".1f"), f"{100 * r['tracked_fraction']:.1f}",
+                     f"{r['maps']} / {r['initializations']}", ate, f"{r['tracking_frame_median_ms']:.1f}",
+                     f"{r['wall_s']:.1f}", _num(f.get("duration_s"), ".1f")])
+    for kind, bar in ORBSLAM3_BAR.items():
+        rows.append([f"ORB-SLAM3 bar, {kind}", "-", bar["tracked_percent"], bar["maps_inits"], bar["ate_m"],
+                     bar["median_tracking_ms"], bar["processing_s"], "17.8"])
+    return ("ORB-SLAM3 comparison (1280x720, 2000 features; ATE RMSE Sim(3)-aligned to groundtruth.txt;\n"
+            "processing s = the SLAM run's wall time; 'x' = fewer than "
+            f"{100 * TRACKING_FAILED_BELOW:.0f}% of the frames tracked in the final map)\n"
+            + format_table(header, rows))
+
+
+def collect_flight(out_dir: str, name: str, modes) -> dict:
+    """Everything measured on one flight."""
+    seq = os.path.join(out_dir, "sequences", name)
+    meta = read_json(os.path.join(seq, "meta.json"))
+    flight = {"preset": meta.get("preset"), "path_length_m": meta.get("path_length_m"),
+              "duration_s": meta.get("duration_s"), "frames": meta.get("num_frames"),
+              "size": [meta.get("width"), meta.get("height")], "jitter": bool(meta.get("jitter_enabled")),
+              "psnr": None, "runs": {}}
+    stab = os.path.join(out_dir, name, "stabilize", "stabilization.json")
+    if os.path.exists(stab):
+        p = read_json(stab)["psnr"]
+        flight["psnr"] = {"raw_db": p["before_db"], "stabilized_db": p["after_db"],
+                          "gain_percent": p["gain_percent"]}
+    frame_times = read_timestamps(os.path.join(seq, "times.txt"))
+    for mode in modes:
+        run_dir = os.path.join(out_dir, name, mode)
+        if not os.path.isdir(run_dir):
+            continue
+        run = read_run(run_dir)
+        run["ate_gt"] = read_ate(os.path.join(run_dir, "ate_gt.json"))
+        run["ate_gps"] = read_ate(os.path.join(run_dir, "ate_gps.json"))
+        traj = os.path.join(run_dir, "CameraTrajectory.txt")
+        tracked = read_timestamps(traj) if os.path.exists(traj) else []
+        run["untracked_frames"] = untracked_spans(frame_times, tracked)
+        flight["runs"][mode] = run
+    return flight
+
+
+def collect(out_dir: str, names, modes) -> dict:
+    return {name: collect_flight(out_dir, name, modes) for name in names}
+
+
+def parse_args(argv):
+    parser = argparse.ArgumentParser(prog=PROGRAM, description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("kind", choices=("paper", "bar"), help="paper tables or the ORB-SLAM3 bar")
+    parser.add_argument("--out", required=True, help="the benchmark's output folder")
+    parser.add_argument("--flights", required=True, help="comma-separated flight names")
+    parser.add_argument("--modes", default=",".join(m for m, _ in MODES),
+                        help="comma-separated front-end modes (none, stab, full)")
+    parser.add_argument("--info", action="append", default=[], metavar="KEY=VALUE",
+                        help="extra fields for results.json (machine load, command line)")
+    return parser.parse_args(argv)
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    names = [n for n in args.flights.split(",") if n]
+    modes = [m for m in args.modes.split(",") if m]
+    try:
+        for m in modes:
+            if m not in MODE_TITLES:
+                raise EvalError(f"--modes: unknown mode '{m}' (none, stab, full)")
+        flights = collect(args.out, names, modes)
+        if args.kind == "paper":
+            text = "\n\n".join([table_iii(flights), table_iv(flights, modes),
+                                table_vi(flights, modes[-1])])
+        else:
+            text = bar_table(flights)
+        results = {"kind": args.kind, "tracking_failed_below": TRACKING_FAILED_BELOW,
+                   "info": dict(kv.split("=", 1) for kv in args.info if "=" in kv),
+                   "flights": flights}
+        if args.kind == "bar":
+            results["orbslam3_bar"] = ORBSLAM3_BAR
+        path = os.path.join(args.out, "results.json" if args.kind == "paper" else "results_bar.json")
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(results, f, indent=2)
+            f.write("\n")
+    except EvalError as e:
+        print(f"{PROGRAM}: {e}", file=sys.stderr)
+        return 2
+    print(text)
+    print(f"\nresults: {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

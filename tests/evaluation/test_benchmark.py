@@ -1,0 +1,187 @@
+"""scripts/fwslam_eval/benchmark.py (the tables of scripts/run_benchmark.sh):
+run-log parsing, untracked spans, failure marks, table layout, results.json,
+and run_benchmark.sh's argument errors."""
+
+import json
+import os
+import subprocess
+import unittest
+
+from eval_testing import PYTHON, SCRIPTS_DIR, EvalTestCase
+
+from fwslam_eval import EvalError
+from fwslam_eval import benchmark
+
+BENCHMARK = os.path.join(SCRIPTS_DIR, "fwslam_eval", "benchmark.py")
+RUN_BENCHMARK = os.path.join(SCRIPTS_DIR, "run_benchmark.sh")
+
+# fw_run_slam's standard output, as it prints it.
+RUN_LOG = """\
+tracking preprocess     median    6.25 ms  mean    7.00 ms per frame
+tracking extract        median    9.50 ms  mean   10.00 ms per frame
+tracking track          median    4.25 ms  mean    8.00 ms per frame
+mapping  total          median   40.00 ms  mean   45.50 ms per keyframe
+frames 450 tracked 441 (98.0 %) keyframes 37 maps 1 initializations 1 first tracked 2 wall 21.6 s
+"""
+
+
+def write(path, text):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(text)
+
+
+def run_log(frames, tracked, maps=1, inits=1, wall=10.0):
+    return (RUN_LOG.splitlines(True)[0] + RUN_LOG.splitlines(True)[1] + RUN_LOG.splitlines(True)[2]
+            + f"frames {frames} tracked {tracked} ({100.0 * tracked / frames:.1f} %) keyframes 5 maps "
+              f"{maps} initializations {inits} first tracked 0 wall {wall} s\n")
+
+
+class RunLogTest(unittest.TestCase):
+    def test_summary_and_stage_times(self):
+        run = benchmark.parse_run_log(RUN_LOG)
+        self.assertEqual((run["frames"], run["tracked"], run["keyframes"], run["maps"],
+                          run["initializations"], run["first_tracked"]), (450, 441, 37, 1, 1, 2))
+        self.assertAlmostEqual(run["wall_s"], 21.6)
+        self.assertAlmostEqual(run["tracked_fraction"], 0.98)
+        self.assertFalse(run["failed"])
+        self.assertEqual(run["tracking_median_ms"], {"preprocess": 6.25, "extract": 9.5, "track": 4.25})
+        self.assertEqual(run["mapping_mean_ms"], {"total": 45.5})
+        # Per-frame tracking time: the three stages; FPS from the mean (25 ms).
+        self.assertAlmostEqual(run["tracking_frame_median_ms"], 20.0)
+        self.assertAlmostEqual(run["tracking_frame_mean_ms"], 25.0)
+        self.assertAlmostEqual(run["tracking_fps"], 40.0)
+        self.assertAlmostEqual(run["wall_fps"], 450 / 21.6)
+
+    def test_failure_threshold(self):
+        self.assertTrue(benchmark.parse_run_log(run_log(100, 49))["failed"])
+        self.assertFalse(benchmark.parse_run_log(run_log(100, 50))["failed"])
+
+    def test_crashed_run_has_no_summary(self):
+        with self.assertRaises(EvalError) as caught:
+            benchmark.parse_run_log(RUN_LOG.splitlines()[0], "out/FW-01/full/run.log")
+        self.assertEqual(str(caught.exception),
+                         "out/FW-01/full/run.log: no 'frames N tracked M ...' summary line "
+                         "(did the run crash?)")
+
+
+class UntrackedSpansTest(unittest.TestCase):
+    def test_gaps(self):
+        times = [10.0 + i / 30 for i in range(10)]
+        tracked = [times[i] for i in (0, 1, 2, 5, 6, 9)]
+        self.assertEqual(benchmark.untracked_spans(times, tracked), [[3, 4], [7, 8]])
+
+    def test_leading_and_trailing(self):
+        times = [float(i) for i in range(6)]
+        self.assertEqual(benchmark.untracked_spans(times, [2.0, 3.0]), [[0, 1], [4, 5]])
+        self.assertEqual(benchmark.untracked_spans(times, []), [[0, 5]])
+        self.assertEqual(benchmark.untracked_spans(times, times), [])
+
+    def test_written_precision_still_matches(self):
+        # TUM files carry the stamp with limited digits.
+        self.assertEqual(benchmark.untracked_spans([1 / 3, 2 / 3], [0.333333333, 0.666666667]), [])
+
+
+class TableTest(unittest.TestCase):
+    def test_alignment(self):
+        text = benchmark.format_table(["name", "value"], [["a", "1.00"], ["long name", "10.5"]])
+        self.assertEqual(text.splitlines(), ["name       value",
+                                             "---------  -----",
+                                             "a           1.00",
+                                             "long name   10.5"])
+
+    def test_failed_run_is_x_with_its_tracked_share(self):
+        run = benchmark.parse_run_log(run_log(200, 62))
+        run["ate_gt"] = {"rmse_m": 0.5}
+        self.assertEqual(benchmark.ate_cell(run, "ate_gt"), "x (31%)")
+        run = benchmark.parse_run_log(run_log(200, 199))
+        run["ate_gt"] = {"rmse_m": 0.01234}
+        self.assertEqual(benchmark.ate_cell(run, "ate_gt"), "0.012 (100%)")
+        run["ate_gps"] = None  # evaluation failed: no figure to show
+        self.assertEqual(benchmark.ate_cell(run, "ate_gps"), "x (100%)")
+
+
+class CollectTest(EvalTestCase):
+    """A fake benchmark folder: one flight with three runs, one of them lost."""
+
+    def setUp(self):
+        super().setUp()
+        seq = self.path("sequences/FW-01")
+        meta = {"preset": "straight", "width": 640, "height": 360, "num_frames": 10,
+                "duration_s": 0.3333, "path_length_m": 3.05, "jitter_enabled": 1}
+        write(os.path.join(seq, "meta.json"), json.dumps(meta))
+        write(os.path.join(seq, "times.txt"), "".join(f"{i / 30:.6f}\n" for i in range(10)))
+        write(self.path("FW-01/stabilize/stabilization.json"), json.dumps(
+            {"psnr": {"before_db": 21.5, "after_db": 25.8, "gain_percent": 20.0}}))
+        for mode, tracked, rmse in (("none", 3, 0.9), ("stab", 10, 0.05), ("full", 10, 0.025)):
+            d = self.path(f"FW-01/{mode}")
+            write(os.path.join(d, "run.log"), run_log(10, tracked, wall=0.5))
+            write(os.path.join(d, "CameraTrajectory.txt"),
+                  "".join(f"{i / 30:.6f} 0 0 0 0 0 0 1\n" for i in range(10 - tracked, 10)))
+            for ref in ("gt", "gps"):
+                write(os.path.join(d, f"ate_{ref}.json"), json.dumps(
+                    {"ate_m": {"rmse": rmse * (2 if ref == "gps" else 1)}, "scale": 1.5,
+                     "pairs": tracked, "coverage": tracked / 10}))
+
+    def test_results_and_tables(self):
+        result = subprocess.run([PYTHON, BENCHMARK, "paper", "--out", self.dir, "--flights", "FW-01",
+                                 "--info", "load_average_start=3.1"],
+                                capture_output=True, text=True, check=False)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        with open(self.path("results.json"), encoding="utf-8") as f:
+            results = json.load(f)
+        self.assertEqual(results["info"], {"load_average_start": "3.1"})
+        flight = results["flights"]["FW-01"]
+        self.assertEqual(flight["psnr"], {"raw_db": 21.5, "stabilized_db": 25.8, "gain_percent": 20.0})
+        none = flight["runs"]["none"]
+        self.assertTrue(none["failed"])
+        self.assertEqual(none["untracked_frames"], [[0, 6]])
+        self.assertEqual(flight["runs"]["full"]["ate_gt"]["rmse_m"], 0.025)
+        lines = result.stdout.splitlines()
+        self.assertIn("FW-01       21.50       25.80   +20.0", lines)
+        row = next(line for line in lines if line.startswith("FW-01") and "x (30%)" in line)
+        self.assertEqual(row.split(), ["FW-01", "3.0", "x", "(30%)", "0.050", "(100%)", "0.025", "(100%)",
+                                       "x", "(30%)", "0.100", "(100%)", "0.050", "(100%)"])
+        fps_row = next(line for line in lines if line.startswith("FW-01") and "0.3" in line.split()[-1:])
+        # median 6.25+9.5+4.25 ms, mean 25 ms -> 40 FPS, 10 frames in 0.5 s -> 20 FPS.
+        self.assertEqual(fps_row.split(), ["FW-01", "20.0", "25.0", "40.0", "20.0", "0.5", "0.3"])
+
+    def test_bar_table_beside_orbslam3(self):
+        result = subprocess.run([PYTHON, BENCHMARK, "bar", "--out", self.dir, "--flights", "FW-01",
+                                 "--modes", "full"], capture_output=True, text=True, check=False)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        lines = result.stdout.splitlines()
+        row = next(line for line in lines if line.startswith("FW-01"))
+        self.assertEqual(row.split(), ["FW-01", "3.0", "100.0", "1", "/", "1", "0.025", "20.0", "0.5", "0.3"])
+        self.assertTrue(any(line.startswith("ORB-SLAM3 bar, clean") and "99.4-99.7" in line for line in lines))
+        self.assertTrue(os.path.exists(self.path("results_bar.json")))
+
+    def test_missing_sequence_is_one_line(self):
+        result = subprocess.run([PYTHON, BENCHMARK, "paper", "--out", self.dir, "--flights", "FW-09"],
+                                capture_output=True, text=True, check=False)
+        self.assertEqual(result.returncode, 2)
+        path = os.path.join(self.dir, "sequences", "FW-09", "meta.json")
+        self.assertEqual(result.stderr, f"benchmark.py: {path}: cannot read: No such file or directory\n")
+
+
+class RunBenchmarkArgumentsTest(unittest.TestCase):
+    """Argument errors come before any build or rendering."""
+
+    def run_script(self, *args):
+        return subprocess.run(["bash", RUN_BENCHMARK] + list(args), capture_output=True, text=True,
+                              check=False)
+
+    def test_unknown_argument(self):
+        result = self.run_script("--fast")
+        self.assertEqual(result.returncode, 2)
+        self.assertTrue(result.stderr.startswith("run_benchmark.sh: unknown argument '--fast'; usage:"),
+                        result.stderr)
+
+    def test_full_and_bar_exclude_each_other(self):
+        result = self.run_script("--full", "--orbslam3-bar")
+        self.assertEqual(result.returncode, 2)
+        self.assertEqual(result.stderr, "run_benchmark.sh: --full and --orbslam3-bar exclude each other\n")
+
+
+if __name__ == "__main__":
+    unittest.main()
