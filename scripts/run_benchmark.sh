@@ -85,7 +85,7 @@ set_key() {
 # run_slam SEQUENCE SETTINGS DIR MODE: the one place that runs the SLAM system
 # (MODE none = no preprocessing, stab = stabilizer only, full = stabilizer +
 # enhancer). Leaves DIR/run.log (the summary benchmark.py reads) and
-# DIR/CameraTrajectory.txt. fw_run_slam stands in for mono_fw until it lands.
+# DIR/CameraTrajectory.txt (and DIR/time.txt). fw_run_slam stands in for mono_fw until it lands.
 run_slam() {
   local sequence="$1" settings="$2" dir="$3" mode="$4" flags=()
   mkdir -p "$dir"
@@ -95,8 +95,11 @@ run_slam() {
           settings="$dir/settings.yaml" ;;
     full) ;;
   esac
-  "$bin/fw_run_slam" "$sequence" --settings "$settings" --out "$dir" "${flags[@]}" \
-    > "$dir/run.log" 2> "$dir/stderr.log"
+  # DIR/time.txt: wall, user and system seconds of the whole process (its CPU
+  # time does not depend on what else runs on the machine).
+  local TIMEFORMAT="%R %U %S"
+  { time "$bin/fw_run_slam" "$sequence" --settings "$settings" --out "$dir" "${flags[@]}" \
+      > "$dir/run.log" 2> "$dir/stderr.log"; } 2> "$dir/time.txt"
 }
 
 # evaluate RUN_DIR SEQUENCE: ATE of the run vs ground truth and GPS (skipped,
@@ -115,13 +118,20 @@ evaluate() {
     echo "   ATE vs GPS failed: $(tail -1 "$dir/ate_gps.txt")" >&2
 }
 
-# render NAME FW_SYNTH_ARGS...: one sequence into $out/sequences/NAME.
+# render NAME FW_SYNTH_ARGS...: one sequence into $out/sequences/NAME; a
+# sequence already rendered there with the same arguments is reused.
 render() {
   local name="$1"; shift
+  local dir="$out/sequences/$name"
+  mkdir -p "$out/$name"
+  if [[ -f "$dir/meta.json" && -f "$dir.args" && "$(cat "$dir.args")" == "$*" ]]; then
+    echo "== $name: reusing $dir"; return 0
+  fi
   echo "== $name: rendering (fw_synth $*)"
-  rm -rf "$out/sequences/$name"
-  "$bin/fw_synth" "$@" --out "$out/sequences/$name" > "$out/sequences/$name.log"
-  head -1 "$out/sequences/$name.log"
+  rm -rf "$dir" "$dir.args"
+  "$bin/fw_synth" "$@" --out "$dir" > "$dir.log"
+  echo "$*" > "$dir.args"
+  head -1 "$dir.log"
 }
 
 # slam_runs NAME SETTINGS MODE...: every mode on one flight, then its ATE.
@@ -163,7 +173,6 @@ if [[ "$kind" == paper ]]; then
     if [[ "$full" == 1 ]]; then
       # The rendering camera's intrinsics, the paper camera's extractor settings.
       settings="$out/$name/settings.yaml"
-      mkdir -p "$out/$name"
       cp "$out/sequences/$name/camera.yaml" "$settings"
       for key in ORBextractor.nFeatures ORBextractor.scaleFactor ORBextractor.nLevels \
                  ORBextractor.iniThFAST ORBextractor.minThFAST; do
@@ -173,7 +182,7 @@ if [[ "$kind" == paper ]]; then
     echo "== $name: stabilizer alone (fw_stabilize)"
     "$bin/fw_stabilize" "$settings" "$out/sequences/$name" --out "$out/$name/stabilize" --save none \
       > "$out/$name/stabilize.log"
-    sed -n 2p "$out/$name/stabilize.log"
+    grep "PSNR" "$out/$name/stabilize.log"
     slam_runs "$name" "$settings" none stab full
   done
   modes=none,stab,full
@@ -191,7 +200,6 @@ else
     # shellcheck disable=SC2086  # the arguments are words on purpose
     render "$name" ${synth_args[$name]} --width 1280 --height 720
     settings="$out/$name/settings.yaml"
-    mkdir -p "$out/$name"
     cp "$out/sequences/$name/camera.yaml" "$settings"
     set_key "$settings" ORBextractor.nFeatures 2000
     slam_runs "$name" "$settings" full

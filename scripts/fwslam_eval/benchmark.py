@@ -10,8 +10,8 @@ Layout under DIR (written by run_benchmark.sh):
   sequences/FLIGHT/            fw_synth output (meta.json, times.txt, ...)
   FLIGHT/stabilize/stabilization.json
   FLIGHT/MODE/run.log          the SLAM run's standard output
-  FLIGHT/MODE/stats.json       mono_fw's statistics (used when present)
   FLIGHT/MODE/CameraTrajectory.txt
+  FLIGHT/MODE/time.txt         bash `time` of the run: wall, user, system s
   FLIGHT/MODE/ate_gt.json, ate_gps.json
 
 A run counts as failed (the paper's 'x') when it tracked fewer than
@@ -106,14 +106,34 @@ def read_json(path: str) -> dict:
 
 
 def read_run(run_dir: str) -> dict:
-    """One SLAM run's summary from run.log (fw_run_slam's output)."""
+    """One SLAM run's summary from run.log (fw_run_slam's output) and time.txt."""
     path = os.path.join(run_dir, "run.log")
     try:
         with open(path, encoding="utf-8") as f:
             text = f.read()
     except OSError as e:
         raise EvalError(f"{path}: cannot read: {e.strerror}") from None
-    return parse_run_log(text, path)
+    run = parse_run_log(text, path)
+    run.update(read_process_times(os.path.join(run_dir, "time.txt"), run["frames"]))
+    return run
+
+
+def read_process_times(path: str, frames: int) -> dict:
+    """bash `time` output 'REAL USER SYS' (s) -> the process's CPU time; empty
+    when the file is missing. CPU time per frame hardly depends on the load of
+    a shared machine, unlike wall time."""
+    if not os.path.exists(path):
+        return {}
+    with open(path, encoding="utf-8") as f:
+        lines = [line.split() for line in f if line.strip()]
+    for fields in reversed(lines):
+        try:
+            real, user, system = (float(v) for v in fields)
+        except ValueError:
+            continue
+        return {"process_wall_s": real, "cpu_s": user + system,
+                "cpu_ms_per_frame": 1000.0 * (user + system) / frames if frames else None}
+    raise EvalError(f"{path}: no 'REAL USER SYS' line")
 
 
 def read_ate(path: str):
@@ -210,7 +230,7 @@ def table_iv(flights: dict, modes) -> str:
 
 def table_vi(flights: dict, mode: str) -> str:
     header = ["Trajectory", "track ms median", "track ms mean", "tracking FPS", "wall FPS", "wall s",
-              "flight s"]
+              "flight s", "CPU ms/frame"]
     rows = []
     for name, f in flights.items():
         r = f["runs"].get(mode)
@@ -218,28 +238,29 @@ def table_vi(flights: dict, mode: str) -> str:
             continue
         rows.append([name, f"{r['tracking_frame_median_ms']:.1f}", f"{r['tracking_frame_mean_ms']:.1f}",
                      _num(r["tracking_fps"], ".1f"), _num(r["wall_fps"], ".1f"), f"{r['wall_s']:.1f}",
-                     _num(f.get("duration_s"), ".1f")])
+                     _num(f.get("duration_s"), ".1f"), _num(r.get("cpu_ms_per_frame"), ".1f")])
     return (f"Table VI: FPS of FW-ORB-SLAM ({MODE_TITLES[mode]}); tracking FPS from the run's own "
-            f"timers (1000 / mean preprocess+extract+track ms), wall FPS = frames / run time\n"
+            f"timers (1000 / mean preprocess+extract+track ms), wall FPS = frames / run time,\n"
+            f"CPU ms/frame = the process's user+system time (all threads) per frame\n"
             + format_table(header, rows))
 
 
 def bar_table(flights: dict) -> str:
     header = ["Flight", "length m", "tracked %", "maps / inits", "ATE m", "median track ms",
-              "processing s", "flight s"]
+              "processing s", "flight s", "CPU s"]
     rows = []
     for name, f in flights.items():
         r = f["runs"].get("full")
         if r is None:
-            rows.append([name, _num(f.get("path_length_m"), ".1f"), "x (run failed)"] + ["-"] * 5)
+            rows.append([name, _num(f.get("path_length_m"), ".1f"), "x (run failed)"] + ["-"] * 6)
             continue
         ate = "x" if r["failed"] or r.get("ate_gt") is None else f"{r['ate_gt']['rmse_m']:.3f}"
         rows.append([name, _num(f.get("path_length_m"), ".1f"), f"{100 * r['tracked_fraction']:.1f}",
                      f"{r['maps']} / {r['initializations']}", ate, f"{r['tracking_frame_median_ms']:.1f}",
-                     f"{r['wall_s']:.1f}", _num(f.get("duration_s"), ".1f")])
+                     f"{r['wall_s']:.1f}", _num(f.get("duration_s"), ".1f"), _num(r.get("cpu_s"), ".1f")])
     for kind, bar in ORBSLAM3_BAR.items():
         rows.append([f"ORB-SLAM3 bar, {kind}", "-", bar["tracked_percent"], bar["maps_inits"], bar["ate_m"],
-                     bar["median_tracking_ms"], bar["processing_s"], "17.8"])
+                     bar["median_tracking_ms"], bar["processing_s"], "17.8", "-"])
     return ("ORB-SLAM3 comparison (1280x720, 2000 features; ATE RMSE Sim(3)-aligned to groundtruth.txt;\n"
             "processing s = the SLAM run's wall time; 'x' = fewer than "
             f"{100 * TRACKING_FAILED_BELOW:.0f}% of the frames tracked in the final map)\n"

@@ -65,6 +65,24 @@ class RunLogTest(unittest.TestCase):
                          "(did the run crash?)")
 
 
+class ProcessTimesTest(EvalTestCase):
+    def test_crash_message_before_the_times(self):
+        path = self.path("time.txt")
+        write(path, "bash: line 1: 42 Segmentation fault\n12.50 20.00 1.00\n")
+        self.assertEqual(benchmark.read_process_times(path, 300),
+                         {"process_wall_s": 12.5, "cpu_s": 21.0, "cpu_ms_per_frame": 70.0})
+
+    def test_missing_file_is_no_figure(self):
+        self.assertEqual(benchmark.read_process_times(self.path("none.txt"), 10), {})
+
+    def test_garbage_is_one_line(self):
+        path = self.path("time.txt")
+        write(path, "killed\n")
+        with self.assertRaises(EvalError) as caught:
+            benchmark.read_process_times(path, 10)
+        self.assertEqual(str(caught.exception), f"{path}: no 'REAL USER SYS' line")
+
+
 class UntrackedSpansTest(unittest.TestCase):
     def test_gaps(self):
         times = [10.0 + i / 30 for i in range(10)]
@@ -116,6 +134,7 @@ class CollectTest(EvalTestCase):
         for mode, tracked, rmse in (("none", 3, 0.9), ("stab", 10, 0.05), ("full", 10, 0.025)):
             d = self.path(f"FW-01/{mode}")
             write(os.path.join(d, "run.log"), run_log(10, tracked, wall=0.5))
+            write(os.path.join(d, "time.txt"), "0.61 0.75 0.05\n")
             write(os.path.join(d, "CameraTrajectory.txt"),
                   "".join(f"{i / 30:.6f} 0 0 0 0 0 0 1\n" for i in range(10 - tracked, 10)))
             for ref in ("gt", "gps"):
@@ -142,9 +161,12 @@ class CollectTest(EvalTestCase):
         row = next(line for line in lines if line.startswith("FW-01") and "x (30%)" in line)
         self.assertEqual(row.split(), ["FW-01", "3.0", "x", "(30%)", "0.050", "(100%)", "0.025", "(100%)",
                                        "x", "(30%)", "0.100", "(100%)", "0.050", "(100%)"])
-        fps_row = next(line for line in lines if line.startswith("FW-01") and "0.3" in line.split()[-1:])
+        fps_row = next(line for line in lines if line.startswith("FW-01") and "80.0" in line.split()[-1:])
         # median 6.25+9.5+4.25 ms, mean 25 ms -> 40 FPS, 10 frames in 0.5 s -> 20 FPS.
-        self.assertEqual(fps_row.split(), ["FW-01", "20.0", "25.0", "40.0", "20.0", "0.5", "0.3"])
+        # CPU: 0.75 + 0.05 s for 10 frames.
+        self.assertEqual(fps_row.split(), ["FW-01", "20.0", "25.0", "40.0", "20.0", "0.5", "0.3", "80.0"])
+        self.assertAlmostEqual(flight["runs"]["full"]["cpu_s"], 0.8)
+        self.assertAlmostEqual(flight["runs"]["full"]["process_wall_s"], 0.61)
 
     def test_bar_table_beside_orbslam3(self):
         result = subprocess.run([PYTHON, BENCHMARK, "bar", "--out", self.dir, "--flights", "FW-01",
@@ -152,7 +174,8 @@ class CollectTest(EvalTestCase):
         self.assertEqual(result.returncode, 0, result.stderr)
         lines = result.stdout.splitlines()
         row = next(line for line in lines if line.startswith("FW-01"))
-        self.assertEqual(row.split(), ["FW-01", "3.0", "100.0", "1", "/", "1", "0.025", "20.0", "0.5", "0.3"])
+        self.assertEqual(row.split(), ["FW-01", "3.0", "100.0", "1", "/", "1", "0.025", "20.0", "0.5", "0.3",
+                                       "0.8"])
         self.assertTrue(any(line.startswith("ORB-SLAM3 bar, clean") and "99.4-99.7" in line for line in lines))
         self.assertTrue(os.path.exists(self.path("results_bar.json")))
 
