@@ -26,12 +26,21 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
+import numpy as np  # noqa: E402
+
 from fwslam_eval import EvalError  # noqa: E402
+from fwslam_eval.association import associate  # noqa: E402
+from fwslam_eval.trajectory_io import read_tum  # noqa: E402
 
 PROGRAM = "benchmark.py"
 # Below this fraction of frames tracked in the final map a run is a failure
 # ('x' in Table IV): less than half a flight is not a trajectory to score.
 TRACKING_FAILED_BELOW = 0.5
+# Scale drift: windows of 60 paired poses (2 s at 30 fps); a drift outside
+# [1 - SCALE_DRIFT_NOTE, 1 + SCALE_DRIFT_NOTE] gets a note under the table.
+SCALE_WINDOW_POSES = 60
+SCALE_DRIFT_NOTE = 0.2
+SCALE_MAX_DT_S = 0.01  # ground truth has every frame's stamp
 # Front-end modes of Table IV, in column order: (key, column title).
 MODES = (("none", "no preprocessing"), ("stab", "stabilizer only"), ("full", "stabilizer+enhancer"))
 MODE_TITLES = dict(MODES)
@@ -177,6 +186,37 @@ def untracked_spans(frame_times, tracked_times, tolerance_s=1e-6):
     return spans
 
 
+def scale_drift(est_p, ref_p, window: int = SCALE_WINDOW_POSES):
+    """Local scale of a monocular trajectory along the flight: for consecutive
+    windows of `window` paired poses, the estimate's path length over the
+    reference's, relative to the median over all steps (1 = no drift). A
+    trajectory whose scale shrinks or grows in one map shows up here long
+    before its ATE says why."""
+    est_step = np.linalg.norm(np.diff(est_p, axis=0), axis=1)
+    ref_step = np.linalg.norm(np.diff(ref_p, axis=0), axis=1)
+    moving = ref_step > 0
+    if not np.any(moving):
+        return []
+    typical = float(np.median(est_step[moving] / ref_step[moving]))
+    if typical <= 0:
+        return []
+    profile = []
+    for k in range(0, len(ref_step), window):
+        ref_len = float(np.sum(ref_step[k:k + window]))
+        if ref_len > 0:
+            profile.append(float(np.sum(est_step[k:k + window])) / ref_len / typical)
+    return profile
+
+
+def trajectory_scale_drift(est_path: str, ref_path: str):
+    """scale_drift of a TUM estimate against a TUM reference (None without pairs)."""
+    est, ref = read_tum(est_path), read_tum(ref_path)
+    assoc = associate(est, ref, SCALE_MAX_DT_S)
+    if len(assoc) < 2:
+        return None
+    return scale_drift(est.p[assoc.est_index], assoc.ref_p)
+
+
 def format_table(header, rows) -> str:
     """Left-aligned first column, right-aligned others, two spaces apart."""
     cells = [list(map(str, header))] + [list(map(str, r)) for r in rows]
@@ -226,6 +266,18 @@ def table_iv(flights: dict, modes) -> str:
     return (f"Table IV: ATE RMSE (m, Sim(3)-aligned) and tracked frames; 'x' = fewer than "
             f"{100 * TRACKING_FAILED_BELOW:.0f}% of the frames tracked in the final map\n"
             + format_table(header, rows))
+
+
+def drift_notes(flights: dict) -> str:
+    """One line per run whose local scale left 1 +- SCALE_DRIFT_NOTE."""
+    lines = []
+    for name, f in flights.items():
+        for mode, r in f["runs"].items():
+            d = r.get("scale_drift")
+            if d and (min(d) < 1 - SCALE_DRIFT_NOTE or max(d) > 1 + SCALE_DRIFT_NOTE):
+                lines.append(f"  {name} {MODE_TITLES[mode]}: local scale over the flight (per "
+                             f"{SCALE_WINDOW_POSES} poses, 1 = none) " + " ".join(f"{v:.2f}" for v in d))
+    return ("scale drift:\n" + "\n".join(lines)) if lines else ""
 
 
 def table_vi(flights: dict, mode: str) -> str:
@@ -291,6 +343,8 @@ def collect_flight(out_dir: str, name: str, modes) -> dict:
         traj = os.path.join(run_dir, "CameraTrajectory.txt")
         tracked = read_timestamps(traj) if os.path.exists(traj) else []
         run["untracked_frames"] = untracked_spans(frame_times, tracked)
+        run["scale_drift"] = (trajectory_scale_drift(traj, os.path.join(seq, "groundtruth.txt"))
+                              if len(tracked) > 1 else None)
         flight["runs"][mode] = run
     return flight
 
@@ -326,6 +380,9 @@ def main(argv=None) -> int:
                                 table_vi(flights, modes[-1])])
         else:
             text = bar_table(flights)
+        notes = drift_notes(flights)
+        if notes:
+            text += "\n\n" + notes
         results = {"kind": args.kind, "tracking_failed_below": TRACKING_FAILED_BELOW,
                    "info": dict(kv.split("=", 1) for kv in args.info if "=" in kv),
                    "flights": flights}

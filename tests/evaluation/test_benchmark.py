@@ -7,6 +7,8 @@ import os
 import subprocess
 import unittest
 
+import numpy as np
+
 from eval_testing import PYTHON, SCRIPTS_DIR, EvalTestCase
 
 from fwslam_eval import EvalError
@@ -100,6 +102,37 @@ class UntrackedSpansTest(unittest.TestCase):
         self.assertEqual(benchmark.untracked_spans([1 / 3, 2 / 3], [0.333333333, 0.666666667]), [])
 
 
+class ScaleDriftTest(unittest.TestCase):
+    def test_constant_scale_is_one(self):
+        ref = np.stack([np.arange(300) * 0.3, np.zeros(300), np.full(300, 25.0)], axis=1)
+        profile = benchmark.scale_drift(0.02 * ref + 5.0, ref, window=60)
+        self.assertEqual(len(profile), 5)
+        for value in profile:
+            self.assertAlmostEqual(value, 1.0, places=9)
+
+    def test_shrinking_scale(self):
+        # Steps shrink by 1 % per pose: windows of 100 show the decay relative
+        # to the median step (pose 149's).
+        n = 300
+        ref = np.stack([np.arange(n) * 0.3, np.zeros(n), np.zeros(n)], axis=1)
+        steps = 0.3 * 0.99 ** np.arange(n - 1)
+        est = np.concatenate([[[0.0, 0.0, 0.0]], np.stack([np.cumsum(steps), np.zeros(n - 1),
+                                                            np.zeros(n - 1)], axis=1)])
+        profile = benchmark.scale_drift(est, ref, window=100)
+        median = 0.3 * 0.99 ** 149
+        expected = [0.3 * np.mean(0.99 ** np.arange(k, min(k + 100, n - 1))) / median for k in (0, 100, 200)]
+        np.testing.assert_allclose(profile, expected, rtol=1e-9)
+        self.assertGreater(profile[0], 1.6)
+        self.assertLess(profile[-1], 0.6)
+
+    def test_drift_note_names_the_run(self):
+        flights = {"FW-02": {"runs": {"stab": {"scale_drift": [3.4, 1.0, 0.3]},
+                                      "full": {"scale_drift": [1.01, 0.99, 1.0]}}}}
+        self.assertEqual(benchmark.drift_notes(flights),
+                         "scale drift:\n  FW-02 stabilizer only: local scale over the flight (per 60 poses, "
+                         "1 = none) 3.40 1.00 0.30")
+
+
 class TableTest(unittest.TestCase):
     def test_alignment(self):
         text = benchmark.format_table(["name", "value"], [["a", "1.00"], ["long name", "10.5"]])
@@ -129,6 +162,8 @@ class CollectTest(EvalTestCase):
                 "duration_s": 0.3333, "path_length_m": 3.05, "jitter_enabled": 1}
         write(os.path.join(seq, "meta.json"), json.dumps(meta))
         write(os.path.join(seq, "times.txt"), "".join(f"{i / 30:.6f}\n" for i in range(10)))
+        write(os.path.join(seq, "groundtruth.txt"),
+              "".join(f"{i / 30:.6f} {0.3 * i} 0 25 0 0 0 1\n" for i in range(10)))
         write(self.path("FW-01/stabilize/stabilization.json"), json.dumps(
             {"psnr": {"before_db": 21.5, "after_db": 25.8, "gain_percent": 20.0}}))
         for mode, tracked, rmse in (("none", 3, 0.9), ("stab", 10, 0.05), ("full", 10, 0.025)):
@@ -136,7 +171,7 @@ class CollectTest(EvalTestCase):
             write(os.path.join(d, "run.log"), run_log(10, tracked, wall=0.5))
             write(os.path.join(d, "time.txt"), "0.61 0.75 0.05\n")
             write(os.path.join(d, "CameraTrajectory.txt"),
-                  "".join(f"{i / 30:.6f} 0 0 0 0 0 0 1\n" for i in range(10 - tracked, 10)))
+                  "".join(f"{i / 30:.6f} {0.01 * i} 0 0 0 0 0 1\n" for i in range(10 - tracked, 10)))
             for ref in ("gt", "gps"):
                 write(os.path.join(d, f"ate_{ref}.json"), json.dumps(
                     {"ate_m": {"rmse": rmse * (2 if ref == "gps" else 1)}, "scale": 1.5,
@@ -156,6 +191,9 @@ class CollectTest(EvalTestCase):
         self.assertTrue(none["failed"])
         self.assertEqual(none["untracked_frames"], [[0, 6]])
         self.assertEqual(flight["runs"]["full"]["ate_gt"]["rmse_m"], 0.025)
+        self.assertEqual(len(flight["runs"]["full"]["scale_drift"]), 1)
+        self.assertAlmostEqual(flight["runs"]["full"]["scale_drift"][0], 1.0)
+        self.assertNotIn("scale drift", result.stdout)
         lines = result.stdout.splitlines()
         self.assertIn("FW-01       21.50       25.80   +20.0", lines)
         row = next(line for line in lines if line.startswith("FW-01") and "x (30%)" in line)
