@@ -9,8 +9,13 @@
 
 namespace fwslam {
 
-LocalMapping::LocalMapping(const LocalMappingOptions& options, bool threaded, LoopClosing& loop_closing)
-    : options_(options), threaded_(threaded), loop_closing_(loop_closing), queue_(options.queue_capacity) {
+LocalMapping::LocalMapping(const LocalMappingOptions& options, bool threaded, LoopClosing& loop_closing,
+                           std::shared_ptr<KeyFrameDatabase> database)
+    : options_(options),
+      threaded_(threaded),
+      loop_closing_(loop_closing),
+      database_(std::move(database)),
+      queue_(options.queue_capacity) {
   options_.Check();
   if (threaded_) thread_ = std::thread([this] { Run(); });
 }
@@ -58,6 +63,8 @@ void LocalMapping::ProcessOne(const MappedKeyFrame& input) {
   };
   if (!keyframe->IsBad()) {
     ProcessNewKeyFrame(map, keyframe);
+    // A keyframe of a map Tracking clears meanwhile may still get in: queries skip bad ones.
+    if (database_) database_->Add(keyframe);
     lap("process");
     MapPointCulling(map);
     lap("cull_points");
@@ -250,8 +257,9 @@ void LocalMapping::KeyFrameCulling(Map& map, const std::shared_ptr<KeyFrame>& ke
       }
       if (observers >= options_.redundant_observers) ++redundant;
     }
-    if (num_points > 0 && redundant > options_.redundant_ratio * num_points)
-      map.EraseKeyFrame(candidate->Id());
+    if (num_points > 0 && redundant > options_.redundant_ratio * num_points &&
+        map.EraseKeyFrame(candidate->Id()) && database_)
+      database_->Erase(candidate->Id());
   }
 }
 

@@ -31,6 +31,22 @@ void TrackingOptions::Check() const {
   Require(max_keyframe_interval_s > 0, "TrackingOptions: max_keyframe_interval_s must be > 0");
   Require(ref_ratio > 0 && ref_ratio <= 1, "TrackingOptions: ref_ratio must be in (0, 1]");
   Require(pose_sigma_rotation_prior_rad > 0, "TrackingOptions: pose_sigma_rotation_prior_rad must be > 0");
+  Require(bow_reference_nn_ratio > 0 && bow_reference_nn_ratio <= 1 && reloc_nn_ratio > 0 && reloc_nn_ratio <= 1,
+          "TrackingOptions: bow_reference_nn_ratio and reloc_nn_ratio must be in (0, 1]");
+  Require(bow_reference_min_matches > 0, "TrackingOptions: bow_reference_min_matches must be > 0");
+  Require(reloc_min_bow_matches >= 4, "TrackingOptions: reloc_min_bow_matches must be >= 4 (PnP)");
+  Require(reloc_max_candidates > 0, "TrackingOptions: reloc_max_candidates must be > 0");
+  Require(reloc_pnp_iterations > 0, "TrackingOptions: reloc_pnp_iterations must be > 0");
+  Require(reloc_pnp_confidence > 0 && reloc_pnp_confidence < 1,
+          "TrackingOptions: reloc_pnp_confidence must be in (0, 1)");
+  Require(reloc_pnp_reprojection_px > 0, "TrackingOptions: reloc_pnp_reprojection_px must be > 0");
+  Require(reloc_pnp_min_inliers >= 4, "TrackingOptions: reloc_pnp_min_inliers must be >= 4");
+  Require(reloc_min_optimized_inliers > 0 && reloc_min_optimized_inliers <= reloc_min_inliers,
+          "TrackingOptions: reloc_min_optimized_inliers must be in (0, reloc_min_inliers]");
+  Require(reloc_refine_min_inliers <= reloc_min_inliers,
+          "TrackingOptions: reloc_refine_min_inliers must be <= reloc_min_inliers");
+  Require(reloc_search_radius_factor > 0 && reloc_refine_radius_factor > 0,
+          "TrackingOptions: reloc search radius factors must be > 0");
 }
 
 void LocalMappingOptions::Check() const {

@@ -33,14 +33,17 @@ void WriteTrajectoryTUM(const std::string& path, const std::vector<StampedPoseTU
 
 System::System(const std::string& vocabulary_path, const SystemSettings& settings) : settings_(settings) {
   settings_.Check();
-  if (!vocabulary_path.empty()) vocabulary_ = OrbVocabulary::Load(vocabulary_path);
+  if (!vocabulary_path.empty()) {
+    vocabulary_ = OrbVocabulary::Load(vocabulary_path);
+    database_ = std::make_shared<KeyFrameDatabase>(vocabulary_);
+  }
   const bool threaded = !settings_.system.deterministic;
   atlas_ = std::make_shared<Atlas>();
   loop_closing_ = std::make_unique<LoopClosing>(threaded, settings_.mapping.queue_capacity);
   LocalMappingOptions mapping = settings_.mapping;
   if (settings_.system.deterministic) mapping.ceres_threads = 1;
-  local_mapping_ = std::make_unique<LocalMapping>(mapping, threaded, *loop_closing_);
-  tracking_ = std::make_unique<Tracking>(settings_, atlas_, *local_mapping_);
+  local_mapping_ = std::make_unique<LocalMapping>(mapping, threaded, *loop_closing_, database_);
+  tracking_ = std::make_unique<Tracking>(settings_, atlas_, *local_mapping_, database_);
 }
 
 System::~System() { Shutdown(); }

@@ -22,10 +22,12 @@ const char* ToString(TrackingState state) {
   return "UNKNOWN";
 }
 
-Tracking::Tracking(const SystemSettings& settings, std::shared_ptr<Atlas> atlas, LocalMapping& local_mapping)
+Tracking::Tracking(const SystemSettings& settings, std::shared_ptr<Atlas> atlas, LocalMapping& local_mapping,
+                   std::shared_ptr<KeyFrameDatabase> database)
     : settings_(settings),
       atlas_(std::move(atlas)),
       local_mapping_(local_mapping),
+      database_(std::move(database)),
       preprocessor_(settings.preprocess, *settings.camera, settings.fps),
       extractor_(settings.orb) {
   settings_.Check();
@@ -83,6 +85,7 @@ TrackedFrame Tracking::Track(PreprocessedFrame input) {
 
   bool tracked = false;
   bool initialized_now = false;
+  bool relocalized = false;
   if (state_ == TrackingState::kNotInitialized || state_ == TrackingState::kLost) {
     state_ = TrackingState::kNotInitialized;
     MonocularInitialization(frame);
@@ -93,6 +96,7 @@ TrackedFrame Tracking::Track(PreprocessedFrame input) {
     const bool recovering = state_ == TrackingState::kRecentlyLost;
     bool ok = false;
     if (!recovering && velocity_) ok = TrackWithMotionModel(frame);
+    if (!ok && recovering && database_) ok = relocalized = Relocalization(frame);
     if (!ok) {
       ok = TrackReferenceKeyFrame(
           frame, recovering ? options.recovery_reference_radius_factor : options.reference_radius_factor);
@@ -101,6 +105,8 @@ TrackedFrame Tracking::Track(PreprocessedFrame input) {
       ok = TrackLocalMap(frame,
                          recovering ? options.recovered_radius_factor : options.local_map_radius_factor);
     }
+    relocalized = relocalized && ok;
+    if (relocalized) ++num_relocalizations_;
     if (ok) {
       state_ = TrackingState::kOk;
       tracked = true;
@@ -112,10 +118,15 @@ TrackedFrame Tracking::Track(PreprocessedFrame input) {
     }
   }
 
-  if (tracked && !initialized_now && last_frame_ && last_frame_->HasPose()) {
+  if (relocalized) {
+    // The last frame is the coasting guess from before the gap: no velocity.
+    velocity_.reset();
+  } else if (tracked && !initialized_now && last_frame_ && last_frame_->HasPose()) {
     velocity_ = frame.T_c_w() * last_frame_->T_w_c();
   }
-  if (tracked && !initialized_now && reference_keyframe_) {
+  // A keyframe waits for a frame tracked from the relocalized one (ORB-SLAM
+  // waits longer; the next frame's own checks suffice here).
+  if (tracked && !initialized_now && !relocalized && reference_keyframe_) {
     if (NeedNewKeyFrame(frame)) CreateNewKeyFrame(frame);
   }
 
@@ -138,6 +149,7 @@ TrackedFrame Tracking::Track(PreprocessedFrame input) {
   }
   records_.push_back(record);
   result.state = state_;
+  result.relocalized = relocalized;
   if (record.tracked) result.num_map_matches = frame.NumTrackedPoints();
   const std::shared_ptr<Map> map = atlas_->ActiveMap();
   result.map_keyframes = map->NumKeyFrames();
@@ -156,6 +168,9 @@ void Tracking::HandleLost(double timestamp) {
     // Too small to keep: its frames leave the trajectory with it.
     for (FrameRecord& record : records_) {
       if (record.map == map->Id()) record.tracked = false;
+    }
+    if (database_) {
+      for (const std::shared_ptr<KeyFrame>& keyframe : map->GetAllKeyFrames()) database_->Erase(keyframe->Id());
     }
     map->Clear();
   } else {

@@ -9,15 +9,12 @@
 #include "map_optimization.h"
 
 namespace fwslam {
-namespace {
 
-void ClearAssociations(Frame& frame) {
+void Tracking::ClearAssociations(Frame& frame) {
   for (size_t i = 0; i < frame.NumFeatures(); ++i) {
     if (frame.GetMapPoint(i)) frame.ClearMapPoint(i);
   }
 }
-
-}  // namespace
 
 int Tracking::OptimizePose(Frame& frame) {
   PoseOptimizationOptions options;
@@ -44,12 +41,32 @@ bool Tracking::TrackReferenceKeyFrame(Frame& frame, double radius_factor) {
   if (!reference_keyframe_ || reference_keyframe_->IsBad() || !last_frame_ || !last_frame_->HasPose()) {
     return false;
   }
+  if (database_ && TrackReferenceKeyFrameByBoW(frame)) return true;
   frame.SetPose(last_frame_->T_c_w());
   ClearAssociations(frame);
   const LocalMapSearchResult search =
       matcher_.SearchByProjection(frame, reference_keyframe_->GetMapPoints(), radius_factor);
   if (search.matched < options.motion_model_min_matches) return false;
   return OptimizePose(frame) >= options.min_pose_inliers;
+}
+
+bool Tracking::TrackReferenceKeyFrameByBoW(Frame& frame) {
+  const TrackingOptions& options = settings_.tracking;
+  frame.SetPose(last_frame_->T_c_w());
+  ClearAssociations(frame);
+  if (frame.NumFeatures() == 0) return false;
+  // The newest keyframe may still wait in LocalMapping's queue: its BoW is computed here then.
+  const std::shared_ptr<const BowFeatures> reference_bow = database_->GetOrComputeBow(*reference_keyframe_);
+  BowMatcherOptions matcher_options;
+  matcher_options.nn_ratio = options.bow_reference_nn_ratio;
+  const std::vector<BowMatch> matches = BowMatcher(matcher_options)
+                                            .SearchByBoW(*reference_keyframe_, reference_bow->features, frame,
+                                                         FrameBow(frame).features);
+  if (static_cast<int>(matches.size()) < options.bow_reference_min_matches) return false;
+  for (const BowMatch& match : matches) frame.SetMapPoint(match.frame_index, match.point);
+  if (OptimizePose(frame) >= options.min_pose_inliers) return true;
+  ClearAssociations(frame);
+  return false;
 }
 
 bool Tracking::TrackLocalMap(Frame& frame, double radius_factor) {

@@ -24,6 +24,7 @@
 #include "fwslam/core/blocking_queue.h"
 #include "fwslam/core/timer.h"
 #include "fwslam/matching/orb_matcher.h"
+#include "fwslam/place_recognition/key_frame_database.h"
 #include "fwslam/slam/loop_closing.h"
 #include "fwslam/slam/slam_options.h"
 
@@ -32,7 +33,10 @@ namespace fwslam {
 class LocalMapping {
  public:
   /// `loop_closing` receives every processed keyframe; it must outlive this.
-  LocalMapping(const LocalMappingOptions& options, bool threaded, LoopClosing& loop_closing);
+  /// `database` (null without vocabulary) gets every processed keyframe and
+  /// loses every culled one.
+  LocalMapping(const LocalMappingOptions& options, bool threaded, LoopClosing& loop_closing,
+               std::shared_ptr<KeyFrameDatabase> database = nullptr);
   ~LocalMapping();
   LocalMapping(const LocalMapping&) = delete;
   LocalMapping& operator=(const LocalMapping&) = delete;
@@ -72,6 +76,7 @@ class LocalMapping {
   const bool threaded_;
   LoopClosing& loop_closing_;
   ORBmatcher matcher_;
+  const std::shared_ptr<KeyFrameDatabase> database_;  ///< Thread-safe on its own (its mutex_).
 
   BlockingQueue<MappedKeyFrame> queue_;
   std::atomic<int> busy_{0};  ///< Keyframes queued or in processing.

@@ -50,6 +50,37 @@ struct TrackingOptions {
   int keyframe_min_inliers = 15;         ///< ... and at least this many inliers remain.
 
   double pose_sigma_rotation_prior_rad = 0.01;  ///< Std of the stabilizer's rotation prior, rad.
+
+  // ---- Place recognition (only with a vocabulary) ----
+  /// Reference-keyframe tracking by BoW: nearest / second-nearest ratio and
+  /// matches needed before the pose is optimized (ORB-SLAM: 0.7, 15).
+  double bow_reference_nn_ratio = 0.7;
+  int bow_reference_min_matches = 15;
+  /// Relocalization, per candidate keyframe: BoW ratio and matches needed to
+  /// try PnP (ORB-SLAM: 0.75, 15).
+  double reloc_nn_ratio = 0.75;
+  int reloc_min_bow_matches = 15;
+  /// Candidates (best BoW groups first) tried per frame; bounds the cost of a
+  /// frame that matches nothing.
+  int reloc_max_candidates = 10;
+  /// cv::solvePnPRansac (EPnP): iterations and confidence (ORB-SLAM's PnP
+  /// RANSAC: 300 iterations, probability 0.99).
+  int reloc_pnp_iterations = 300;
+  double reloc_pnp_confidence = 0.99;
+  /// Inlier bound of the PnP RANSAC, undistorted px: the chi-square 95 % bound
+  /// (5.991) at pyramid level 2 of scale 1.2 (sqrt(5.991) x 1.44 ~ 3.5 px).
+  double reloc_pnp_reprojection_px = 3.5;
+  int reloc_pnp_min_inliers = 10;  ///< PnP inliers to keep a candidate (ORB-SLAM: 10).
+  /// Motion-only BA inliers below which the candidate is dropped at once (ORB-SLAM: 10).
+  int reloc_min_optimized_inliers = 10;
+  /// Inliers after optimization to accept a relocalization (ORB-SLAM: 50).
+  int reloc_min_inliers = 50;
+  /// Projection search of the candidate's local map: a wide pass (radius
+  /// factor of the local-map search; ORB-SLAM: 10 px) and, when it ends with
+  /// more than reloc_refine_min_inliers but too few, a narrow one (ORB-SLAM: 3 px).
+  double reloc_search_radius_factor = 3.0;
+  double reloc_refine_radius_factor = 1.0;
+  int reloc_refine_min_inliers = 30;
   void Check() const;
 };
 

@@ -5,14 +5,19 @@
 // synchronously in deterministic mode, System.deterministic).
 //
 // The settings come from the io module's loader (SystemSettings). The
-// vocabulary (Vocabulary/fw_orb_vocab.bin) enables place recognition; an empty
-// path runs without it (tests of the geometric core do that).
+// vocabulary (Vocabulary/fw_orb_vocab.bin) enables place recognition: System
+// then creates one KeyFrameDatabase shared by LocalMapping (adds every
+// processed keyframe, erases culled ones), Tracking (BoW reference tracking,
+// relocalization; erases a discarded map's keyframes) and later LoopClosing.
+// The database guards itself (its own mutex_), so no System lock is involved.
+// An empty path runs without place recognition (tests of the geometric core do that).
 
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "fwslam/map/atlas.h"
+#include "fwslam/place_recognition/key_frame_database.h"
 #include "fwslam/place_recognition/orb_vocabulary.h"
 #include "fwslam/slam/local_mapping.h"
 #include "fwslam/slam/loop_closing.h"
@@ -64,6 +69,8 @@ class System {
   const std::vector<TrackedFrame>& GetTrackedFrames() const { return tracked_frames_; }
   /// Null when constructed without a vocabulary.
   const std::shared_ptr<const OrbVocabulary>& GetVocabulary() const { return vocabulary_; }
+  /// Null when constructed without a vocabulary.
+  const std::shared_ptr<KeyFrameDatabase>& GetKeyFrameDatabase() const { return database_; }
   const Tracking& GetTracking() const { return *tracking_; }
   const LocalMapping& GetLocalMapping() const { return *local_mapping_; }
   const Atlas& GetAtlas() const { return *atlas_; }
@@ -71,6 +78,7 @@ class System {
  private:
   const SystemSettings settings_;
   std::shared_ptr<const OrbVocabulary> vocabulary_;
+  std::shared_ptr<KeyFrameDatabase> database_;  ///< Thread-safe (KeyFrameDatabase::mutex_); null without vocabulary.
   std::shared_ptr<Atlas> atlas_;
   std::unique_ptr<LoopClosing> loop_closing_;
   std::unique_ptr<LocalMapping> local_mapping_;

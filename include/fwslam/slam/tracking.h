@@ -7,14 +7,18 @@
 //  - NOT_INITIALIZED: two-view monocular initialization (TwoViewReconstruction,
 //    median depth 1, full BA);
 //  - OK: constant-velocity motion model with a projection search (else the
-//    reference keyframe by a projection search, BoW comes later), then the
+//    reference keyframe: by bag-of-words matching when a KeyFrameDatabase is
+//    given, falling back to a projection search from the last pose), then the
 //    local map (covisible keyframes and their points), motion-only BA each
 //    time; keyframe insertion by ORB-SLAM3's monocular policy;
-//  - RECENTLY_LOST: keeps trying the reference keyframe and the local map with
-//    wider windows for recently_lost_seconds;
+//  - RECENTLY_LOST, for recently_lost_seconds: with a database, relocalization
+//    first (tracking_relocalization.cc: BoW candidates of the active map, EPnP
+//    RANSAC, motion-only BA, projection search of the candidate's local map,
+//    >= reloc_min_inliers), then, as without one, the reference keyframe and
+//    the local map with wider windows from the coasting pose;
 //  - LOST: recovery by a new map in the Atlas (the ORB-SLAM3 way; a map with
-//    fewer than reset_max_keyframes keyframes is discarded instead), then
-//    NOT_INITIALIZED again.
+//    fewer than reset_max_keyframes keyframes is discarded instead, and its
+//    keyframes leave the database), then NOT_INITIALIZED again.
 // Tracking and mapping work in the virtual (undistorted pinhole) camera; every
 // pose that leaves Tracking is the REAL camera's: T_real_w = T_real_virtual T_virtual_w
 // with T_real_virtual = [R_virtual_real^T | 0] (video_stabilizer.h). With the
@@ -32,6 +36,8 @@
 #include "fwslam/geometry/two_view_reconstruction.h"
 #include "fwslam/map/atlas.h"
 #include "fwslam/matching/orb_matcher.h"
+#include "fwslam/place_recognition/bow_matcher.h"
+#include "fwslam/place_recognition/key_frame_database.h"
 #include "fwslam/preprocess/preprocessor.h"
 #include "fwslam/slam/local_mapping.h"
 #include "fwslam/slam/slam_options.h"
@@ -48,6 +54,7 @@ struct TrackedFrame {
   TrackingState state = TrackingState::kNotInitialized;
   std::optional<SE3> T_c_w;  ///< Real camera pose when tracked.
   StageTimes times;          ///< preprocess, extract, track (ms).
+  bool relocalized = false;  ///< Tracked by relocalization in this frame.
   int num_features = 0;      ///< ORB keypoints extracted.
   int num_map_matches = 0;   ///< Keypoints matched to map points after the last pose optimization.
   /// Flapping frequency the stabilizer used for this frame (Hz); 0 when it
@@ -70,8 +77,11 @@ struct FrameRecord {
 
 class Tracking {
  public:
-  /// `local_mapping` must outlive this object.
-  Tracking(const SystemSettings& settings, std::shared_ptr<Atlas> atlas, LocalMapping& local_mapping);
+  /// `local_mapping` must outlive this object. `database` (shared with
+  /// LocalMapping, which fills it; thread-safe on its own) enables BoW
+  /// reference tracking and relocalization; null runs without place recognition.
+  Tracking(const SystemSettings& settings, std::shared_ptr<Atlas> atlas, LocalMapping& local_mapping,
+           std::shared_ptr<KeyFrameDatabase> database = nullptr);
 
   /// Pushes one image (grey or BGR) and tracks the frames that become ready.
   std::vector<TrackedFrame> GrabImageMonocular(const cv::Mat& image, double timestamp);
@@ -87,6 +97,13 @@ class Tracking {
   /// Index of the first frame tracked after the first initialization (-1 if none).
   int FirstTrackedIndex() const { return first_tracked_index_; }
   const StageStatistics& Statistics() const { return stats_; }
+  /// Successful relocalizations so far.
+  int NumRelocalizations() const { return num_relocalizations_; }
+  /// Times of every relocalization attempt (query = BoW + candidates + BoW
+  /// matching, pnp, optimize = motion-only BA + projection searches, total), ms.
+  const StageStatistics& RelocalizationAttemptStatistics() const { return reloc_attempt_stats_; }
+  /// The same stages, successful relocalizations only.
+  const StageStatistics& RelocalizationStatistics() const { return reloc_success_stats_; }
 
  private:
   TrackedFrame Track(PreprocessedFrame input);
@@ -104,7 +121,10 @@ class Tracking {
 
   // ---- Tracking against the map (tracking_map.cc). ----
   bool TrackWithMotionModel(Frame& frame);
+  /// BoW matching first when a database exists, else (or if it fails) a
+  /// projection search from the last pose with radius_factor.
   bool TrackReferenceKeyFrame(Frame& frame, double radius_factor);
+  bool TrackReferenceKeyFrameByBoW(Frame& frame);
   bool TrackLocalMap(Frame& frame, double radius_factor);
   /// Motion-only BA on the frame's matches; drops outliers. Returns inliers.
   int OptimizePose(Frame& frame);
@@ -112,10 +132,22 @@ class Tracking {
   bool NeedNewKeyFrame(const Frame& frame) const;
   void CreateNewKeyFrame(Frame& frame);
   void HandleLost(double timestamp);
+  static void ClearAssociations(Frame& frame);
+
+  // ---- Relocalization (tracking_relocalization.cc). ----
+  /// The frame's BoW, computed once per frame (requires database_).
+  const BowFeatures& FrameBow(const Frame& frame);
+  /// Pose of the frame against a keyframe of the active map; on success the
+  /// frame holds its pose and matches and reference_keyframe_ is the candidate.
+  bool Relocalization(Frame& frame);
+  /// Pose and inliers of one candidate (PnP, motion-only BA, projection search).
+  int RelocalizeAgainst(Frame& frame, const KeyFrame& candidate, const std::vector<BowMatch>& matches,
+                        double* pnp_ms, double* optimize_ms);
 
   const SystemSettings settings_;
   std::shared_ptr<Atlas> atlas_;
   LocalMapping& local_mapping_;
+  std::shared_ptr<KeyFrameDatabase> database_;  ///< Null without vocabulary; guarded by its own mutex.
   Preprocessor preprocessor_;
   ORBextractor extractor_;
   ORBmatcher matcher_;
@@ -153,6 +185,13 @@ class Tracking {
   int first_tracked_index_ = -1;
   int current_index_ = 0;
   StageStatistics stats_;
+
+  // Place recognition (caller's thread only).
+  std::optional<BowFeatures> frame_bow_;  ///< BoW of frame frame_bow_id_.
+  FrameId frame_bow_id_;
+  int num_relocalizations_ = 0;
+  StageStatistics reloc_attempt_stats_;
+  StageStatistics reloc_success_stats_;
 };
 
 }  // namespace fwslam

@@ -1,0 +1,157 @@
+// Relocalization (ORB-SLAM's Tracking::Relocalization, monocular): the frame's
+// BoW finds candidate keyframes of the active map (KeyFrameDatabase,
+// covisibility-group scoring) and their 2D-3D matches (SearchByBoW, ratio
+// reloc_nn_ratio); per candidate, EPnP inside cv::solvePnPRansac gives a pose
+// from the matches in the virtual pinhole camera, motion-only BA refines it on
+// the PnP inliers, and a projection search of the candidate's local map
+// (the candidate and its best covisibles) adds matches until the frame has
+// reloc_min_inliers inliers or the candidate is dropped. Candidates are tried
+// by decreasing group score; the first accepted one wins.
+
+#include <set>
+
+#include "fwslam/place_recognition/relocalization_query.h"
+#include "fwslam/slam/tracking.h"
+// OpenCV's Eigen helpers need Eigen first (types.h, via tracking.h).
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+
+namespace fwslam {
+namespace {
+
+/// The candidate's points and those of its best covisibles, unique, not bad.
+std::vector<std::shared_ptr<MapPoint>> CandidateLocalPoints(const KeyFrame& candidate, size_t neighbours) {
+  std::vector<std::shared_ptr<KeyFrame>> keyframes = candidate.GetBestCovisibles(neighbours);
+  std::vector<std::shared_ptr<MapPoint>> points;
+  std::set<MapPointId> seen;
+  auto add = [&](const KeyFrame& keyframe) {
+    for (const std::shared_ptr<MapPoint>& point : keyframe.GetMapPoints()) {
+      if (!point->IsBad() && seen.insert(point->Id()).second) points.push_back(point);
+    }
+  };
+  add(candidate);
+  for (const std::shared_ptr<KeyFrame>& keyframe : keyframes) {
+    if (keyframe && !keyframe->IsBad()) add(*keyframe);
+  }
+  return points;
+}
+
+}  // namespace
+
+const BowFeatures& Tracking::FrameBow(const Frame& frame) {
+  if (!frame_bow_ || frame_bow_id_ != frame.Id()) {
+    frame_bow_ = database_->Vocabulary().Compute(frame.Features());
+    frame_bow_id_ = frame.Id();
+  }
+  return *frame_bow_;
+}
+
+bool Tracking::Relocalization(Frame& frame) {
+  const TrackingOptions& options = settings_.tracking;
+  Timer total;
+  Timer timer;
+  ClearAssociations(frame);
+  std::vector<RelocalizationCandidate> candidates;
+  if (frame.NumFeatures() > 0) {
+    RelocalizationQueryOptions query;
+    query.min_matches = options.reloc_min_bow_matches;
+    query.matcher.nn_ratio = options.reloc_nn_ratio;
+    candidates = QueryRelocalization(*database_, frame, FrameBow(frame), query);
+  }
+  StageTimes times;
+  times.Add("query", timer.ElapsedMs());
+
+  const std::shared_ptr<Map> map = atlas_->ActiveMap();
+  const std::optional<SE3> prior_pose = frame.HasPose() ? std::optional<SE3>(frame.T_c_w()) : std::nullopt;
+  double pnp_ms = 0.0;
+  double optimize_ms = 0.0;
+  bool success = false;
+  int tried = 0;
+  for (const RelocalizationCandidate& candidate : candidates) {
+    if (tried >= options.reloc_max_candidates) break;
+    const std::shared_ptr<KeyFrame>& keyframe = candidate.place.keyframe;
+    // Other maps of the Atlas are for map merging, not for this map's trajectory.
+    if (!keyframe || keyframe->IsBad() || !map->HasKeyFrame(keyframe->Id())) continue;
+    ++tried;
+    if (RelocalizeAgainst(frame, *keyframe, candidate.matches, &pnp_ms, &optimize_ms) >=
+        options.reloc_min_inliers) {
+      reference_keyframe_ = keyframe;
+      success = true;
+      break;
+    }
+  }
+  if (!success) {
+    // Leave the frame as it came: the caller falls back to the coasting pose.
+    ClearAssociations(frame);
+    if (prior_pose) frame.SetPose(*prior_pose);
+  }
+  times.Add("pnp", pnp_ms);
+  times.Add("optimize", optimize_ms);
+  times.Add("total", total.ElapsedMs());
+  reloc_attempt_stats_.Add(times);
+  if (success) reloc_success_stats_.Add(times);
+  return success;
+}
+
+int Tracking::RelocalizeAgainst(Frame& frame, const KeyFrame& candidate, const std::vector<BowMatch>& matches,
+                                double* pnp_ms, double* optimize_ms) {
+  const TrackingOptions& options = settings_.tracking;
+  std::vector<cv::Point3d> object_points;
+  std::vector<cv::Point2d> image_points;
+  std::vector<const BowMatch*> used;
+  for (const BowMatch& match : matches) {
+    if (!match.point || match.point->IsBad()) continue;
+    const Vec3 p_w = match.point->Position();
+    const cv::KeyPoint& kp = frame.UndistortedKeypoint(match.frame_index);
+    object_points.emplace_back(p_w.x(), p_w.y(), p_w.z());
+    image_points.emplace_back(kp.pt.x, kp.pt.y);
+    used.push_back(&match);
+  }
+  if (static_cast<int>(used.size()) < options.reloc_pnp_min_inliers) return 0;
+
+  Timer timer;
+  cv::Mat rvec;
+  cv::Mat tvec;
+  std::vector<int> inliers;
+  // OpenCV's RANSAC seeds its own generator identically on every call, so the
+  // result is deterministic for the same input.
+  const bool found = cv::solvePnPRansac(object_points, image_points, frame.Intrinsics().CvK(), cv::noArray(),
+                                        rvec, tvec, false, options.reloc_pnp_iterations,
+                                        static_cast<float>(options.reloc_pnp_reprojection_px),
+                                        options.reloc_pnp_confidence, inliers, cv::SOLVEPNP_EPNP);
+  *pnp_ms += timer.ElapsedMs();
+  if (!found || static_cast<int>(inliers.size()) < options.reloc_pnp_min_inliers) return 0;
+
+  timer.Restart();
+  cv::Mat R_cv;
+  cv::Rodrigues(rvec, R_cv);
+  Mat3 R;
+  Vec3 t;
+  cv::cv2eigen(R_cv, R);
+  cv::cv2eigen(tvec, t);
+  SE3 T_c_w = SE3::Identity();
+  T_c_w.linear() = R;
+  T_c_w.translation() = t;
+  frame.SetPose(T_c_w);
+  ClearAssociations(frame);
+  for (const int i : inliers) {
+    const BowMatch& match = *used[static_cast<size_t>(i)];
+    frame.SetMapPoint(match.frame_index, match.point);
+  }
+  int good = OptimizePose(frame);
+  if (good >= options.reloc_min_optimized_inliers && good < options.reloc_min_inliers) {
+    // Few inliers: look for more of the candidate's neighbourhood around the pose.
+    const std::vector<std::shared_ptr<MapPoint>> points =
+        CandidateLocalPoints(candidate, options.local_neighbours_per_keyframe);
+    matcher_.SearchByProjection(frame, points, options.reloc_search_radius_factor);
+    good = OptimizePose(frame);
+    if (good > options.reloc_refine_min_inliers && good < options.reloc_min_inliers) {
+      matcher_.SearchByProjection(frame, points, options.reloc_refine_radius_factor);
+      good = OptimizePose(frame);
+    }
+  }
+  *optimize_ms += timer.ElapsedMs();
+  return good;
+}
+
+}  // namespace fwslam
