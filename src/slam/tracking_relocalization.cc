@@ -48,16 +48,16 @@ const BowFeatures& Tracking::FrameBow(const Frame& frame) {
 
 bool Tracking::Relocalization(Frame& frame) {
   const TrackingOptions& options = settings_.tracking;
+  ClearAssociations(frame);
+  // A featureless (e.g. black) frame is no attempt: nothing to time either.
+  if (frame.NumFeatures() == 0) return false;
   Timer total;
   Timer timer;
-  ClearAssociations(frame);
-  std::vector<RelocalizationCandidate> candidates;
-  if (frame.NumFeatures() > 0) {
-    RelocalizationQueryOptions query;
-    query.min_matches = options.reloc_min_bow_matches;
-    query.matcher.nn_ratio = options.reloc_nn_ratio;
-    candidates = QueryRelocalization(*database_, frame, FrameBow(frame), query);
-  }
+  RelocalizationQueryOptions query;
+  query.min_matches = options.reloc_min_bow_matches;
+  query.matcher.nn_ratio = options.reloc_nn_ratio;
+  const std::vector<RelocalizationCandidate> candidates =
+      QueryRelocalization(*database_, frame, FrameBow(frame), query);
   StageTimes times;
   times.Add("query", timer.ElapsedMs());
 

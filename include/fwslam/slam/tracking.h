@@ -99,8 +99,9 @@ class Tracking {
   const StageStatistics& Statistics() const { return stats_; }
   /// Successful relocalizations so far.
   int NumRelocalizations() const { return num_relocalizations_; }
-  /// Times of every relocalization attempt (query = BoW + candidates + BoW
-  /// matching, pnp, optimize = motion-only BA + projection searches, total), ms.
+  /// Times of every relocalization attempt on a frame with features (query =
+  /// BoW + candidates + BoW matching, pnp, optimize = motion-only BA +
+  /// projection searches, total), ms.
   const StageStatistics& RelocalizationAttemptStatistics() const { return reloc_attempt_stats_; }
   /// The same stages, successful relocalizations only.
   const StageStatistics& RelocalizationStatistics() const { return reloc_success_stats_; }
