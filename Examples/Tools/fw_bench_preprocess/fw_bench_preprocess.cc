@@ -2,16 +2,22 @@
 // Per-stage time per frame of the preprocessing front-end (flow, fit, fft,
 // remap, enhance, colour) at 1920x1080 and 640x480 on synthetic jittered
 // frames. Prints figures; not a test. One OpenCV thread by default (the
-// 10 ms / 1080p target is for one core). Stage times are wall clock (the
-// pipeline's StageTimes); the thread CPU time per frame is printed beside
-// them because on a shared, loaded machine wall time overstates the cost.
+// 10 ms / 1080p target is for one core). The "wall" column is the chain's
+// own StageTimes (wall clock); on a shared, loaded machine wall time
+// overstates the cost, so the "cpu" column gives each stage's thread CPU
+// time, measured on the stage's component run alone on the same frames, and
+// "chain" the thread CPU time of the whole chain per frame.
 
+#include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <cstdio>
-#include <numeric>
+#include <ctime>
 #include <iostream>
+#include <map>
+#include <numeric>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -21,6 +27,8 @@
 #include "fwslam/preprocess/preprocessor.h"
 
 namespace {
+
+constexpr int kWarmupFrames = 5;  // Not measured: allocation, the first flow.
 
 double ThreadCpuMs() {
   timespec t{};
@@ -71,6 +79,14 @@ cv::Mat Texture(cv::Size size) {
   return texture;
 }
 
+// Thread CPU time of one call, milliseconds.
+template <typename F>
+double CpuMs(F&& f) {
+  const double start = ThreadCpuMs();
+  f();
+  return ThreadCpuMs() - start;
+}
+
 void Bench(int width, int height, const Options& options) {
   const double f = 0.78 * width;
   fwslam::PinholeRadTanCamera camera({f, f, width / 2.0, height / 2.0}, {-0.1, 0.03, 0.0, 0.0, 0.0},
@@ -78,15 +94,8 @@ void Bench(int width, int height, const Options& options) {
   fwslam::PreprocessorConfig config;
   config.keep_colour = options.colour;
   if (options.flow_width > 0) config.stabilizer.flow_width_px = options.flow_width;
-  fwslam::Preprocessor preprocessor(config, camera, 30.0);
   const cv::Mat texture = Texture(cv::Size(width * 5 / 4, height * 5 / 4));
-  fwslam::StageStatistics statistics;
-  std::vector<double> totals, cpu;
-  auto record = [&](const fwslam::PreprocessedFrame& frame) {
-    if (frame.index < 5) return;  // Warm-up (allocation, first flow).
-    statistics.Add(frame.times);
-    totals.push_back(frame.times.Total());
-  };
+  std::vector<cv::Mat> frames;
   for (int i = 0; i < options.frames; ++i) {
     const double t = i / 30.0;
     const double dy = 0.05 * height * std::sin(2 * CV_PI * 8.0 * t);
@@ -94,20 +103,82 @@ void Bench(int width, int height, const Options& options) {
     cv::Mat frame;
     cv::warpAffine(texture, frame, A, cv::Size(width, height), cv::INTER_LINEAR, cv::BORDER_REFLECT);
     if (!options.colour) cv::cvtColor(frame, frame, cv::COLOR_BGR2GRAY);
-    const double cpu_start = ThreadCpuMs();
-    auto out = preprocessor.Push(t, frame);
-    if (i >= 5) cpu.push_back(ThreadCpuMs() - cpu_start);
+    frames.push_back(frame);
+  }
+  auto measured = [&](int i) { return i >= kWarmupFrames; };
+
+  // 1. The whole chain: wall-clock stage times (StageTimes) and the thread
+  //    CPU time per pushed frame.
+  fwslam::Preprocessor preprocessor(config, camera, 30.0);
+  fwslam::StageStatistics statistics;
+  std::vector<double> totals, cpu;
+  auto record = [&](const fwslam::PreprocessedFrame& frame) {
+    if (!measured(frame.index)) return;
+    statistics.Add(frame.times);
+    totals.push_back(frame.times.Total());
+  };
+  for (int i = 0; i < options.frames; ++i) {
+    std::optional<fwslam::PreprocessedFrame> out;
+    const double ms = CpuMs([&] { out = preprocessor.Push(i / 30.0, frames[i]); });
+    if (measured(i)) cpu.push_back(ms);
     if (out) record(*out);
   }
   for (const auto& out : preprocessor.Flush()) record(out);
+
+  // 2. Thread CPU time per stage, from the components run alone on the same
+  //    frames: the stabilizer without the enhancer, its warp alone, the
+  //    enhancer and the colour path alone. flow = stabilizer - remap - fit - fft.
+  fwslam::VideoStabilizer stabilizer(config.stabilizer, camera, 30.0);
+  fwslam::VirtualCameraWarper warper(camera, config.stabilizer.warp);
+  const fwslam::ContrastEnhancer enhancer(config.enhancer);
+  const fwslam::ColorBalance balance(config.color_balance);
+  std::vector<double> stabilizer_cpu, remap_cpu, enhance_cpu, colour_cpu;
+  const fwslam::Mat3 R_real_virtual = fwslam::ExpSO3(fwslam::Vec3(0.02, -0.01, 0.005));
+  for (int i = 0; i < options.frames; ++i) {
+    std::optional<fwslam::StabilizedFrame> out;
+    const double push_ms = CpuMs([&] { out = stabilizer.Push(i / 30.0, frames[i]); });
+    if (!measured(i)) continue;
+    stabilizer_cpu.push_back(push_ms);
+    cv::Mat warped, mask, grey = frames[i];
+    remap_cpu.push_back(CpuMs([&] { warper.Warp(frames[i], R_real_virtual, &warped, &mask); }));
+    enhance_cpu.push_back(CpuMs([&] {
+      if (grey.channels() == 3) cv::cvtColor(frames[i], grey, cv::COLOR_BGR2GRAY);
+      cv::Mat enhanced = enhancer.EnhanceGrey(grey);
+    }));
+    if (options.colour) {
+      colour_cpu.push_back(CpuMs([&] {
+        cv::Mat lab, bgr;
+        cv::cvtColor(frames[i], lab, cv::COLOR_BGR2Lab);
+        enhancer.EnhanceLab(&lab);
+        balance.BalanceLab(&lab);
+        cv::cvtColor(lab, bgr, cv::COLOR_Lab2BGR);
+      }));
+    }
+  }
+  const double remap = fwslam::Median(remap_cpu);
+  const double fit = statistics.Median("fit"), fft = statistics.Median("fft");
+  std::map<std::string, double> stage_cpu = {
+      {"flow", std::max(0.0, fwslam::Median(stabilizer_cpu) - remap - fit - fft)},
+      {"fit", fit},
+      {"fft", fft},
+      {"remap", remap},
+      {"enhance", fwslam::Median(enhance_cpu)},
+      {"colour", fwslam::Median(colour_cpu)}};
+
   std::printf("%dx%d (%s, flow %d px wide, %d frames, %d thread%s): median ms per frame\n", width, height,
               options.colour ? "colour" : "grey", config.stabilizer.flow_width_px, options.frames,
               options.threads, options.threads == 1 ? "" : "s");
-  for (const std::string& stage : statistics.Stages())
-    std::printf("  %-8s %7.2f\n", stage.c_str(), statistics.Median(stage));
-  std::printf("  %-8s %7.2f  (mean %.2f)\n", "total", fwslam::Median(totals),
-              std::accumulate(totals.begin(), totals.end(), 0.0) / totals.size());
-  std::printf("  %-8s %7.2f  (thread CPU time per pushed frame, median)\n", "cpu", fwslam::Median(cpu));
+  std::printf("  %-8s %7s %7s\n", "stage", "wall", "cpu");
+  double cpu_sum = 0.0;
+  for (const std::string& stage : statistics.Stages()) {
+    const double stage_ms = stage_cpu.count(stage) ? stage_cpu[stage] : 0.0;
+    cpu_sum += stage_ms;
+    std::printf("  %-8s %7.2f %7.2f\n", stage.c_str(), statistics.Median(stage), stage_ms);
+  }
+  std::printf("  %-8s %7.2f %7.2f  (sum of the stages; wall mean %.2f)\n", "total", fwslam::Median(totals),
+              cpu_sum, std::accumulate(totals.begin(), totals.end(), 0.0) / totals.size());
+  std::printf("  %-8s %7s %7.2f  (thread CPU time of the whole chain per pushed frame)\n", "chain", "",
+              fwslam::Median(cpu));
 }
 
 }  // namespace
