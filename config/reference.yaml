@@ -119,15 +119,15 @@ System.useStabilizerRotationPrior: 1
 # Stabilizer (FFT video stabilization, Eqs. 1-8): on/off (0/1).
 Stabilizer.enable: 1
 # Farneback flow on a grey copy this many pixels wide, [32, 4096].
-Stabilizer.flow_width: 320
+Stabilizer.flow_width: 160
 # Phase-correlation start for the flow (large flapping motion), 0/1.
 Stabilizer.flow_global_init: 1
 # Normalise exposure before the flow, 0/1.
 Stabilizer.flow_normalize_exposure: 1
 # Farneback pyramid levels [1, 8], window [3, 63] px, iterations [1, 20].
-Stabilizer.flow_levels: 3
+Stabilizer.flow_levels: 2
 Stabilizer.flow_window: 15
-Stabilizer.flow_iterations: 3
+Stabilizer.flow_iterations: 2
 # Grid of flow samples for the rotation fit, [3, 200] each.
 Stabilizer.grid_cols: 24
 Stabilizer.grid_rows: 14

@@ -6,10 +6,10 @@
 //
 // Keys (type, range; default):
 //   Stabilizer.enable (bool; 1)                 Enhancer.enable (bool; 1)
-//   Stabilizer.flow_width (int px, [32, 4096]; 320)
+//   Stabilizer.flow_width (int px, [32, 4096]; 160)
 //   Stabilizer.flow_global_init (bool; 1)     Stabilizer.flow_normalize_exposure (bool; 1)
-//   Stabilizer.flow_levels (int, [1, 8]; 3)     Stabilizer.flow_window (int px, [3, 63]; 15)
-//   Stabilizer.flow_iterations (int, [1, 20]; 3)
+//   Stabilizer.flow_levels (int, [1, 8]; 2)     Stabilizer.flow_window (int px, [3, 63]; 15)
+//   Stabilizer.flow_iterations (int, [1, 20]; 2)
 //   Stabilizer.grid_cols, Stabilizer.grid_rows (int, [3, 200]; 24, 14)
 //   Stabilizer.min_texture (double grey levels/px, [0, 255]; 2)
 //   Stabilizer.huber_px (double px, (0, 100]; 1.0)

@@ -39,14 +39,15 @@
 namespace fwslam {
 
 struct StabilizerConfig {
-  int flow_width_px = 320;          ///< Width of the downscaled grey image the flow runs on, pixels.
+  int flow_width_px = 160;          ///< Width of the downscaled grey image the flow runs on, pixels
+                                    ///< (160: same accuracy as 320 on the fixtures at a quarter of the cost).
   // Farneback parameters (cv::calcOpticalFlowFarneback), at the flow resolution.
   double flow_pyramid_scale = 0.5;  ///< Scale between pyramid levels.
   bool flow_normalize_exposure = true; ///< Normalise each flow image's mean and std (exposure changes).
   bool flow_global_init = true;     ///< Start Farneback from a phase-correlation global shift.
-  int flow_levels = 3;              ///< Pyramid levels (after the global initialisation).
+  int flow_levels = 2;              ///< Pyramid levels (after the global initialisation).
   int flow_window_px = 15;          ///< Averaging window, pixels.
-  int flow_iterations = 3;          ///< Iterations per level.
+  int flow_iterations = 2;          ///< Iterations per level (2 and 3 give the same fixture accuracy).
   int flow_poly_n = 5;              ///< Polynomial expansion neighbourhood, pixels.
   double flow_poly_sigma = 1.1;     ///< Gaussian sigma of the polynomial expansion.
   int grid_cols = 24;               ///< Flow samples across (rotation fit and a(t)).
