@@ -188,6 +188,8 @@ void VideoStabilizer::MeasureMotion(const cv::Mat& grey, Pending* frame) {
   frame->diagnostics.displacement_px = displacement_px;
   frame->diagnostics.fit_rms_px = fit.rms_px;
   frame->diagnostics.fit_inlier_fraction = fit.inlier_fraction;
+  frame->diagnostics.R_cur_prev = R_curr_prev;
+  frame->diagnostics.rotation_valid = fit.valid;
 
   // a(t-1), Eq. 5: grid points of frame t-2 chained through flow t-2 -> t-1
   // (tracked_) and flow t-1 -> t.

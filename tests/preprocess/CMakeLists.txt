@@ -29,7 +29,7 @@ if(TARGET fw_synth)
     LIBS fwslam_preprocess fwslam_preprocess_testing opencv_imgcodecs opencv_features2d
     LABELS preprocess)
   set_tests_properties(test_preprocess_sequences PROPERTIES
-    FIXTURES_REQUIRED "seq_straight_clean;seq_straight_flap6;seq_straight_flap8;seq_straight_flap10")
+    FIXTURES_REQUIRED "seq_straight_clean;seq_straight_flap6;seq_straight_flap8;seq_straight_flap10;seq_sharp_flap8")
 endif()
 
 if(TARGET fw_stabilize)

@@ -91,8 +91,41 @@ TEST_P(FlappingSequence, FrequencyJitterAndPsnr) {
             << 100.0 * (psnr_after / psnr_before - 1.0) << " %)\n";
 }
 
+// sharp_flap8 is the turning fixture: a 110 deg sharp turn (up to 39 deg/s)
+// under 8 Hz flapping; the path filter must keep the turn and remove the jitter.
 INSTANTIATE_TEST_SUITE_P(Rendered, FlappingSequence,
-                         ::testing::Values("straight_flap6", "straight_flap8", "straight_flap10"));
+                         ::testing::Values("straight_flap6", "straight_flap8", "straight_flap10", "sharp_flap8"));
+
+class InterFrameRotation : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(InterFrameRotation, MatchesGroundTruth) {
+  // The real camera's measured rotation previous -> current frame (the
+  // tracker's rotation prior) against the ground truth R_c_w(t) R_w_c(t-1).
+  const SequenceRun& run = Stabilized(GetParam());
+  ASSERT_EQ(run.frames.size(), run.seq.image_paths.size());
+  EXPECT_FALSE(run.frames[0].diagnostics.rotation_valid);
+  EXPECT_TRUE(run.frames[0].diagnostics.R_cur_prev.isApprox(Mat3::Identity()));
+  double sum_error = 0.0, sum_rotation = 0.0, worst = 0.0;
+  int valid = 0;
+  for (size_t i = 1; i < run.frames.size(); ++i) {
+    const StabilizerDiagnostics& d = run.frames[i].diagnostics;
+    if (!d.rotation_valid) continue;
+    ++valid;
+    const Mat3 R_cur_prev_true = run.seq.T_w_c[i].linear().transpose() * run.seq.T_w_c[i - 1].linear();
+    const double error = testing::AngleDeg(d.R_cur_prev, R_cur_prev_true);
+    sum_error += error * error;
+    sum_rotation += std::pow(testing::AngleDeg(R_cur_prev_true, Mat3::Identity()), 2);
+    worst = std::max(worst, error);
+  }
+  const double rms_error = std::sqrt(sum_error / valid), rms_rotation = std::sqrt(sum_rotation / valid);
+  std::cout << GetParam() << ": inter-frame rotation RMS " << rms_rotation << " deg, error RMS " << rms_error
+            << " deg, worst " << worst << " deg, " << valid << " valid fits\n";
+  EXPECT_EQ(valid, static_cast<int>(run.frames.size()) - 1);
+  EXPECT_LT(rms_error, 0.1 * rms_rotation);
+  EXPECT_LT(worst, 0.2 * rms_rotation);
+}
+
+INSTANTIATE_TEST_SUITE_P(Rendered, InterFrameRotation, ::testing::Values("straight_flap8", "sharp_flap8"));
 
 TEST(RenderedClean, NoFlappingAndNearZeroCorrection) {
   const SequenceRun& run = Stabilized("straight_clean");

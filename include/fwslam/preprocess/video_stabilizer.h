@@ -78,6 +78,13 @@ struct StabilizerDiagnostics {
   Vec3 correction_rad = Vec3::Zero();///< Axis-angle of R_virtual_real, radians.
   double fit_rms_px = 0.0;           ///< Rotation fit residual, pixels.
   double fit_inlier_fraction = 0.0;
+  /// The REAL camera's rotation from the previous frame to this one, from the
+  /// robust flow fit (p_cur = R_cur_prev * p_prev for a point in camera
+  /// coordinates); identity for the first frame or a failed fit. A rotation
+  /// prior for the tracker. Translation-induced flow biases it: 0.2 deg RMS
+  /// error for 3.2 deg RMS rotations on the 8 m/s, 25 m fixtures.
+  Mat3 R_cur_prev = Mat3::Identity();
+  bool rotation_valid = false;       ///< R_cur_prev comes from a successful fit.
 };
 
 struct StabilizedFrame {
