@@ -39,14 +39,15 @@
 namespace fwslam {
 
 struct StabilizerConfig {
-  int flow_width_px = 320;          ///< Width of the downscaled grey image the flow runs on, pixels.
+  int flow_width_px = 160;          ///< Width of the downscaled grey image the flow runs on, pixels
+                                    ///< (160: same accuracy as 320 on the fixtures at a quarter of the cost).
   // Farneback parameters (cv::calcOpticalFlowFarneback), at the flow resolution.
   double flow_pyramid_scale = 0.5;  ///< Scale between pyramid levels.
   bool flow_normalize_exposure = true; ///< Normalise each flow image's mean and std (exposure changes).
   bool flow_global_init = true;     ///< Start Farneback from a phase-correlation global shift.
-  int flow_levels = 3;              ///< Pyramid levels (after the global initialisation).
+  int flow_levels = 2;              ///< Pyramid levels (after the global initialisation).
   int flow_window_px = 15;          ///< Averaging window, pixels.
-  int flow_iterations = 3;          ///< Iterations per level.
+  int flow_iterations = 2;          ///< Iterations per level (2 and 3 give the same fixture accuracy).
   int flow_poly_n = 5;              ///< Polynomial expansion neighbourhood, pixels.
   double flow_poly_sigma = 1.1;     ///< Gaussian sigma of the polynomial expansion.
   int grid_cols = 24;               ///< Flow samples across (rotation fit and a(t)).
@@ -77,6 +78,13 @@ struct StabilizerDiagnostics {
   Vec3 correction_rad = Vec3::Zero();///< Axis-angle of R_virtual_real, radians.
   double fit_rms_px = 0.0;           ///< Rotation fit residual, pixels.
   double fit_inlier_fraction = 0.0;
+  /// The REAL camera's rotation from the previous frame to this one, from the
+  /// robust flow fit (p_cur = R_cur_prev * p_prev for a point in camera
+  /// coordinates); identity for the first frame or a failed fit. A rotation
+  /// prior for the tracker. Translation-induced flow biases it: 0.2 deg RMS
+  /// error for 3.2 deg RMS rotations on the 8 m/s, 25 m fixtures.
+  Mat3 R_cur_prev = Mat3::Identity();
+  bool rotation_valid = false;       ///< R_cur_prev comes from a successful fit.
 };
 
 struct StabilizedFrame {
