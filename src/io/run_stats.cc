@@ -68,6 +68,7 @@ void WriteFrame(JsonWriter& json, const RunInfo& info, const TrackedFrame& frame
       .Field("features", frame.num_features)
       .Field("map_matches", frame.num_map_matches)
       .Field("flapping_hz", frame.flapping_hz)
+      .Field("rotation_prior", frame.rotation_prior_used)
       .Field("map_keyframes", frame.map_keyframes)
       .Field("map_points", frame.map_points);
   json.Key("times_ms").BeginObject();

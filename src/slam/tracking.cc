@@ -5,6 +5,7 @@
 #include "fwslam/slam/tracking.h"
 
 #include "fwslam/core/error.h"
+#include "fwslam/slam/stabilizer_rotation.h"
 
 namespace fwslam {
 
@@ -79,6 +80,9 @@ TrackedFrame Tracking::Track(PreprocessedFrame input) {
   Timer timer;
   Frame frame = MakeFrame(input);
   result.times.Add("extract", timer.ElapsedMs());
+  measured_R_cur_last_ = MeasuredRotationFromLastFrame(input);
+  prior_frame_id_ = frame.Id();
+  result.rotation_prior_used = measured_R_cur_last_.has_value();
   result.num_features = static_cast<int>(frame.NumFeatures());
   if (input.diagnostics.flapping.flapping) result.flapping_hz = input.diagnostics.flapping.frequency_hz;
   timer.Restart();
@@ -158,8 +162,19 @@ TrackedFrame Tracking::Track(PreprocessedFrame input) {
 
   if (state_ != TrackingState::kNotInitialized && state_ != TrackingState::kLost && frame.HasPose()) {
     last_frame_ = std::move(frame);
+    last_frame_index_ = tracked ? input.index : -1;
+    last_R_virtual_real_ = input.R_virtual_real;
+  } else {
+    last_frame_index_ = -1;
   }
+  measured_R_cur_last_.reset();
   return result;
+}
+
+std::optional<Mat3> Tracking::MeasuredRotationFromLastFrame(const PreprocessedFrame& input) const {
+  if (!settings_.system.use_stabilizer_rotation_prior || !input.diagnostics.rotation_valid) return std::nullopt;
+  if (!last_frame_ || last_frame_index_ < 0 || last_frame_index_ != input.index - 1) return std::nullopt;
+  return VirtualInterFrameRotation(input.R_virtual_real, input.diagnostics.R_cur_prev, last_R_virtual_real_);
 }
 
 void Tracking::HandleLost(double timestamp) {
@@ -180,6 +195,7 @@ void Tracking::HandleLost(double timestamp) {
   lost_since_ = timestamp;
   initial_frame_.reset();
   last_frame_.reset();
+  last_frame_index_ = -1;
   velocity_.reset();
   reference_keyframe_.reset();
   last_keyframe_.reset();

@@ -20,12 +20,29 @@ int Tracking::OptimizePose(Frame& frame) {
   PoseOptimizationOptions options;
   options.min_inliers = settings_.tracking.min_pose_inliers;
   options.num_threads = 1;  // Six unknowns: threads cost more than they save.
-  return OptimizeFramePose(frame, options);
+  RotationPrior prior;
+  if (measured_R_cur_last_ && frame.Id() == prior_frame_id_ && last_frame_) {
+    prior = RotationPrior::FromInterFrame(*measured_R_cur_last_, last_frame_->T_c_w().rotation(),
+                                          settings_.tracking.pose_sigma_rotation_prior_rad);
+  }
+  return OptimizeFramePose(frame, options, prior);
+}
+
+SE3 Tracking::PredictedMotion() const {
+  SE3 motion = *velocity_;
+  if (!measured_R_cur_last_) return motion;
+  // Keep the velocity's predicted centre (in the last frame's coordinates),
+  // swap in the measured rotation: flapping reverses the pitch rate every
+  // half wing beat, which a constant-velocity rotation cannot follow.
+  const Vec3 centre_in_last = -motion.rotation().transpose() * motion.translation();
+  motion.linear() = *measured_R_cur_last_;
+  motion.translation() = -(*measured_R_cur_last_) * centre_in_last;
+  return motion;
 }
 
 bool Tracking::TrackWithMotionModel(Frame& frame) {
   const TrackingOptions& options = settings_.tracking;
-  frame.SetPose(*velocity_ * last_frame_->T_c_w());
+  frame.SetPose(PredictedMotion() * last_frame_->T_c_w());
   ClearAssociations(frame);
   int matches = matcher_.SearchByProjection(frame, *last_frame_, options.motion_model_radius_px);
   if (matches < options.motion_model_min_matches) {

@@ -112,7 +112,7 @@ TEST_F(MonoFwRun, FullRunTracksAccuratelyAndWritesEveryOutput) {
        "summary.initialization_frame", "summary.fps", "summary.median_ms.total", "frames.0.index",
        "frames.299.index", "frames.200.state", "frames.200.flapping_hz", "frames.200.times_ms.extract",
        "frames.200.features", "frames.200.map_matches", "settings", "vocabulary", "skipped.#",
-       "options.stabilizer", "options.enhancer", "summary.stopped_by"},
+       "options.stabilizer", "options.enhancer", "summary.stopped_by", "frames.200.rotation_prior"},
       run.scratch);
   EXPECT_EQ(v[0], std::to_string(kSequenceFrames));
   EXPECT_EQ(v[1], "0");
@@ -136,6 +136,7 @@ TEST_F(MonoFwRun, FullRunTracksAccuratelyAndWritesEveryOutput) {
   EXPECT_EQ(v[17], "true");
   EXPECT_EQ(v[18], "true");
   EXPECT_EQ(v[19], "null");
+  EXPECT_EQ(v[20], "true") << "the stabilizer's rotation prior on a tracked jittered frame";
 
   const double path_length = JsonNumber(FixtureDir() + "/meta.json", "path_length_m", run.scratch);
   const std::string ate_gt = run.scratch + "/ate_gt.json";

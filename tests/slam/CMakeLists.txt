@@ -16,3 +16,7 @@ set_tests_properties(test_slam_deterministic PROPERTIES FIXTURES_REQUIRED seq_st
 fwslam_add_gtest(test_slam_relocalization SOURCES test_relocalization.cc LIBS fwslam_slam fwslam_io
                  LABELS e2e TIMEOUT 600)
 set_tests_properties(test_slam_relocalization PROPERTIES FIXTURES_REQUIRED "seq_straight_flap8;seq_straight_clean")
+
+fwslam_add_gtest(test_slam_rotation_prior SOURCES test_rotation_prior.cc LIBS fwslam_slam fwslam_io
+                 LABELS e2e TIMEOUT 600)
+set_tests_properties(test_slam_rotation_prior PROPERTIES FIXTURES_REQUIRED seq_straight_flap8)

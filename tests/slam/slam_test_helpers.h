@@ -31,6 +31,7 @@ struct RunOutcome {
   size_t keyframes = 0;
   double median_track_ms = 0.0;    ///< Per frame, preprocess + extract + track.
   double median_mapping_ms = 0.0;  ///< Per keyframe.
+  int rotation_prior_frames = 0;   ///< Tracked frames that used the stabilizer's rotation prior.
 };
 
 inline std::string SequenceDir(const std::string& name) {
@@ -62,6 +63,9 @@ inline RunOutcome RunSequence(const std::string& dir, const SystemSettings& sett
   }
   system.Shutdown();
   outcome.trajectory = system.GetTrajectory();
+  for (const TrackedFrame& frame : system.GetTrackedFrames()) {
+    if (frame.T_c_w && frame.rotation_prior_used) ++outcome.rotation_prior_frames;
+  }
   outcome.first_tracked_index = system.GetTracking().FirstTrackedIndex();
   outcome.initializations = system.GetTracking().NumInitializations();
   outcome.maps = system.GetAtlas().NumMaps();

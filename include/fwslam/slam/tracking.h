@@ -57,6 +57,9 @@ struct TrackedFrame {
   bool relocalized = false;  ///< Tracked by relocalization in this frame.
   int num_features = 0;      ///< ORB keypoints extracted.
   int num_map_matches = 0;   ///< Keypoints matched to map points after the last pose optimization.
+  /// The stabilizer's measured inter-frame rotation served as the motion
+  /// model's rotation and as a prior of the pose optimization.
+  bool rotation_prior_used = false;
   /// Flapping frequency the stabilizer used for this frame (Hz); 0 when it
   /// detected none or is off.
   double flapping_hz = 0.0;
@@ -128,7 +131,15 @@ class Tracking {
   bool TrackReferenceKeyFrameByBoW(Frame& frame);
   bool TrackLocalMap(Frame& frame, double radius_factor);
   /// Motion-only BA on the frame's matches; drops outliers. Returns inliers.
+  /// The current frame gets the stabilizer's rotation prior when there is one.
   int OptimizePose(Frame& frame);
+  /// The virtual camera's rotation from the last frame to `input`, measured by
+  /// the stabilizer, when the setting is on, the fit succeeded and the last
+  /// frame is the previous one and was tracked.
+  std::optional<Mat3> MeasuredRotationFromLastFrame(const PreprocessedFrame& input) const;
+  /// The constant-velocity prediction T_cur_last, with the measured rotation
+  /// in place of the velocity's when there is one (same predicted centre).
+  SE3 PredictedMotion() const;
   void UpdateLocalMap(const Frame& frame);
   bool NeedNewKeyFrame(const Frame& frame) const;
   void CreateNewKeyFrame(Frame& frame);
@@ -171,6 +182,12 @@ class Tracking {
   // Tracking state (caller's thread only).
   std::optional<Frame> last_frame_;
   std::optional<SE3> velocity_;  ///< T_cur_last of the last two tracked frames.
+  int last_frame_index_ = -1;     ///< Input index of last_frame_ when it was tracked; else -1.
+  Mat3 last_R_virtual_real_ = Mat3::Identity();  ///< Stabilizer correction of last_frame_.
+  /// R_cur_last of the virtual camera from the stabilizer (see
+  /// MeasuredRotationFromLastFrame), valid for the frame prior_frame_id_ only.
+  std::optional<Mat3> measured_R_cur_last_;
+  FrameId prior_frame_id_;
   std::shared_ptr<KeyFrame> reference_keyframe_;
   std::shared_ptr<KeyFrame> last_keyframe_;
   double last_keyframe_time_ = 0.0;
