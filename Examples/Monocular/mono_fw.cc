@@ -16,10 +16,12 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <system_error>
 
 #include <opencv2/core/utils/logger.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "fwslam/core/error.h"
 #include "fwslam/core/timer.h"
@@ -48,7 +50,8 @@ constexpr const char* kUsage =
     "  --no-stabilizer  turn the FFT video stabilizer off (the settings' Stabilizer.enable)\n"
     "  --no-enhancer    turn the contrast enhancer off (the settings' Enhancer.enable)\n"
     "  --max-frames N   process only the first N frames\n"
-    "  --save-frames    write the stabilized+enhanced frames ORB saw (not yet supported)\n"
+    "  --save-frames    write the stabilized+enhanced frames into DIR/frames/NNNNNN.png\n"
+    "                   (colour when the input is; NNNNNN is the sequence's frame number)\n"
     "  --quiet          no progress line (it is shown only when stderr is a terminal)\n"
     "\n"
     "Writes DIR/CameraTrajectory.txt (TUM, every tracked frame of the active map, real camera\n"
@@ -208,12 +211,43 @@ class ProgressLine {
   fwslam::Timer last_;
 };
 
-int Run(const Arguments& args) {
-  if (args.save_frames) {
-    throw fwslam::Error(
-        "--save-frames: not yet supported (System does not expose the preprocessed frames; "
-        "fw_stabilize --out DIR writes the stabilized frames)");
+/// --save-frames: writes each preprocessed frame as DIR/frames/NNNNNN.png. A
+/// write failure is reported once and ends the saving, not the run (the SLAM
+/// outputs still matter more than the frames).
+class FrameSaver {
+ public:
+  /// `pushed` maps push order to the sequence's frame numbers.
+  FrameSaver(const fs::path& dir, const std::vector<size_t>& pushed) : dir_(dir), pushed_(pushed) {
+    std::error_code error;
+    fs::create_directories(dir_, error);
+    if (error) fwslam::ThrowInputError(dir_.string(), "cannot create the frames folder (" + error.message() + ")");
   }
+  void operator()(const fwslam::PreprocessedFrame& frame) {
+    if (failed_) return;
+    const size_t index = static_cast<size_t>(frame.index) < pushed_.size() ? pushed_[frame.index] : frame.index;
+    char name[32];
+    std::snprintf(name, sizeof(name), "%06zu.png", index);
+    const std::string path = (dir_ / name).string();
+    bool ok = false;
+    try {
+      ok = cv::imwrite(path, frame.colour.empty() ? frame.grey : frame.colour);
+    } catch (const cv::Exception&) {
+      ok = false;
+    }
+    if (!ok) {
+      failed_ = true;
+      std::cerr << "mono_fw: warning: " << path << ": cannot write the frame; --save-frames stops here\n";
+    }
+  }
+  bool Failed() const { return failed_; }
+
+ private:
+  const fs::path dir_;
+  const std::vector<size_t>& pushed_;
+  bool failed_ = false;
+};
+
+int Run(const Arguments& args) {
   InstallStopHandlers();
   const fwslam::Settings settings = fwslam::LoadSettings(args.settings);
   PrepareOutputFolder(args.out);
@@ -221,6 +255,7 @@ int Run(const Arguments& args) {
   fwslam::SystemSettings system_settings = fwslam::ToSystemSettings(settings);
   system_settings.preprocess.stabilizer_enable &= args.stabilizer;
   system_settings.preprocess.enhancer_enable &= args.enhancer;
+  system_settings.preprocess.keep_colour |= args.save_frames;
 
   fwslam::System system(args.vocabulary, system_settings);
   const std::unique_ptr<fwslam::ImageSequence> sequence =
@@ -237,6 +272,11 @@ int Run(const Arguments& args) {
   info.enhancer = system_settings.preprocess.enhancer_enable;
   info.max_frames = args.max_frames;
   info.sequence_frames = sequence->size();
+  std::optional<FrameSaver> saver;
+  if (args.save_frames) {
+    saver.emplace(fs::path(args.out) / "frames", info.pushed);
+    system.SetPreprocessedFrameObserver([&saver](const fwslam::PreprocessedFrame& frame) { (*saver)(frame); });
+  }
 
   ProgressLine progress(!args.quiet && isatty(STDERR_FILENO) == 1);
   const fwslam::Timer wall;
@@ -254,8 +294,8 @@ int Run(const Arguments& args) {
     } catch (const fwslam::Error& e) {
       throw fwslam::Error(sequence->FrameName(i) + ": " + e.what());
     }
+    info.pushed.push_back(i);  // Before the push: the frame saver looks its number up.
     system.TrackMonocular(image, sequence->timestamp(i));
-    info.pushed.push_back(i);
     progress.Update(i + 1, n, system, wall.ElapsedMs() / kMsPerSecond, i + 1 == n);
   }
   progress.Finish();
@@ -278,7 +318,7 @@ int Run(const Arguments& args) {
   std::cout << "sequence    " << info.sequence << '\n' << fwslam::FormatRunSummary(summary);
   std::cout << "outputs     " << (out / "CameraTrajectory.txt").string() << ' '
             << (out / "KeyFrameTrajectory.txt").string() << ' ' << (out / "MapPoints.ply").string() << ' '
-            << (out / "stats.json").string() << '\n';
+            << (out / "stats.json").string() << (saver ? " " + (out / "frames").string() + "/" : "") << '\n';
   const int signal = stop_signal;
   return signal != 0 ? kExitSignalBase + signal : 0;
 }

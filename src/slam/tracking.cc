@@ -71,6 +71,7 @@ Frame Tracking::MakeFrame(const PreprocessedFrame& input) {
 }
 
 TrackedFrame Tracking::Track(PreprocessedFrame input) {
+  if (observer_) observer_(input);
   TrackedFrame result;
   result.index = input.index;
   result.timestamp = input.timestamp;

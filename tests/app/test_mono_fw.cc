@@ -8,11 +8,14 @@
 //  - SIGINT half-way: exit 130, every output written, a valid TUM trajectory
 //    with fewer poses; SIGTERM early: exit 143, outputs written;
 //  - a corrupt image in the middle: one warning naming it, skipped, counted,
-//    the run succeeds.
+//    the run succeeds; --save-frames writes the other frames as preprocessed.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "app_test_helpers.h"
 #include "fwslam/core/timer.h"
@@ -232,7 +235,7 @@ TEST_F(MonoFwRun, CorruptImageIsReportedAndSkipped) {
   }
   const std::string out = dir + "/out";
   const CommandResult result =
-      RunCommand(MonoFwCommand({VocabularyPath(), settings_, sequence, "--out", out, "--quiet"}), dir);
+      RunCommand(MonoFwCommand({VocabularyPath(), settings_, sequence, "--out", out, "--quiet", "--save-frames"}), dir);
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_EQ(result.err, "mono_fw: warning: " + corrupt_file +
                             ": cannot decode image (corrupt or unsupported format); frame 45 skipped\n");
@@ -254,6 +257,20 @@ TEST_F(MonoFwRun, CorruptImageIsReportedAndSkipped) {
   for (const StampedPose& pose : trajectory) {
     EXPECT_NE(pose.timestamp, stamps[kCorruptIndex]) << "the skipped frame has a pose";
   }
+
+  // --save-frames: one stabilized + enhanced colour frame per decoded frame,
+  // named by the sequence's frame number (the skipped one has none).
+  int saved = 0;
+  for (const auto& entry : fs::directory_iterator(out + "/frames")) saved += entry.path().extension() == ".png";
+  EXPECT_EQ(saved, kCorruptFrames - 1);
+  EXPECT_FALSE(fs::exists(out + "/frames/000045.png"));
+  const cv::Mat raw = cv::imread(FixtureDir() + "/images/000046.png", cv::IMREAD_UNCHANGED);
+  const cv::Mat processed = cv::imread(out + "/frames/000046.png", cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(processed.empty());
+  EXPECT_EQ(processed.size(), raw.size());
+  EXPECT_EQ(processed.channels(), raw.channels());
+  EXPECT_GT(cv::norm(processed, raw, cv::NORM_L1) / static_cast<double>(raw.total() * raw.channels()), 1.0)
+      << "the saved frame is the preprocessed one, not the input";
 }
 
 }  // namespace

@@ -138,11 +138,12 @@ TEST_F(MonoFwInputs, OutputFolderNotWritable) {
               file + ": output path is not a folder");
 }
 
-TEST_F(MonoFwInputs, SaveFramesIsNotYetSupported) {
-  ExpectError({VocabularyPath(), SettingsPath(), sequence_, "--out", dir_ + "/out", "--save-frames"},
-              kExitFailure,
-              "--save-frames: not yet supported (System does not expose the preprocessed frames; "
-              "fw_stabilize --out DIR writes the stabilized frames)");
+TEST_F(MonoFwInputs, SaveFramesFolderCannotBeCreated) {
+  const std::string out = dir_ + "/out";
+  fs::create_directories(out);
+  WriteText(out + "/frames", "a file where the frames folder would go");
+  ExpectError({VocabularyPath(), SettingsPath(), sequence_, "--out", out, "--save-frames"}, kExitFailure,
+              out + "/frames: cannot create the frames folder (Not a directory)");
 }
 
 TEST_F(MonoFwInputs, BadCommandLinePrintsUsage) {

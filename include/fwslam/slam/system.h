@@ -61,6 +61,12 @@ class System {
   void SaveTrajectoryTUM(const std::string& path) const;
   void SaveKeyFrameTrajectoryTUM(const std::string& path) const;
 
+  /// Calls `observer` with every frame that leaves the preprocessing chain
+  /// (the stabilized + enhanced image ORB sees), in the caller's thread.
+  void SetPreprocessedFrameObserver(PreprocessedFrameObserver observer) {
+    tracking_->SetPreprocessedFrameObserver(std::move(observer));
+  }
+
   TrackingState GetTrackingState() const { return tracking_->State(); }
   /// Frames pushed so far.
   int NumFramesPushed() const { return frames_pushed_; }

@@ -25,6 +25,7 @@
 // stabilizer off the raw image is used and keypoints are undistorted through
 // the lens model, so both paths are exact.
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -78,6 +79,11 @@ struct FrameRecord {
   Mat3 R_virtual_real = Mat3::Identity();
 };
 
+/// Sees every frame as it leaves the preprocessing chain, before ORB
+/// extraction (e.g. to save the stabilized + enhanced frames). Runs in the
+/// tracking thread; it must not throw.
+using PreprocessedFrameObserver = std::function<void(const PreprocessedFrame&)>;
+
 class Tracking {
  public:
   /// `local_mapping` must outlive this object. `database` (shared with
@@ -100,6 +106,7 @@ class Tracking {
   /// Index of the first frame tracked after the first initialization (-1 if none).
   int FirstTrackedIndex() const { return first_tracked_index_; }
   const StageStatistics& Statistics() const { return stats_; }
+  void SetPreprocessedFrameObserver(PreprocessedFrameObserver observer) { observer_ = std::move(observer); }
   /// Successful relocalizations so far.
   int NumRelocalizations() const { return num_relocalizations_; }
   /// Times of every relocalization attempt on a frame with features (query =
@@ -157,6 +164,7 @@ class Tracking {
                         double* pnp_ms, double* optimize_ms);
 
   const SystemSettings settings_;
+  PreprocessedFrameObserver observer_;  ///< Empty: none.
   std::shared_ptr<Atlas> atlas_;
   LocalMapping& local_mapping_;
   std::shared_ptr<KeyFrameDatabase> database_;  ///< Null without vocabulary; guarded by its own mutex.
