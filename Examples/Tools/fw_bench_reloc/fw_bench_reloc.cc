@@ -5,7 +5,8 @@
 // mean time of a successful relocalization by stage (query = frame BoW +
 // database candidates + BoW matching, pnp = EPnP RANSAC, optimize =
 // motion-only BA + projection searches, total) and of every attempt
-// (including the failed ones on frames that match no mapped place; featureless black frames are no attempt), the number of
+// (including the failed ones on frames that match no mapped place; featureless
+// black frames are no attempt), the number of
 // relocalizations and how many frames after each gap tracking came back.
 //
 //   fw_synth --preset straight --seconds 10 --flap-hz 7.8:8.2 --seed 13 --out /tmp/flap8
