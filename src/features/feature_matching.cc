@@ -2,46 +2,32 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "fwslam/core/error.h"
+#include "fwslam/core/nearest_two.h"
 #include "fwslam/features/descriptor.h"
 #include "fwslam/geometry/two_view_geometry.h"
 
 namespace fwslam {
 namespace {
 
-// Best and second-best candidate of one query.
-struct BestTwo {
-  int best_index = -1;
-  int best = std::numeric_limits<int>::max();
-  int second = std::numeric_limits<int>::max();
-  void Offer(int index, int distance) {
-    if (distance < best || (distance == best && index < best_index)) {
-      second = best;
-      best = distance;
-      best_index = index;
-    } else if (distance < second) {
-      second = distance;
-    }
-  }
-  bool Passes(int max_distance, float ratio) const {
-    return best_index >= 0 && best <= max_distance && static_cast<float>(best) < ratio * static_cast<float>(second);
-  }
-};
+// The ratio test on one query's nearest two candidates.
+bool Passes(const NearestTwo& c, int max_distance, float ratio) {
+  return c.HasBest() && c.best <= max_distance && static_cast<float>(c.best) < ratio * static_cast<float>(c.second);
+}
 
 // Keeps, for every target, only the query with the lowest distance (ties: lowest
 // query index); then drops matches off the dominant rotation. Returns the
 // surviving query -> target map.
-std::vector<int> ResolveMatches(const std::vector<BestTwo>& candidates, size_t num_targets,
+std::vector<int> ResolveMatches(const std::vector<NearestTwo>& candidates, size_t num_targets,
                                 const std::vector<cv::KeyPoint>& keypoints1,
                                 const std::vector<cv::KeyPoint>& keypoints2, bool check_orientation,
                                 int max_distance, float ratio) {
   std::vector<int> owner(num_targets, -1);
   for (size_t i1 = 0; i1 < candidates.size(); ++i1) {
-    const BestTwo& c = candidates[i1];
-    if (!c.Passes(max_distance, ratio)) continue;
-    int& current = owner[static_cast<size_t>(c.best_index)];
+    const NearestTwo& c = candidates[i1];
+    if (!Passes(c, max_distance, ratio)) continue;
+    int& current = owner[c.best_index];
     if (current < 0 || c.best < candidates[static_cast<size_t>(current)].best) current = static_cast<int>(i1);
   }
   std::vector<int> matches12(candidates.size(), -1);
@@ -155,7 +141,7 @@ int SearchForInitialization(const std::vector<cv::KeyPoint>& keypoints1, const c
   if (search_positions->size() != keypoints1.size())
     throw Error("SearchForInitialization: search_positions must hold one position per keypoint of image 1");
 
-  std::vector<BestTwo> candidates(keypoints1.size());
+  std::vector<NearestTwo> candidates(keypoints1.size());
   std::vector<int> window;
   for (size_t i1 = 0; i1 < keypoints1.size(); ++i1) {
     const int level = keypoints1[i1].octave;
@@ -164,7 +150,7 @@ int SearchForInitialization(const std::vector<cv::KeyPoint>& keypoints1, const c
     grid2.FeaturesInArea(centre.x, centre.y, options.window_radius_px, options.min_level, options.max_level,
                          &window);
     const uint8_t* d1 = descriptors1.ptr<uint8_t>(static_cast<int>(i1));
-    for (int i2 : window) candidates[i1].Offer(i2, DescriptorDistance(d1, descriptors2.ptr<uint8_t>(i2)));
+    for (int i2 : window) candidates[i1].Offer(DescriptorDistance(d1, descriptors2.ptr<uint8_t>(i2)), static_cast<size_t>(i2));
   }
   *matches12 = ResolveMatches(candidates, keypoints2.size(), keypoints1, keypoints2, options.check_orientation,
                               options.max_distance, options.ratio);
@@ -202,7 +188,7 @@ std::vector<std::pair<int, int>> SearchEpipolar(const std::vector<cv::KeyPoint>&
   const bool epipole_finite = std::abs(e2.z()) > 1e-12 * e2.norm();
   const Vec2 epipole = epipole_finite ? Vec2(e2.head<2>() / e2.z()) : Vec2::Zero();
 
-  std::vector<BestTwo> candidates(keypoints1.size());
+  std::vector<NearestTwo> candidates(keypoints1.size());
   std::vector<int> near_line;
   for (size_t i1 = 0; i1 < keypoints1.size(); ++i1) {
     if (!usable1.empty() && !usable1[i1]) continue;
@@ -224,7 +210,7 @@ std::vector<std::pair<int, int>> SearchEpipolar(const std::vector<cv::KeyPoint>&
             options.min_epipole_distance_px * options.min_epipole_distance_px * std::sqrt(level_sigma2[level]);
         if (dx * dx + dy * dy < min_distance2) continue;
       }
-      candidates[i1].Offer(i2, DescriptorDistance(d1, descriptors2.ptr<uint8_t>(i2)));
+      candidates[i1].Offer(DescriptorDistance(d1, descriptors2.ptr<uint8_t>(i2)), static_cast<size_t>(i2));
     }
   }
   const std::vector<int> matches12 =
