@@ -5,6 +5,7 @@
 #include <cstring>
 #include <vector>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "fwslam/core/error.h"
@@ -15,6 +16,8 @@ namespace {
 // small enough for the fixed-point arithmetic below.
 constexpr double kFarOutsidePx = 1e4;
 constexpr double kMinRayDepth = 1e-9;  // Rays at or behind the real camera plane have no pixel.
+// Output rows per remap band: its maps (7 bytes a pixel) stay in the L2 cache.
+constexpr int kWarpBandRows = 16;
 }  // namespace
 
 void VirtualCameraWarperConfig::Check() const {
@@ -31,6 +34,9 @@ VirtualCameraWarper::VirtualCameraWarper(const CameraModel& camera,
   // pixel lies inside a cell.
   grid_cols_ = (camera.width - 1) / config_.grid_step_px + 2;
   grid_rows_ = (camera.height - 1) / config_.grid_step_px + 2;
+  lo_ = static_cast<float>(config_.mask_erosion_px);
+  hi_x_ = static_cast<float>(camera.width - 1 - config_.mask_erosion_px);
+  hi_y_ = static_cast<float>(camera.height - 1 - config_.mask_erosion_px);
 }
 
 void VirtualCameraWarper::GridMaps(const Mat3& R_real_virtual, cv::Mat* grid_x, cv::Mat* grid_y) const {
@@ -54,16 +60,12 @@ void VirtualCameraWarper::GridMaps(const Mat3& R_real_virtual, cv::Mat* grid_x, 
 }
 
 template <typename Store>
-void VirtualCameraWarper::Interpolate(const cv::Mat& grid_x, const cv::Mat& grid_y, cv::Mat* mask,
+void VirtualCameraWarper::Interpolate(const cv::Mat& grid_x, const cv::Mat& grid_y, int v_begin, int v_end,
                                       Store store) const {
-  const int width = camera_->width, height = camera_->height, step = config_.grid_step_px;
-  mask->create(height, width, CV_8U);
-  const float lo = static_cast<float>(config_.mask_erosion_px);
-  const float hi_x = static_cast<float>(width - 1 - config_.mask_erosion_px);
-  const float hi_y = static_cast<float>(height - 1 - config_.mask_erosion_px);
+  const int width = camera_->width, step = config_.grid_step_px;
   const float inv_step = 1.0f / static_cast<float>(step);
   std::vector<float> row_x(grid_cols_), row_y(grid_cols_), xs(width), ys(width);
-  for (int v = 0; v < height; ++v) {
+  for (int v = v_begin; v < v_end; ++v) {
     const int j = v / step;
     const float fy = static_cast<float>(v - j * step) * inv_step;
     const float* gx0 = grid_x.ptr<float>(j);
@@ -74,22 +76,72 @@ void VirtualCameraWarper::Interpolate(const cv::Mat& grid_x, const cv::Mat& grid
       row_x[i] = gx0[i] + fy * (gx1[i] - gx0[i]);
       row_y[i] = gy0[i] + fy * (gy1[i] - gy0[i]);
     }
-    uchar* mk = mask->ptr<uchar>(v);
     for (int u0 = 0, i = 0; u0 < width; u0 += step, ++i) {
-      const int u_end = std::min(width, u0 + step);
+      const int n = std::min(width - u0, step);
       const float x0 = row_x[i], dx = (row_x[i + 1] - row_x[i]) * inv_step;
       const float y0 = row_y[i], dy = (row_y[i + 1] - row_y[i]) * inv_step;
-      for (int u = u0; u < u_end; ++u) {
-        const float t = static_cast<float>(u - u0);
-        const float x = x0 + t * dx, y = y0 + t * dy;
-        xs[u] = x;
-        ys[u] = y;
-        // Erosion in source coordinates: the warp is near-identity, so this is
-        // the warped border pulled in by mask_erosion_px, at no extra pass.
-        mk[u] = (x >= lo && x <= hi_x && y >= lo && y <= hi_y) ? 255 : 0;
+      float* x = xs.data() + u0;
+      float* y = ys.data() + u0;
+      for (int t = 0; t < n; ++t) {
+        x[t] = x0 + static_cast<float>(t) * dx;
+        y[t] = y0 + static_cast<float>(t) * dy;
       }
     }
     store(v, xs.data(), ys.data());
+  }
+}
+
+// Valid-pixel mask of one row of source coordinates. Erosion in source
+// coordinates: the warp is near-identity, so this is the warped border pulled
+// in by mask_erosion_px, at no extra pass.
+void VirtualCameraWarper::MaskRow(const float* xs, const float* ys, uchar* mask) const {
+  for (int u = 0; u < camera_->width; ++u) {
+    mask[u] = (xs[u] >= lo_ && xs[u] <= hi_x_ && ys[u] >= lo_ && ys[u] <= hi_y_) ? 255 : 0;
+  }
+}
+
+// One row of cv::remap's fixed-point map (what cv::convertMaps makes:
+// integer pixel plus a 1/INTER_TAB_SIZE sub-pixel index, quantisation
+// <= 1/64 px) and the same mask as MaskRow, in one SIMD pass.
+void VirtualCameraWarper::FixedPointRow(const float* xs, const float* ys, short* xy, ushort* frac,
+                                        uchar* mask) const {
+  constexpr int kBits = cv::INTER_BITS;
+  constexpr int kLowMask = cv::INTER_TAB_SIZE - 1;
+  constexpr float kScale = static_cast<float>(cv::INTER_TAB_SIZE);
+  const int width = camera_->width;
+  int u = 0;
+#if CV_SIMD
+  constexpr int kLanes = cv::v_float32::nlanes;
+  const cv::v_float32 scale = cv::vx_setall_f32(kScale);
+  const cv::v_float32 lo = cv::vx_setall_f32(lo_), hi_x = cv::vx_setall_f32(hi_x_), hi_y = cv::vx_setall_f32(hi_y_);
+  const cv::v_int32 low_bits = cv::vx_setall_s32(kLowMask);
+  for (; u + 4 * kLanes <= width; u += 4 * kLanes) {
+    cv::v_int16 inside16[2];
+    for (int half = 0; half < 2; ++half) {
+      cv::v_int32 ix[2], iy[2], inside[2];
+      for (int k = 0; k < 2; ++k) {
+        const int o = u + (2 * half + k) * kLanes;
+        const cv::v_float32 x = cv::vx_load(xs + o), y = cv::vx_load(ys + o);
+        ix[k] = cv::v_round(x * scale);
+        iy[k] = cv::v_round(y * scale);
+        inside[k] = cv::v_reinterpret_as_s32((x >= lo) & (x <= hi_x) & (y >= lo) & (y <= hi_y));
+      }
+      const int o = u + 2 * half * kLanes;
+      cv::v_store_interleave(xy + 2 * o, cv::v_pack(ix[0] >> kBits, ix[1] >> kBits),
+                             cv::v_pack(iy[0] >> kBits, iy[1] >> kBits));
+      cv::v_store(frac + o, cv::v_pack_u(((iy[0] & low_bits) << kBits) | (ix[0] & low_bits),
+                                         ((iy[1] & low_bits) << kBits) | (ix[1] & low_bits)));
+      inside16[half] = cv::v_pack(inside[0], inside[1]);  // -1 / 0 saturate to -1 / 0.
+    }
+    cv::v_store(mask + u, cv::v_reinterpret_as_u8(cv::v_pack(inside16[0], inside16[1])));
+  }
+#endif
+  for (; u < width; ++u) {
+    const int ix = cvRound(xs[u] * kScale), iy = cvRound(ys[u] * kScale);
+    xy[2 * u] = static_cast<short>(ix >> kBits);
+    xy[2 * u + 1] = static_cast<short>(iy >> kBits);
+    frac[u] = static_cast<ushort>((iy & kLowMask) * cv::INTER_TAB_SIZE + (ix & kLowMask));
+    mask[u] = (xs[u] >= lo_ && xs[u] <= hi_x_ && ys[u] >= lo_ && ys[u] <= hi_y_) ? 255 : 0;
   }
 }
 
@@ -99,10 +151,12 @@ void VirtualCameraWarper::BuildMaps(const Mat3& R_real_virtual, cv::Mat* map_x, 
   GridMaps(R_real_virtual, &grid_x, &grid_y);
   map_x->create(camera_->height, camera_->width, CV_32F);
   map_y->create(camera_->height, camera_->width, CV_32F);
+  mask->create(camera_->height, camera_->width, CV_8U);
   const size_t row_bytes = sizeof(float) * camera_->width;
-  Interpolate(grid_x, grid_y, mask, [&](int v, const float* xs, const float* ys) {
+  Interpolate(grid_x, grid_y, 0, camera_->height, [&](int v, const float* xs, const float* ys) {
     std::memcpy(map_x->ptr<float>(v), xs, row_bytes);
     std::memcpy(map_y->ptr<float>(v), ys, row_bytes);
+    MaskRow(xs, ys, mask->ptr<uchar>(v));
   });
 }
 
@@ -112,36 +166,34 @@ void VirtualCameraWarper::BuildFixedPointMaps(const Mat3& R_real_virtual, cv::Ma
   GridMaps(R_real_virtual, &grid_x, &grid_y);
   map_xy->create(camera_->height, camera_->width, CV_16SC2);
   map_frac->create(camera_->height, camera_->width, CV_16UC1);
-  // cv::remap's fixed-point format (what cv::convertMaps makes): integer pixel
-  // plus a 1/INTER_TAB_SIZE sub-pixel index; quantisation <= 1/64 px.
-  constexpr int kBits = cv::INTER_BITS;
-  constexpr int kMask = cv::INTER_TAB_SIZE - 1;
-  constexpr float kScale = static_cast<float>(cv::INTER_TAB_SIZE);
-  constexpr float kOffset = 16384.0f;  // > kFarOutsidePx + any image side, a power of two.
-  constexpr int kOffsetFixed = 16384 * cv::INTER_TAB_SIZE;
-  const int width = camera_->width;
-  Interpolate(grid_x, grid_y, mask, [&](int v, const float* xs, const float* ys) {
-    short* xy = map_xy->ptr<short>(v);
-    ushort* frac = map_frac->ptr<ushort>(v);
-    for (int u = 0; u < width; ++u) {
-      // Rounding by truncation after an offset that makes every value positive
-      // (grid values are clamped to +-1e4 px): vectorises, unlike lrint.
-      const int ix = static_cast<int>((xs[u] + kOffset) * kScale + 0.5f) - kOffsetFixed;
-      const int iy = static_cast<int>((ys[u] + kOffset) * kScale + 0.5f) - kOffsetFixed;
-      xy[2 * u] = static_cast<short>(ix >> kBits);
-      xy[2 * u + 1] = static_cast<short>(iy >> kBits);
-      frac[u] = static_cast<ushort>((iy & kMask) * cv::INTER_TAB_SIZE + (ix & kMask));
-    }
+  mask->create(camera_->height, camera_->width, CV_8U);
+  Interpolate(grid_x, grid_y, 0, camera_->height, [&](int v, const float* xs, const float* ys) {
+    FixedPointRow(xs, ys, map_xy->ptr<short>(v), map_frac->ptr<ushort>(v), mask->ptr<uchar>(v));
   });
 }
 
-void VirtualCameraWarper::Warp(const cv::Mat& image, const Mat3& R_real_virtual, cv::Mat* out,
-                               cv::Mat* mask) const {
+void VirtualCameraWarper::Warp(const cv::Mat& image, const Mat3& R_real_virtual, cv::Mat* out, cv::Mat* mask) {
   if (image.cols != camera_->width || image.rows != camera_->height)
     throw Error("VirtualCameraWarper: image size differs from the camera's");
-  cv::Mat map_xy, map_frac;
-  BuildFixedPointMaps(R_real_virtual, &map_xy, &map_frac, mask);
-  cv::remap(image, *out, map_xy, map_frac, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  cv::Mat grid_x, grid_y;
+  GridMaps(R_real_virtual, &grid_x, &grid_y);
+  const int width = camera_->width, height = camera_->height;
+  out->create(height, width, image.type());
+  mask->create(height, width, CV_8U);
+  // Band by band, so the band's maps stay in cache between being written and
+  // read by cv::remap (the full-frame maps are 6 bytes a pixel, 12 MB at 1080p).
+  map_xy_.create(kWarpBandRows, width, CV_16SC2);
+  map_frac_.create(kWarpBandRows, width, CV_16UC1);
+  for (int v0 = 0; v0 < height; v0 += kWarpBandRows) {
+    const int v1 = std::min(height, v0 + kWarpBandRows);
+    Interpolate(grid_x, grid_y, v0, v1, [&](int v, const float* xs, const float* ys) {
+      FixedPointRow(xs, ys, map_xy_.ptr<short>(v - v0), map_frac_.ptr<ushort>(v - v0), mask->ptr<uchar>(v));
+    });
+    const cv::Range band(0, v1 - v0);
+    cv::Mat out_band = out->rowRange(v0, v1);
+    cv::remap(image, out_band, map_xy_.rowRange(band), map_frac_.rowRange(band), cv::INTER_LINEAR,
+              cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  }
 }
 
 }  // namespace fwslam

@@ -34,7 +34,7 @@ const SequenceRun& Stabilized(const std::string& name) {
   SequenceRun run;
   run.seq = testing::LoadRenderedSequence(std::string(FWSLAM_TEST_DATA_DIR) + "/" + name);
   VideoStabilizer stabilizer({}, *run.seq.camera, run.seq.fps);
-  const VirtualCameraWarper undistort(*run.seq.camera, {});
+  VirtualCameraWarper undistort(*run.seq.camera, {});
   for (size_t i = 0; i < run.seq.image_paths.size(); ++i) {
     const cv::Mat image = cv::imread(run.seq.image_paths[i], cv::IMREAD_GRAYSCALE);
     if (image.empty()) throw Error(run.seq.image_paths[i] + ": cannot be read");

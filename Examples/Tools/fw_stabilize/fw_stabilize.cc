@@ -96,7 +96,7 @@ int Run(const Options& options) {
   Preprocessor preprocessor(config, *settings.camera, settings.fps);
   // "Before" is the plainly undistorted input, so the PSNR gain measures the
   // stabilization and not the lens.
-  const VirtualCameraWarper undistort(*settings.camera, config.stabilizer.warp);
+  VirtualCameraWarper undistort(*settings.camera, config.stabilizer.warp);
   StabilizationReport report;
   report.settings_path = options.settings;
   report.sequence_path = options.sequence;

@@ -35,7 +35,9 @@ class VirtualCameraWarper {
   /// Warp uses them: no conversion pass, half the memory traffic.
   void BuildFixedPointMaps(const Mat3& R_real_virtual, cv::Mat* map_xy, cv::Mat* map_frac, cv::Mat* mask) const;
   /// Warps `image` (grey or colour, the real camera's size) into `out`.
-  void Warp(const cv::Mat& image, const Mat3& R_real_virtual, cv::Mat* out, cv::Mat* mask) const;
+  /// Reuses the warper's map buffers (no per-frame allocation and page
+  /// faults), so one warper serves one thread.
+  void Warp(const cv::Mat& image, const Mat3& R_real_virtual, cv::Mat* out, cv::Mat* mask);
 
   const PinholeIntrinsics& Intrinsics() const { return camera_->Intrinsics(); }
 
@@ -43,12 +45,16 @@ class VirtualCameraWarper {
   void GridMaps(const Mat3& R_real_virtual, cv::Mat* grid_x, cv::Mat* grid_y) const;
   /// Bilinear interpolation of the grid maps; store(v, xs, ys) per row.
   template <typename Store>
-  void Interpolate(const cv::Mat& grid_x, const cv::Mat& grid_y, cv::Mat* mask, Store store) const;
+  void Interpolate(const cv::Mat& grid_x, const cv::Mat& grid_y, int v_begin, int v_end, Store store) const;
+  void MaskRow(const float* xs, const float* ys, uchar* mask) const;
+  void FixedPointRow(const float* xs, const float* ys, short* xy, ushort* frac, uchar* mask) const;
 
   std::unique_ptr<CameraModel> camera_;
   VirtualCameraWarperConfig config_;
   int grid_cols_ = 0;
   int grid_rows_ = 0;
+  float lo_ = 0, hi_x_ = 0, hi_y_ = 0;  ///< Valid source coordinates of the mask, pixels.
+  cv::Mat map_xy_, map_frac_;            ///< Warp's map buffers (one band of rows), reused.
 };
 
 }  // namespace fwslam
