@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/ximgproc/edge_filter.hpp>
 
 #include "fwslam/core/error.h"
 
@@ -30,43 +31,13 @@ ContrastEnhancer::ContrastEnhancer(const ContrastEnhancerConfig& config) : confi
   config_.Check();
 }
 
-void ContrastEnhancer::GuidedCoefficients(const cv::Mat& image, int radius, double eps, cv::Mat* kappa_mean,
-                                          cv::Mat* nu_mean) {
-  const cv::Size window(2 * radius + 1, 2 * radius + 1);
-  cv::Mat mean, mean_sq;
-  cv::boxFilter(image, mean, CV_32F, window, cv::Point(-1, -1), true, cv::BORDER_REFLECT);
-  cv::sqrBoxFilter(image, mean_sq, CV_32F, window, cv::Point(-1, -1), true, cv::BORDER_REFLECT);
-  cv::Mat kappa(image.size(), CV_32F), nu(image.size(), CV_32F);
-  const float e = static_cast<float>(eps);
-  for (int v = 0; v < image.rows; ++v) {
-    const float* m = mean.ptr<float>(v);
-    const float* m2 = mean_sq.ptr<float>(v);
-    float* k = kappa.ptr<float>(v);
-    float* n = nu.ptr<float>(v);
-    for (int u = 0; u < image.cols; ++u) {
-      const float variance = std::max(0.0f, m2[u] - m[u] * m[u]);
-      k[u] = variance / (variance + e);  // Self-guided: covariance = variance.
-      n[u] = m[u] - k[u] * m[u];
-    }
-  }
-  cv::boxFilter(kappa, *kappa_mean, CV_32F, window, cv::Point(-1, -1), true, cv::BORDER_REFLECT);
-  cv::boxFilter(nu, *nu_mean, CV_32F, window, cv::Point(-1, -1), true, cv::BORDER_REFLECT);
-}
-
-cv::Mat ContrastEnhancer::EnhanceGrey(const cv::Mat& grey) const {
-  if (grey.empty() || grey.type() != CV_8UC1) throw Error("ContrastEnhancer: expects a non-empty CV_8UC1 image");
+// Low-resolution coefficients of q = A L + B (see the header): L in [0, 1]
+// units (the normalised guide L_NE of Eq. 12), A dimensionless, B grey levels.
+void ContrastEnhancer::Coefficients(const cv::Mat& L, cv::Mat* A, cv::Mat* B) {
   const int s = config_.downscale;
-  cv::Mat small;
-  if (s > 1) {
-    cv::resize(grey, small, cv::Size((grey.cols + s - 1) / s, (grey.rows + s - 1) / s), 0, 0, cv::INTER_AREA);
-  } else {
-    small = grey;
-  }
-  // Work in [0, 1] units (the normalised guide L_NE of Eq. 12).
-  cv::Mat L;
-  small.convertTo(L, CV_32F, 1.0 / 255.0);
   const int block = std::max(3, config_.block_size_px / s) | 1;
-  cv::Mat mean, mean_sq;
+  cv::Mat& mean = scratch_.mean;
+  cv::Mat& mean_sq = scratch_.mean_sq;
   cv::boxFilter(L, mean, CV_32F, cv::Size(block, block), cv::Point(-1, -1), true, cv::BORDER_REFLECT);  // Eq. 9
   cv::sqrBoxFilter(L, mean_sq, CV_32F, cv::Size(block, block), cv::Point(-1, -1), true, cv::BORDER_REFLECT);
   cv::Scalar global_mean, global_std;
@@ -76,98 +47,121 @@ cv::Mat ContrastEnhancer::EnhanceGrey(const cv::Mat& grey) const {
   const float min_local = static_cast<float>(config_.min_local_std / 255.0);
   const float beta = static_cast<float>(config_.beta);
   const float sigmas = static_cast<float>(config_.headroom_sigmas);
+  const float eps = static_cast<float>(config_.guided_eps);
+  const int radius = config_.guided_radius_px > 0 ? std::max(1, (config_.guided_radius_px + s / 2) / s) : 0;
   // Global lift of the block means toward mean_target (brightens dark frames
   // so their amplified detail has room below; 0 = Eq. 11 as printed).
   const float lift = static_cast<float>(config_.mean_lift * (config_.mean_target / 255.0 - global_mean[0]));
-  cv::Mat alpha(L.size(), CV_32F), lifted(L.size(), CV_32F), enhanced(L.size(), CV_32F);
+  cv::Mat& enhanced = scratch_.enhanced;
+  enhanced.create(L.size(), CV_32F);
+  A->create(L.size(), CV_32F);
   for (int v = 0; v < L.rows; ++v) {
     const float* l = L.ptr<float>(v);
     const float* m = mean.ptr<float>(v);
     const float* m2 = mean_sq.ptr<float>(v);
-    float* a = alpha.ptr<float>(v);
-    float* ml = lifted.ptr<float>(v);
+    float* a = A->ptr<float>(v);
     float* e = enhanced.ptr<float>(v);
     for (int u = 0; u < L.cols; ++u) {
       const float variance = std::max(0.0f, m2[u] - m[u] * m[u]);  // Eq. 10
       const float local_std = std::max(std::sqrt(variance), min_local);
-      ml[u] = std::clamp(m[u] + lift, 0.0f, 1.0f);
+      const float lifted = std::clamp(m[u] + lift, 0.0f, 1.0f);
       // Headroom: headroom_sigmas local stds, amplified, must stay in [0, 1].
-      const float headroom = std::min(ml[u], 1.0f - ml[u]) / (sigmas * local_std);
-      a[u] = std::clamp(std::min(reference / local_std, headroom), 1.0f, beta);  // Eq. 11 cutoff
-      e[u] = std::clamp(ml[u] + a[u] * (l[u] - m[u]), 0.0f, 1.0f);                // Eq. 11
+      const float headroom = std::min(lifted, 1.0f - lifted) / (sigmas * local_std);
+      const float alpha = std::clamp(std::min(reference / local_std, headroom), 1.0f, beta);  // Eq. 11 cutoff
+      e[u] = std::clamp(lifted + alpha * (l[u] - m[u]), 0.0f, 1.0f);                          // Eq. 11
+      // The guided filter's edge gate kappa = var / (var + eps) (Eq. 12) on
+      // the block variance of the enhanced image: the share of the detail
+      // finer than the low resolution that is kept (edges ~1, flat noise ~0).
+      const float enhanced_variance = alpha * alpha * variance;
+      a[u] = radius > 0 ? alpha * enhanced_variance / (enhanced_variance + eps) : alpha;
     }
   }
-  // Affine coefficients A, B of q = A L + B (see the header).
-  cv::Mat A(L.size(), CV_32F), B(L.size(), CV_32F);
-  const int radius = config_.guided_radius_px > 0 ? std::max(1, (config_.guided_radius_px + s / 2) / s) : 0;
-  cv::Mat kappa, nu;
-  if (radius > 0) GuidedCoefficients(enhanced, radius, config_.guided_eps, &kappa, &nu);
-  for (int v = 0; v < L.rows; ++v) {
-    const float* m = mean.ptr<float>(v);
-    const float* ml = lifted.ptr<float>(v);
-    const float* a = alpha.ptr<float>(v);
-    const float* k = radius > 0 ? kappa.ptr<float>(v) : nullptr;
-    const float* n = radius > 0 ? nu.ptr<float>(v) : nullptr;
-    float* pa = A.ptr<float>(v);
-    float* pb = B.ptr<float>(v);
-    for (int u = 0; u < L.cols; ++u) {
-      const float kk = k ? k[u] : 1.0f, nn = n ? n[u] : 0.0f;
-      // In grey levels: q = A * L_8bit + B_8bit.
-      pa[u] = kk * a[u];
-      pb[u] = 255.0f * (kk * (ml[u] - a[u] * m[u]) + nn);
-    }
+  // Eq. 12 on the low-resolution image, self-guided.
+  cv::Mat filtered = enhanced;
+  if (radius > 0) {
+    cv::ximgproc::guidedFilter(enhanced, enhanced, scratch_.filtered, radius, config_.guided_eps);
+    filtered = scratch_.filtered;
   }
-  // q = A L + B at full resolution, A and B interpolated bilinearly on the
-  // fly (the centres of the INTER_AREA cells: low-res coordinate (u + 0.5)/s - 0.5).
-  cv::Mat out(grey.size(), CV_8U);
-  const int cols = L.cols;
-  std::vector<float> row_a(grey.cols), row_b(grey.cols), mix_a(cols), mix_b(cols);
-  std::vector<int> column(grey.cols);
-  std::vector<float> column_frac(grey.cols);
-  for (int u = 0; u < grey.cols; ++u) {
-    const float x = std::clamp((u + 0.5f) / s - 0.5f, 0.0f, static_cast<float>(cols - 1));
-    column[u] = std::min(static_cast<int>(x), std::max(0, cols - 2));
-    column_frac[u] = cols > 1 ? x - column[u] : 0.0f;
+  // B so that q reproduces the filtered image at the low-resolution samples.
+  cv::multiply(*A, L, *B);
+  cv::subtract(filtered, *B, *B);
+  *B *= 255.0;
+}
+
+// One output row: q = a L + b with a, b interpolated between two rows of the
+// horizontally upsampled coefficients, rounded and saturated to 8 bits.
+void ContrastEnhancer::AffineRow(const float* a0, const float* a1, const float* b0, const float* b1, float fy,
+                                 const uchar* l, uchar* out, int width) {
+  int u = 0;
+#if CV_SIMD
+  constexpr int kLanes = cv::v_float32::nlanes;
+  const cv::v_float32 wy = cv::vx_setall_f32(fy);
+  for (; u + 4 * kLanes <= width; u += 4 * kLanes) {
+    cv::v_uint16 l16[2];
+    cv::v_expand(cv::vx_load(l + u), l16[0], l16[1]);
+    cv::v_int32 q[4];
+    for (int k = 0; k < 4; ++k) {
+      cv::v_uint32 l32[2];
+      cv::v_expand(l16[k / 2], l32[0], l32[1]);
+      const cv::v_float32 grey = cv::v_cvt_f32(cv::v_reinterpret_as_s32(l32[k % 2]));
+      const int o = u + k * kLanes;
+      const cv::v_float32 a_lo = cv::vx_load(a0 + o), b_lo = cv::vx_load(b0 + o);
+      const cv::v_float32 a = cv::v_fma(wy, cv::vx_load(a1 + o) - a_lo, a_lo);
+      const cv::v_float32 b = cv::v_fma(wy, cv::vx_load(b1 + o) - b_lo, b_lo);
+      q[k] = cv::v_round(cv::v_fma(a, grey, b));
+    }
+    cv::v_store(out + u, cv::v_pack_u(cv::v_pack(q[0], q[1]), cv::v_pack(q[2], q[3])));
   }
-  for (int v = 0; v < grey.rows; ++v) {
-    const float y = std::clamp((v + 0.5f) / s - 0.5f, 0.0f, static_cast<float>(L.rows - 1));
-    const int j = std::min(static_cast<int>(y), std::max(0, L.rows - 2));
-    const int j1 = std::min(j + 1, L.rows - 1);
-    const float fy = y - j;
-    const float* a0 = A.ptr<float>(j);
-    const float* a1 = A.ptr<float>(j1);
-    const float* b0 = B.ptr<float>(j);
-    const float* b1 = B.ptr<float>(j1);
-    for (int i = 0; i < cols; ++i) {
-      mix_a[i] = a0[i] + fy * (a1[i] - a0[i]);
-      mix_b[i] = b0[i] + fy * (b1[i] - b0[i]);
-    }
-    for (int u = 0; u < grey.cols; ++u) {
-      const int i = column[u];
-      const int i1 = std::min(i + 1, cols - 1);
-      const float fx = column_frac[u];
-      row_a[u] = mix_a[i] + fx * (mix_a[i1] - mix_a[i]);
-      row_b[u] = mix_b[i] + fx * (mix_b[i1] - mix_b[i]);
-    }
-    const uchar* l = grey.ptr<uchar>(v);
-    uchar* o = out.ptr<uchar>(v);
-    for (int u = 0; u < grey.cols; ++u) {
-      const float q = row_a[u] * static_cast<float>(l[u]) + row_b[u] + 0.5f;
-      o[u] = static_cast<uchar>(std::min(std::max(q, 0.0f), 255.0f));
-    }
+#endif
+  for (; u < width; ++u) {
+    const float a = a0[u] + fy * (a1[u] - a0[u]), b = b0[u] + fy * (b1[u] - b0[u]);
+    out[u] = cv::saturate_cast<uchar>(a * static_cast<float>(l[u]) + b);
   }
+}
+
+cv::Mat ContrastEnhancer::EnhanceGrey(const cv::Mat& grey) {
+  cv::Mat out;
+  EnhanceGrey(grey, &out);
   return out;
 }
 
-void ContrastEnhancer::EnhanceLab(cv::Mat* lab) const {
+void ContrastEnhancer::EnhanceGrey(const cv::Mat& grey, cv::Mat* out) {
+  if (grey.empty() || grey.type() != CV_8UC1) throw Error("ContrastEnhancer: expects a non-empty CV_8UC1 image");
+  const int s = config_.downscale;
+  Scratch& k = scratch_;
+  cv::Mat small = grey;
+  if (s > 1) {
+    cv::resize(grey, k.small, cv::Size((grey.cols + s - 1) / s, (grey.rows + s - 1) / s), 0, 0, cv::INTER_AREA);
+    small = k.small;
+  }
+  small.convertTo(k.L, CV_32F, 1.0 / 255.0);
+  Coefficients(k.L, &k.A, &k.B);
+  // Back to full resolution: INTER_LINEAR places the low-resolution samples at
+  // the centres of the INTER_AREA cells; horizontally once per low-resolution
+  // row here, vertically on the fly per output row.
+  cv::resize(k.A, k.wide_a, cv::Size(grey.cols, k.A.rows), 0, 0, cv::INTER_LINEAR);
+  cv::resize(k.B, k.wide_b, cv::Size(grey.cols, k.B.rows), 0, 0, cv::INTER_LINEAR);
+  out->create(grey.size(), CV_8U);
+  const int rows = k.A.rows;
+  const float scale_y = static_cast<float>(rows) / static_cast<float>(grey.rows);
+  for (int v = 0; v < grey.rows; ++v) {
+    const float y = std::clamp((v + 0.5f) * scale_y - 0.5f, 0.0f, static_cast<float>(rows - 1));
+    const int j = std::min(static_cast<int>(y), std::max(0, rows - 2));
+    const int j1 = std::min(j + 1, rows - 1);
+    AffineRow(k.wide_a.ptr<float>(j), k.wide_a.ptr<float>(j1), k.wide_b.ptr<float>(j), k.wide_b.ptr<float>(j1),
+              y - j, grey.ptr<uchar>(v), out->ptr<uchar>(v), grey.cols);
+  }
+}
+
+void ContrastEnhancer::EnhanceLab(cv::Mat* lab) {
   if (lab->empty() || lab->type() != CV_8UC3) throw Error("ContrastEnhancer: expects a CV_8UC3 Lab image");
   cv::Mat L;
   cv::extractChannel(*lab, L, 0);
-  const cv::Mat enhanced = EnhanceGrey(L);
-  cv::insertChannel(enhanced, *lab, 0);
+  EnhanceGrey(L, &L);
+  cv::insertChannel(L, *lab, 0);
 }
 
-cv::Mat ContrastEnhancer::EnhanceColour(const cv::Mat& bgr) const {
+cv::Mat ContrastEnhancer::EnhanceColour(const cv::Mat& bgr) {
   if (bgr.empty() || bgr.type() != CV_8UC3) throw Error("ContrastEnhancer: expects a CV_8UC3 BGR image");
   cv::Mat lab;
   cv::cvtColor(bgr, lab, cv::COLOR_BGR2Lab);

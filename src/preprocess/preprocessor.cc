@@ -46,7 +46,7 @@ std::vector<PreprocessedFrame> Preprocessor::Flush() {
   return out;
 }
 
-PreprocessedFrame Preprocessor::Finish(StabilizedFrame frame) const {
+PreprocessedFrame Preprocessor::Finish(StabilizedFrame frame) {
   PreprocessedFrame out;
   out.index = frame.index;
   out.timestamp = frame.timestamp;

@@ -67,24 +67,31 @@ TEST(ContrastEnhancer, NormalFrameNoClippingBlowUp) {
   EXPECT_GE(Corners(enhanced).cells, Corners(texture).cells);
 }
 
-TEST(ContrastEnhancer, GuidedCoefficientsMatchOpenCVGuidedFilter) {
-  cv::Mat image;
-  testing::MakeTexture(cv::Size(320, 200), 23).convertTo(image, CV_32F, 1.0 / 255.0);
-  cv::Mat noise(image.size(), CV_32F);
-  cv::RNG(3).fill(noise, cv::RNG::NORMAL, 0, 0.02);
-  image += noise;
-  constexpr int kRadius = 3;
-  constexpr double kEps = 1e-3;
-  cv::Mat kappa, nu;
-  ContrastEnhancer::GuidedCoefficients(image, kRadius, kEps, &kappa, &nu);
-  const cv::Mat ours = kappa.mul(image) + nu;
-  cv::Mat reference;
-  cv::ximgproc::guidedFilter(image, image, reference, kRadius, kEps);
-  // Compare away from the border (the border extrapolation may differ).
-  const cv::Rect inner(2 * kRadius + 1, 2 * kRadius + 1, image.cols - 4 * kRadius - 2, image.rows - 4 * kRadius - 2);
+TEST(ContrastEnhancer, AtFullResolutionIsOpenCVGuidedFilterOfTheEnhancedImage) {
+  // At downscale 1 the enhancement is exactly Eq. 12 (cv::ximgproc::guidedFilter,
+  // self-guided) applied to the Eq. 11 image (the enhancer without the filter).
+  const cv::Mat dark = Dark(testing::MakeTexture(cv::Size(320, 200), 23), 0.3, 20.0, 3);
+  ContrastEnhancerConfig config;
+  config.downscale = 1;
+  config.guided_radius_px = 0;
+  const cv::Mat plain = ContrastEnhancer(config).EnhanceGrey(dark);
+  cv::Mat enhanced;
+  plain.convertTo(enhanced, CV_32F, 1.0 / 255.0);
+  config.guided_radius_px = 3;
+  const cv::Mat ours = ContrastEnhancer(config).EnhanceGrey(dark);
+  cv::Mat filtered, reference;
+  cv::ximgproc::guidedFilter(enhanced, enhanced, filtered, config.guided_radius_px, config.guided_eps);
+  filtered.convertTo(reference, CV_8U, 255.0);
+  // The reference filters the 8-bit rounded Eq. 11 image, ours the exact one.
+  cv::Mat diff;
+  cv::absdiff(ours, reference, diff);
   double max_diff = 0.0;
-  cv::minMaxLoc(cv::abs(ours(inner) - reference(inner)), nullptr, &max_diff);
-  EXPECT_LT(max_diff, 1e-3);
+  cv::minMaxLoc(diff, nullptr, &max_diff);
+  EXPECT_LE(max_diff, 2.0);
+  EXPECT_LT(cv::mean(diff)[0], 0.3);
+  // And the filter does something: it smooths the amplified noise.
+  cv::absdiff(ours, plain, diff);
+  EXPECT_GT(cv::mean(diff)[0], 0.5);
 }
 
 TEST(ContrastEnhancer, ColourEnhancesLightnessOnly) {

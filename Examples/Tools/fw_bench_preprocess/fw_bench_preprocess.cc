@@ -130,20 +130,28 @@ void Bench(int width, int height, const Options& options) {
   //    enhancer and the colour path alone. flow = stabilizer - remap - fit - fft.
   fwslam::VideoStabilizer stabilizer(config.stabilizer, camera, 30.0);
   fwslam::VirtualCameraWarper warper(camera, config.stabilizer.warp);
-  const fwslam::ContrastEnhancer enhancer(config.enhancer);
+  fwslam::ContrastEnhancer enhancer(config.enhancer);
   const fwslam::ColorBalance balance(config.color_balance);
   std::vector<double> stabilizer_cpu, remap_cpu, enhance_cpu, colour_cpu;
   const fwslam::Mat3 R_real_virtual = fwslam::ExpSO3(fwslam::Vec3(0.02, -0.01, 0.005));
+  // The outputs are reused across frames, so the figures are the stages' own
+  // work: a fresh 1080p buffer per call costs its page faults (tens of
+  // microseconds each on a virtual machine), which glibc may or may not
+  // avoid by reusing freed memory; the chain figure shows what they cost.
+  cv::Mat warped, mask, grey, enhanced;
   for (int i = 0; i < options.frames; ++i) {
     std::optional<fwslam::StabilizedFrame> out;
     const double push_ms = CpuMs([&] { out = stabilizer.Push(i / 30.0, frames[i]); });
     if (!measured(i)) continue;
     stabilizer_cpu.push_back(push_ms);
-    cv::Mat warped, mask, grey = frames[i];
     remap_cpu.push_back(CpuMs([&] { warper.Warp(frames[i], R_real_virtual, &warped, &mask); }));
     enhance_cpu.push_back(CpuMs([&] {
-      if (grey.channels() == 3) cv::cvtColor(frames[i], grey, cv::COLOR_BGR2GRAY);
-      cv::Mat enhanced = enhancer.EnhanceGrey(grey);
+      if (frames[i].channels() == 3) {
+        cv::cvtColor(frames[i], grey, cv::COLOR_BGR2GRAY);
+      } else {
+        grey = frames[i];
+      }
+      enhancer.EnhanceGrey(grey, &enhanced);
     }));
     if (options.colour) {
       colour_cpu.push_back(CpuMs([&] {

@@ -15,14 +15,19 @@
 // q = kappa * L_NE + nu with the enhanced image normalised to [0, 1] as its own
 // guide, removes the amplified noise while keeping edges.
 //
-// Speed (the front-end budget is ~10 ms per 1080p frame): u_B, alpha, kappa
-// and nu all vary slowly, so they are computed on the image downscaled by
-// `downscale` and interpolated back, as in He & Sun's fast guided filter.
-// Composed, the whole enhancement is then a per-pixel affine map of the input
-// with smooth coefficients, q = A(x) L + B(x), A = kappa alpha,
-// B = kappa (u'_B - alpha u_B) + nu: bilinear interpolation and one pass at full
-// resolution, interpolated row by row. At downscale 1 the guided filter equals
-// cv::ximgproc::guidedFilter (tested).
+// Speed (the front-end budget is ~10 ms per 1080p frame): u_B, alpha and the
+// guided filter all work on the image downscaled by `downscale`; the filter
+// is cv::ximgproc::guidedFilter (radius guided_radius_px / downscale). The
+// result is carried back to full resolution as a per-pixel affine map of the
+// input with smooth coefficients, q = A(x) L + B(x), as in He & Sun's fast
+// guided filter: A = alpha kappa, kappa = var_E / (var_E + eps) the filter's
+// edge gate on the block variance of the enhanced image (the share of the
+// detail finer than the low resolution that is kept: ~1 on edges and texture,
+// ~0 on flat noise), and B such that q equals the filtered image at the
+// low-resolution samples. A and B are interpolated bilinearly (horizontally
+// once per low-resolution row, vertically per output row) in one SIMD pass
+// at full resolution. At downscale 1, q is cv::ximgproc::guidedFilter of the
+// Eq. 11 image exactly.
 // Grey images directly; colour through the L channel of CIELAB.
 
 #include <opencv2/core.hpp>
@@ -47,21 +52,32 @@ struct ContrastEnhancerConfig {
 class ContrastEnhancer {
  public:
   explicit ContrastEnhancer(const ContrastEnhancerConfig& config);
-  /// CV_8UC1 in, CV_8UC1 out.
-  cv::Mat EnhanceGrey(const cv::Mat& grey) const;
-  /// CV_8UC3 BGR in and out; enhances the CIELAB L channel only.
-  cv::Mat EnhanceColour(const cv::Mat& bgr) const;
-  /// Enhances the L plane of an 8-bit CIELAB image in place.
-  void EnhanceLab(cv::Mat* lab) const;
+  // The enhancer keeps its working images between calls (no per-frame
+  // allocation: on this class of machine a fresh 1080p buffer costs more in
+  // page faults than the enhancement), so one enhancer serves one thread.
 
-  /// Eq. 12 coefficients of the self-guided filter of a CV_32F image: the
-  /// window means of kappa and nu (radius in pixels of `image`), so that the
-  /// filtered image is kappa_mean * image + nu_mean.
-  static void GuidedCoefficients(const cv::Mat& image, int radius, double eps, cv::Mat* kappa_mean,
-                                 cv::Mat* nu_mean);
+  /// CV_8UC1 in, CV_8UC1 out.
+  cv::Mat EnhanceGrey(const cv::Mat& grey);
+  /// The same into `out` (reallocated only when its size or type differs;
+  /// may be `grey` itself).
+  void EnhanceGrey(const cv::Mat& grey, cv::Mat* out);
+  /// CV_8UC3 BGR in and out; enhances the CIELAB L channel only.
+  cv::Mat EnhanceColour(const cv::Mat& bgr);
+  /// Enhances the L plane of an 8-bit CIELAB image in place.
+  void EnhanceLab(cv::Mat* lab);
 
  private:
+  /// A (dimensionless) and B (grey levels) of q = A L + B from the
+  /// low-resolution image L in [0, 1] units.
+  void Coefficients(const cv::Mat& L, cv::Mat* A, cv::Mat* B);
+  static void AffineRow(const float* a0, const float* a1, const float* b0, const float* b1, float fy,
+                        const uchar* l, uchar* out, int width);
+
   ContrastEnhancerConfig config_;
+  struct Scratch {
+    cv::Mat small, L, mean, mean_sq, enhanced, filtered, A, B;  ///< Low resolution.
+    cv::Mat wide_a, wide_b;  ///< A, B upsampled horizontally (full width, low-resolution rows).
+  } scratch_;
 };
 
 }  // namespace fwslam

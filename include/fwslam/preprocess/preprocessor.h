@@ -58,7 +58,7 @@ class Preprocessor {
   const PreprocessorConfig& Config() const { return config_; }
 
  private:
-  PreprocessedFrame Finish(StabilizedFrame frame) const;
+  PreprocessedFrame Finish(StabilizedFrame frame);
 
   PreprocessorConfig config_;
   std::unique_ptr<VideoStabilizer> stabilizer_;  ///< Null when disabled.
