@@ -155,5 +155,29 @@ TEST(VirtualCameraWarper, CoarseMapsMatchExactMaps) {
   }
 }
 
+TEST(VirtualCameraWarper, GreyWarpEqualsOpenCVRemap) {
+  // Warp remaps band by band with reused map buffers: the result is one
+  // cv::remap (INTER_LINEAR, constant-0 border) of the whole frame on the
+  // fixed-point maps, exactly, borders and band seams included, grey and colour.
+  const auto camera = testing::TestCamera(640, 360);
+  VirtualCameraWarper warper(camera, {});
+  const Mat3 R_real_virtual = ExpSO3(Vec3(3.0, -1.5, 2.0) * kDeg);
+  cv::Mat grey(camera.height, camera.width, CV_8U);
+  cv::RNG(7).fill(grey, cv::RNG::UNIFORM, 0, 256);
+  cv::Mat warped, mask, map_xy, map_frac, mask_fixed, reference;
+  warper.Warp(grey, R_real_virtual, &warped, &mask);
+  warper.BuildFixedPointMaps(R_real_virtual, &map_xy, &map_frac, &mask_fixed);
+  cv::remap(grey, reference, map_xy, map_frac, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  EXPECT_EQ(cv::countNonZero(warped != reference), 0);
+  EXPECT_EQ(cv::countNonZero(mask != mask_fixed), 0);
+  // Some output pixels read across the border (partly outside the image).
+  EXPECT_GT(cv::countNonZero((mask == 0) & (reference > 0)), 100);
+  cv::Mat colour, colour_reference;
+  cv::cvtColor(grey, colour, cv::COLOR_GRAY2BGR);
+  warper.Warp(colour, R_real_virtual, &warped, &mask);
+  cv::remap(colour, colour_reference, map_xy, map_frac, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  EXPECT_EQ(cv::norm(warped, colour_reference, cv::NORM_INF), 0.0);
+}
+
 }  // namespace
 }  // namespace fwslam
