@@ -28,12 +28,14 @@
 #   --seconds S flight duration in paper mode (default 15; --full: Table II).
 #   --flights   a subset, e.g. FW-01,FW-04 (bar: straight,circle,
 #               straight-jitter,circle-jitter).
-# Builds fw_synth, fw_stabilize, fw_run_slam and fw_geodetic in
-# ${FWSLAM_BUILD_DIR:-build} if needed. Python: /usr/bin/python3.
+# Builds mono_fw, fw_synth, fw_stabilize and fw_geodetic in
+# ${FWSLAM_BUILD_DIR:-build} if needed; mono_fw loads Vocabulary/fw_orb_vocab.bin.
+# Python: /usr/bin/python3.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FWSLAM_BUILD_DIR:-$root/build}"
 bin="$build/bin"
+vocabulary="$root/Vocabulary/fw_orb_vocab.bin"
 python=/usr/bin/python3
 usage="usage: scripts/run_benchmark.sh [--full | --orbslam3-bar] [--out DIR] [--seconds S] [--flights A,B,...]"
 
@@ -61,7 +63,7 @@ fi
 if [[ ! -f "$build/build.ninja" && ! -f "$build/Makefile" ]]; then
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
 fi
-cmake --build "$build" --target fw_synth fw_stabilize fw_run_slam fw_geodetic -j2 > /dev/null
+cmake --build "$build" --target mono_fw fw_synth fw_stabilize fw_geodetic -j2 > /dev/null
 
 keep=1
 if [[ -z "$out" ]]; then
@@ -83,23 +85,25 @@ set_key() {
 }
 
 # run_slam SEQUENCE SETTINGS DIR MODE: the one place that runs the SLAM system
-# (MODE none = no preprocessing, stab = stabilizer only, full = stabilizer +
-# enhancer). Leaves DIR/run.log (the summary benchmark.py reads) and
-# DIR/CameraTrajectory.txt (and DIR/time.txt). fw_run_slam stands in for mono_fw until it lands.
+# (mono_fw; MODE none = no preprocessing, stab = stabilizer only, full =
+# stabilizer + enhancer). Leaves DIR/stats.json (the figures benchmark.py
+# reads), DIR/CameraTrajectory.txt, DIR/run.log (mono_fw's summary), and
+# DIR/time.txt and DIR/exit_status. Returns mono_fw's exit status.
 run_slam() {
   local sequence="$1" settings="$2" dir="$3" mode="$4" flags=()
   mkdir -p "$dir"
   case "$mode" in
-    none) flags=(--no-frontend) ;;
-    stab) cp "$settings" "$dir/settings.yaml"; set_key "$dir/settings.yaml" Enhancer.enable 0
-          settings="$dir/settings.yaml" ;;
+    none) flags=(--no-stabilizer --no-enhancer) ;;
+    stab) flags=(--no-enhancer) ;;
     full) ;;
   esac
   # DIR/time.txt: wall, user and system seconds of the whole process (its CPU
   # time does not depend on what else runs on the machine).
-  local TIMEFORMAT="%R %U %S"
-  { time "$bin/fw_run_slam" "$sequence" --settings "$settings" --out "$dir" "${flags[@]}" \
-      > "$dir/run.log" 2> "$dir/stderr.log"; } 2> "$dir/time.txt"
+  local TIMEFORMAT="%R %U %S" status=0
+  { time "$bin/mono_fw" "$vocabulary" "$settings" "$sequence" --out "$dir" --quiet "${flags[@]}" \
+      > "$dir/run.log" 2> "$dir/stderr.log"; } 2> "$dir/time.txt" || status=$?
+  echo "$status" > "$dir/exit_status"
+  return "$status"
 }
 
 # evaluate RUN_DIR SEQUENCE: ATE of the run vs ground truth and GPS (skipped,
@@ -141,10 +145,10 @@ slam_runs() {
   for mode in "$@"; do
     echo "== $name: SLAM ($mode)"
     if ! run_slam "$sequence" "$settings" "$out/$name/$mode" "$mode"; then
-      echo "   run failed: $(tail -1 "$out/$name/$mode/stderr.log")" >&2
+      echo "   run failed (exit status $(cat "$out/$name/$mode/exit_status")): $(tail -1 "$out/$name/$mode/stderr.log")" >&2
       continue
     fi
-    tail -1 "$out/$name/$mode/run.log"
+    grep -E "^(frames|initialized|never|speed) " "$out/$name/$mode/run.log" | sed 's/^/   /' || true
     evaluate "$out/$name/$mode" "$sequence"
   done
 }

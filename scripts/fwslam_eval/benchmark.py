@@ -9,7 +9,8 @@ ORB-SLAM3 comparison ("the bar", issue 3), and writes results.json.
 Layout under DIR (written by run_benchmark.sh):
   sequences/FLIGHT/            fw_synth output (meta.json, times.txt, ...)
   FLIGHT/stabilize/stabilization.json
-  FLIGHT/MODE/run.log          the SLAM run's standard output
+  FLIGHT/MODE/stats.json       mono_fw's figures (summary and per frame)
+  FLIGHT/MODE/exit_status      mono_fw's exit status
   FLIGHT/MODE/CameraTrajectory.txt
   FLIGHT/MODE/time.txt         bash `time` of the run: wall, user, system s
   FLIGHT/MODE/ate_gt.json, ate_gps.json
@@ -21,7 +22,6 @@ TRACKING_FAILED_BELOW of the frames in its final map.
 import argparse
 import json
 import os
-import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -44,7 +44,7 @@ SCALE_MAX_DT_S = 0.01  # ground truth has every frame's stamp
 # Front-end modes of Table IV, in column order: (key, column title).
 MODES = (("none", "no preprocessing"), ("stab", "stabilizer only"), ("full", "stabilizer+enhancer"))
 MODE_TITLES = dict(MODES)
-# Tracking stages that make up one frame's tracking time (fw_run_slam/Tracking).
+# Tracking stages that make up one frame's tracking time (stats.json times_ms, Tracking).
 TRACKING_STAGES = ("preprocess", "extract", "track")
 
 # ORB-SLAM3 v1.0 on this machine, 1280x720 rendered flights with 2000 features
@@ -56,52 +56,44 @@ ORBSLAM3_BAR = {
                  "ate_m": "x (segfaults saving)", "median_tracking_ms": "-", "processing_s": "-"},
 }
 
-_STAGE_LINE = re.compile(r"^(tracking|mapping)\s+(\S+)\s+median\s+([-\d.]+) ms\s+mean\s+([-\d.]+) ms")
-_SUMMARY_LINE = re.compile(
-    r"^frames (\d+) tracked (\d+) \(([-\d.]+) %\) keyframes (\d+) maps (\d+) initializations (-?\d+) "
-    r"first tracked (-?\d+) wall ([-\d.]+) s")
-
-
-def parse_run_log(text: str, name: str = "run.log") -> dict:
-    """fw_run_slam's standard output -> the run's summary and stage times (ms)."""
-    run = {"tracking_median_ms": {}, "tracking_mean_ms": {}, "mapping_median_ms": {},
-           "mapping_mean_ms": {}}
-    summary = None
-    for line in text.splitlines():
-        m = _STAGE_LINE.match(line.strip())
-        if m:
-            run[f"{m.group(1)}_median_ms"][m.group(2)] = float(m.group(3))
-            run[f"{m.group(1)}_mean_ms"][m.group(2)] = float(m.group(4))
-            continue
-        m = _SUMMARY_LINE.match(line.strip())
-        if m:
-            summary = m
-    if summary is None:
-        raise EvalError(f"{name}: no 'frames N tracked M ...' summary line (did the run crash?)")
-    run.update({
-        "frames": int(summary.group(1)), "tracked": int(summary.group(2)),
-        "keyframes": int(summary.group(4)), "maps": int(summary.group(5)),
-        "initializations": int(summary.group(6)), "first_tracked": int(summary.group(7)),
-        "wall_s": float(summary.group(8)),
-    })
-    return finish_run(run)
-
-
-def finish_run(run: dict) -> dict:
-    """Adds the derived figures: tracked fraction, failure flag, tracking time
-    per frame (sum of the stages) and FPS."""
-    frames = run["frames"]
-    run["tracked_fraction"] = run["tracked"] / frames if frames else 0.0
+def summarize_stats(stats: dict, name: str = "stats.json") -> dict:
+    """mono_fw's stats.json -> the run's figures: counts from its summary,
+    tracking time per frame (median and mean of the per-frame sum of
+    TRACKING_STAGES) and per stage, failure flag and FPS."""
+    try:
+        summary, frames = stats["summary"], stats["frames"]
+        times = [frame["times_ms"] for frame in frames]
+        run = {
+            "frames": summary["frames"] - summary["skipped_frames"], "tracked": summary["trajectory_poses"],
+            "tracked_fraction": summary["tracked_fraction"], "keyframes": summary["keyframes"],
+            "maps": summary["maps"], "initializations": summary["initializations"],
+            "first_tracked": summary["initialization_frame"], "wall_s": summary["wall_s"],
+            "interrupted": summary["interrupted"],
+            "mapping_median_ms": dict(summary["mapping_median_ms"]),
+        }
+    except (KeyError, TypeError) as e:
+        raise EvalError(f"{name}: not mono_fw's stats.json (missing {e})") from None
     run["failed"] = run["tracked_fraction"] < TRACKING_FAILED_BELOW
-    # Without per-frame totals the median frame is approximated by the sum of
-    # the stage medians; the mean is exact.
-    if "tracking_frame_median_ms" not in run:
-        run["tracking_frame_median_ms"] = sum(run["tracking_median_ms"].get(s, 0.0) for s in TRACKING_STAGES)
-    mean_ms = sum(run["tracking_mean_ms"].get(s, 0.0) for s in TRACKING_STAGES)
-    run["tracking_frame_mean_ms"] = mean_ms
+    # Per stage over the frames that recorded it (the stabilizer charges its
+    # time to the frame it releases), like the summary's median_ms.
+    recorded = {s: [t[s] for t in times if s in t] for s in TRACKING_STAGES}
+    run["tracking_median_ms"] = {s: _median(v) for s, v in recorded.items() if v}
+    run["tracking_mean_ms"] = {s: _mean(v) for s, v in recorded.items() if v}
+    per_frame = [sum(t.get(s, 0.0) for s in TRACKING_STAGES) for t in times]
+    run["tracking_frame_median_ms"] = _median(per_frame)
+    run["tracking_frame_mean_ms"] = _mean(per_frame)
+    mean_ms = run["tracking_frame_mean_ms"]
     run["tracking_fps"] = 1000.0 / mean_ms if mean_ms > 0 else None
-    run["wall_fps"] = frames / run["wall_s"] if run["wall_s"] > 0 else None
+    run["wall_fps"] = run["frames"] / run["wall_s"] if run["wall_s"] > 0 else None
     return run
+
+
+def _median(values):
+    return float(np.median(values)) if values else 0.0
+
+
+def _mean(values):
+    return float(np.mean(values)) if values else 0.0
 
 
 def read_json(path: str) -> dict:
@@ -115,14 +107,17 @@ def read_json(path: str) -> dict:
 
 
 def read_run(run_dir: str) -> dict:
-    """One SLAM run's summary from run.log (fw_run_slam's output) and time.txt."""
-    path = os.path.join(run_dir, "run.log")
-    try:
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-    except OSError as e:
-        raise EvalError(f"{path}: cannot read: {e.strerror}") from None
-    run = parse_run_log(text, path)
+    """One SLAM run's figures from stats.json (mono_fw's) and time.txt; a run
+    that left no stats.json crashed (its exit status is in exit_status)."""
+    path = os.path.join(run_dir, "stats.json")
+    if not os.path.exists(path):
+        status = os.path.join(run_dir, "exit_status")
+        code = ""
+        if os.path.exists(status):
+            with open(status, encoding="utf-8") as f:
+                code = f", exit status {f.read().strip()}"
+        raise EvalError(f"{path}: missing (the run crashed{code})")
+    run = summarize_stats(read_json(path), path)
     run.update(read_process_times(os.path.join(run_dir, "time.txt"), run["frames"]))
     return run
 
@@ -261,7 +256,8 @@ def table_iv(flights: dict, modes) -> str:
     for name, f in flights.items():
         row = [name, _num(f.get("path_length_m"), ".1f")]
         for ref in ("gt", "gps"):
-            row += [ate_cell(f["runs"].get(m), f"ate_{ref}") for m in modes]
+            row += ["x (crashed)" if m in f.get("crashed", ()) else ate_cell(f["runs"].get(m), f"ate_{ref}")
+                    for m in modes]
         rows.append(row)
     return (f"Table IV: ATE RMSE (m, Sim(3)-aligned) and tracked frames; 'x' = fewer than "
             f"{100 * TRACKING_FAILED_BELOW:.0f}% of the frames tracked in the final map\n"
@@ -304,7 +300,8 @@ def bar_table(flights: dict) -> str:
     for name, f in flights.items():
         r = f["runs"].get("full")
         if r is None:
-            rows.append([name, _num(f.get("path_length_m"), ".1f"), "x (run failed)"] + ["-"] * 6)
+            missing = "x (crashed)" if "full" in f.get("crashed", ()) else "-"
+            rows.append([name, _num(f.get("path_length_m"), ".1f"), missing] + ["-"] * 6)
             continue
         ate = "x" if r["failed"] or r.get("ate_gt") is None else f"{r['ate_gt']['rmse_m']:.3f}"
         rows.append([name, _num(f.get("path_length_m"), ".1f"), f"{100 * r['tracked_fraction']:.1f}",
@@ -326,7 +323,7 @@ def collect_flight(out_dir: str, name: str, modes) -> dict:
     flight = {"preset": meta.get("preset"), "path_length_m": meta.get("path_length_m"),
               "duration_s": meta.get("duration_s"), "frames": meta.get("num_frames"),
               "size": [meta.get("width"), meta.get("height")], "jitter": bool(meta.get("jitter_enabled")),
-              "psnr": None, "runs": {}}
+              "psnr": None, "runs": {}, "crashed": []}
     stab = os.path.join(out_dir, name, "stabilize", "stabilization.json")
     if os.path.exists(stab):
         p = read_json(stab)["psnr"]
@@ -337,7 +334,13 @@ def collect_flight(out_dir: str, name: str, modes) -> dict:
         run_dir = os.path.join(out_dir, name, mode)
         if not os.path.isdir(run_dir):
             continue
-        run = read_run(run_dir)
+        try:
+            run = read_run(run_dir)
+        except EvalError as e:
+            # One crashed run is a figure of the table ('crashed'), not the end of it.
+            print(f"{PROGRAM}: warning: {e}", file=sys.stderr)
+            flight["crashed"].append(mode)
+            continue
         run["ate_gt"] = read_ate(os.path.join(run_dir, "ate_gt.json"))
         run["ate_gps"] = read_ate(os.path.join(run_dir, "ate_gps.json"))
         traj = os.path.join(run_dir, "CameraTrajectory.txt")

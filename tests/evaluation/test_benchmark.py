@@ -1,5 +1,5 @@
 """scripts/fwslam_eval/benchmark.py (the tables of scripts/run_benchmark.sh):
-run-log parsing, untracked spans, failure marks, table layout, results.json,
+stats.json figures, crashed runs, untracked spans, failure marks, table layout, results.json,
 and run_benchmark.sh's argument errors."""
 
 import json
@@ -17,14 +17,12 @@ from fwslam_eval import benchmark
 BENCHMARK = os.path.join(SCRIPTS_DIR, "fwslam_eval", "benchmark.py")
 RUN_BENCHMARK = os.path.join(SCRIPTS_DIR, "run_benchmark.sh")
 
-# fw_run_slam's standard output, as it prints it.
-RUN_LOG = """\
-tracking preprocess     median    6.25 ms  mean    7.00 ms per frame
-tracking extract        median    9.50 ms  mean   10.00 ms per frame
-tracking track          median    4.25 ms  mean    8.00 ms per frame
-mapping  total          median   40.00 ms  mean   45.50 ms per keyframe
-frames 450 tracked 441 (98.0 %) keyframes 37 maps 1 initializations 1 first tracked 2 wall 21.6 s
-"""
+# Tracking times of four frames as mono_fw's stats.json records them: the
+# stabilizer charges "preprocess" to the frame it releases, so frame 0 has none.
+FRAME_TIMES = [{"extract": 10.0, "track": 4.0},                       # 14 ms
+               {"preprocess": 6.0, "extract": 9.0, "track": 5.0},     # 20 ms
+               {"preprocess": 7.0, "extract": 10.0, "track": 15.0},   # 32 ms
+               {"preprocess": 6.5, "extract": 11.0, "track": 4.5}]    # 22 ms
 
 
 def write(path, text):
@@ -33,38 +31,64 @@ def write(path, text):
         f.write(text)
 
 
-def run_log(frames, tracked, maps=1, inits=1, wall=10.0):
-    return (RUN_LOG.splitlines(True)[0] + RUN_LOG.splitlines(True)[1] + RUN_LOG.splitlines(True)[2]
-            + f"frames {frames} tracked {tracked} ({100.0 * tracked / frames:.1f} %) keyframes 5 maps "
-              f"{maps} initializations {inits} first tracked 0 wall {wall} s\n")
+def stats_json(frames, tracked, maps=1, inits=1, wall=10.0, times=None, skipped=0):
+    """A stats.json in the layout src/io/run_stats.cc writes; `times` (one
+    times_ms per frame) defaults to FRAME_TIMES repeated."""
+    times = times or [FRAME_TIMES[i % len(FRAME_TIMES)] for i in range(frames)]
+    per_frame = [{"index": i, "timestamp": i / 30, "state": "OK" if i < tracked else "LOST",
+                  "tracked": i < tracked, "features": 900, "map_matches": 150, "flapping_hz": 12.0,
+                  "rotation_prior": True, "map_keyframes": 5, "map_points": 400, "times_ms": t}
+                 for i, t in enumerate(times)]
+    summary = {"frames": frames + skipped, "sequence_frames": frames + skipped, "frames_processed": frames,
+               "skipped_frames": skipped, "tracked_frames": tracked, "trajectory_poses": tracked,
+               "tracked_fraction": tracked / frames, "initialization_frame": 2 if tracked else None,
+               "initializations": inits, "maps": maps, "keyframes": 37, "map_points": 400,
+               "median_ms": {"preprocess": 6.5, "extract": 10.0, "track": 4.75, "total": 21.0},
+               "mapping_median_ms": {"total": 40.0}, "wall_s": wall, "fps": frames / wall,
+               "interrupted": False, "stopped_by": None}
+    return json.dumps({"version": 1, "settings": "camera.yaml", "vocabulary": "fw_orb_vocab.bin",
+                       "sequence": "seq", "options": {"stabilizer": True, "enhancer": True, "max_frames": 0},
+                       "summary": summary, "skipped": [{"index": 3, "reason": "unreadable"}] * skipped,
+                       "frames": per_frame})
 
 
-class RunLogTest(unittest.TestCase):
+def run_stats(*args, **kwargs):
+    return benchmark.summarize_stats(json.loads(stats_json(*args, **kwargs)))
+
+
+class StatsTest(unittest.TestCase):
     def test_summary_and_stage_times(self):
-        run = benchmark.parse_run_log(RUN_LOG)
+        run = run_stats(4, 4, maps=2, inits=3, wall=0.2)
         self.assertEqual((run["frames"], run["tracked"], run["keyframes"], run["maps"],
-                          run["initializations"], run["first_tracked"]), (450, 441, 37, 1, 1, 2))
-        self.assertAlmostEqual(run["wall_s"], 21.6)
-        self.assertAlmostEqual(run["tracked_fraction"], 0.98)
+                          run["initializations"], run["first_tracked"]), (4, 4, 37, 2, 3, 2))
+        self.assertAlmostEqual(run["wall_s"], 0.2)
+        self.assertAlmostEqual(run["tracked_fraction"], 1.0)
         self.assertFalse(run["failed"])
-        self.assertEqual(run["tracking_median_ms"], {"preprocess": 6.25, "extract": 9.5, "track": 4.25})
-        self.assertEqual(run["mapping_mean_ms"], {"total": 45.5})
-        # Per-frame tracking time: the three stages; FPS from the mean (25 ms).
-        self.assertAlmostEqual(run["tracking_frame_median_ms"], 20.0)
-        self.assertAlmostEqual(run["tracking_frame_mean_ms"], 25.0)
-        self.assertAlmostEqual(run["tracking_fps"], 40.0)
-        self.assertAlmostEqual(run["wall_fps"], 450 / 21.6)
+        # Per stage over the frames that recorded it.
+        self.assertEqual(run["tracking_median_ms"], {"preprocess": 6.5, "extract": 10.0, "track": 4.75})
+        self.assertEqual(run["tracking_mean_ms"], {"preprocess": 6.5, "extract": 10.0, "track": 7.125})
+        self.assertEqual(run["mapping_median_ms"], {"total": 40.0})
+        # Per frame: the median frame (14, 20, 22, 32 -> 21), not the sum of
+        # the stage medians (21.25); FPS from the mean (22 ms).
+        self.assertAlmostEqual(run["tracking_frame_median_ms"], 21.0)
+        self.assertAlmostEqual(run["tracking_frame_mean_ms"], 22.0)
+        self.assertAlmostEqual(run["tracking_fps"], 1000 / 22)
+        self.assertAlmostEqual(run["wall_fps"], 20.0)
+
+    def test_skipped_frames_are_not_frames_of_the_run(self):
+        run = run_stats(10, 10, skipped=2, wall=1.0)
+        self.assertEqual(run["frames"], 10)
+        self.assertAlmostEqual(run["wall_fps"], 10.0)
 
     def test_failure_threshold(self):
-        self.assertTrue(benchmark.parse_run_log(run_log(100, 49))["failed"])
-        self.assertFalse(benchmark.parse_run_log(run_log(100, 50))["failed"])
+        self.assertTrue(run_stats(100, 49)["failed"])
+        self.assertFalse(run_stats(100, 50)["failed"])
 
-    def test_crashed_run_has_no_summary(self):
+    def test_other_json_is_one_line(self):
         with self.assertRaises(EvalError) as caught:
-            benchmark.parse_run_log(RUN_LOG.splitlines()[0], "out/FW-01/full/run.log")
+            benchmark.summarize_stats({"version": 1, "frames": []}, "out/FW-01/full/stats.json")
         self.assertEqual(str(caught.exception),
-                         "out/FW-01/full/run.log: no 'frames N tracked M ...' summary line "
-                         "(did the run crash?)")
+                         "out/FW-01/full/stats.json: not mono_fw's stats.json (missing 'summary')")
 
 
 class ProcessTimesTest(EvalTestCase):
@@ -142,10 +166,10 @@ class TableTest(unittest.TestCase):
                                              "long name   10.5"])
 
     def test_failed_run_is_x_with_its_tracked_share(self):
-        run = benchmark.parse_run_log(run_log(200, 62))
+        run = run_stats(200, 62)
         run["ate_gt"] = {"rmse_m": 0.5}
         self.assertEqual(benchmark.ate_cell(run, "ate_gt"), "x (31%)")
-        run = benchmark.parse_run_log(run_log(200, 199))
+        run = run_stats(200, 199)
         run["ate_gt"] = {"rmse_m": 0.01234}
         self.assertEqual(benchmark.ate_cell(run, "ate_gt"), "0.012 (100%)")
         run["ate_gps"] = None  # evaluation failed: no figure to show
@@ -166,9 +190,12 @@ class CollectTest(EvalTestCase):
               "".join(f"{i / 30:.6f} {0.3 * i} 0 25 0 0 0 1\n" for i in range(10)))
         write(self.path("FW-01/stabilize/stabilization.json"), json.dumps(
             {"psnr": {"before_db": 21.5, "after_db": 25.8, "gain_percent": 20.0}}))
+        # Six frames of 20 ms and four of 32.5 ms: median 20 ms, mean 25 ms.
+        times = [{"preprocess": 5.0, "extract": 10.0, "track": 5.0}] * 6 + \
+                [{"preprocess": 7.5, "extract": 10.0, "track": 15.0}] * 4
         for mode, tracked, rmse in (("none", 3, 0.9), ("stab", 10, 0.05), ("full", 10, 0.025)):
             d = self.path(f"FW-01/{mode}")
-            write(os.path.join(d, "run.log"), run_log(10, tracked, wall=0.5))
+            write(os.path.join(d, "stats.json"), stats_json(10, tracked, wall=0.5, times=times))
             write(os.path.join(d, "time.txt"), "0.61 0.75 0.05\n")
             write(os.path.join(d, "CameraTrajectory.txt"),
                   "".join(f"{i / 30:.6f} {0.01 * i} 0 0 0 0 0 1\n" for i in range(10 - tracked, 10)))
@@ -200,7 +227,7 @@ class CollectTest(EvalTestCase):
         self.assertEqual(row.split(), ["FW-01", "3.0", "x", "(30%)", "0.050", "(100%)", "0.025", "(100%)",
                                        "x", "(30%)", "0.100", "(100%)", "0.050", "(100%)"])
         fps_row = next(line for line in lines if line.startswith("FW-01") and "80.0" in line.split()[-1:])
-        # median 6.25+9.5+4.25 ms, mean 25 ms -> 40 FPS, 10 frames in 0.5 s -> 20 FPS.
+        # median 20 ms, mean 25 ms -> 40 FPS, 10 frames in 0.5 s -> 20 FPS.
         # CPU: 0.75 + 0.05 s for 10 frames.
         self.assertEqual(fps_row.split(), ["FW-01", "20.0", "25.0", "40.0", "20.0", "0.5", "0.3", "80.0"])
         self.assertAlmostEqual(flight["runs"]["full"]["cpu_s"], 0.8)
@@ -216,6 +243,31 @@ class CollectTest(EvalTestCase):
                                        "0.8"])
         self.assertTrue(any(line.startswith("ORB-SLAM3 bar, clean") and "99.4-99.7" in line for line in lines))
         self.assertTrue(os.path.exists(self.path("results_bar.json")))
+
+    def test_crashed_run_is_a_cell_not_the_end_of_the_table(self):
+        os.remove(self.path("FW-01/stab/stats.json"))
+        write(self.path("FW-01/stab/exit_status"), "139\n")
+        result = subprocess.run([PYTHON, BENCHMARK, "paper", "--out", self.dir, "--flights", "FW-01"],
+                                capture_output=True, text=True, check=False)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        path = os.path.join(self.dir, "FW-01", "stab", "stats.json")
+        self.assertEqual(result.stderr, f"benchmark.py: warning: {path}: missing (the run crashed, "
+                                        "exit status 139)\n")
+        row = next(line for line in result.stdout.splitlines() if line.startswith("FW-01") and "x (30%)" in line)
+        self.assertEqual(row.split(), ["FW-01", "3.0", "x", "(30%)", "x", "(crashed)", "0.025", "(100%)",
+                                       "x", "(30%)", "x", "(crashed)", "0.050", "(100%)"])
+        with open(self.path("results.json"), encoding="utf-8") as f:
+            flight = json.load(f)["flights"]["FW-01"]
+        self.assertEqual(flight["crashed"], ["stab"])
+        self.assertNotIn("stab", flight["runs"])
+
+    def test_crashed_bar_run(self):
+        os.remove(self.path("FW-01/full/stats.json"))
+        result = subprocess.run([PYTHON, BENCHMARK, "bar", "--out", self.dir, "--flights", "FW-01",
+                                 "--modes", "full"], capture_output=True, text=True, check=False)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        row = next(line for line in result.stdout.splitlines() if line.startswith("FW-01"))
+        self.assertEqual(row.split(), ["FW-01", "3.0", "x", "(crashed)"] + ["-"] * 6)
 
     def test_missing_sequence_is_one_line(self):
         result = subprocess.run([PYTHON, BENCHMARK, "paper", "--out", self.dir, "--flights", "FW-09"],
