@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -58,7 +59,7 @@ constexpr const char* kUsage =
     "pose), DIR/KeyFrameTrajectory.txt (TUM), DIR/MapPoints.ply (ASCII, world frame) and\n"
     "DIR/stats.json (per frame and summary). A frame that cannot be decoded is reported and\n"
     "skipped. Ctrl-C or SIGTERM stops after the current frame and still writes every output\n"
-    "(a second Ctrl-C aborts at once, without them).\n"
+    "(a second Ctrl-C, a second or more later, aborts at once, without them).\n"
     "\n"
     "Exit status: 0 done, 1 bad input or failure (one line on stderr naming the file),\n"
     "2 bad command line, 130 stopped by SIGINT (Ctrl-C), 143 stopped by SIGTERM.\n";
@@ -69,19 +70,36 @@ constexpr int kExitSignalBase = 128;  ///< Shell convention: 128 + signal number
 constexpr double kProgressInterval_s = 0.1;  ///< Progress line refresh period, s.
 constexpr double kMsPerSecond = 1000.0;
 
-// The one piece of global state: written by the signal handler only, read by
+// The only global state: written by the signal handler only, read by
 // the frame loop (sig_atomic_t is what a handler may write).
 volatile std::sig_atomic_t stop_signal = 0;
+volatile std::sig_atomic_t first_signal_s = 0;  ///< CLOCK_MONOTONIC seconds of the first signal.
 
-extern "C" void OnStopSignal(int signal) { stop_signal = signal; }
+/// A repeat within this time is the same request (GNU timeout, for one,
+/// signals the child and then its whole process group), not a second Ctrl-C.
+constexpr int kSecondSignalAfter_s = 1;
 
-/// SIGINT/SIGTERM set stop_signal once; SA_RESETHAND restores the default, so a
-/// second Ctrl-C ends the program at once.
+/// The first SIGINT/SIGTERM sets stop_signal; one that comes more than
+/// kSecondSignalAfter_s later ends the program at once (default action).
+/// Only async-signal-safe calls here.
+extern "C" void OnStopSignal(int signal) {
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  if (stop_signal == 0) {
+    stop_signal = signal;
+    first_signal_s = static_cast<std::sig_atomic_t>(now.tv_sec);
+  } else if (now.tv_sec - first_signal_s > kSecondSignalAfter_s) {
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
+  }
+}
+
 void InstallStopHandlers() {
   struct sigaction action {};
   action.sa_handler = OnStopSignal;
   sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESETHAND;
+  sigaddset(&action.sa_mask, SIGINT);  // One handler at a time.
+  sigaddset(&action.sa_mask, SIGTERM);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
 }

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <opencv2/core.hpp>
@@ -91,6 +92,9 @@ class MonoFwRun : public ::testing::Test {
     full_->seconds = timer.ElapsedMs() / 1000.0;
   }
   static void TearDownTestSuite() { full_.reset(); }
+  /// Early in a run: a tenth of the full run (which scales with the machine's
+  /// load, as start-up does), at least a second.
+  static double EarlyDelaySeconds() { return std::max(1.0, 0.1 * full_->seconds); }
 
   static std::string settings_;
   static std::unique_ptr<FullRun> full_;
@@ -192,10 +196,11 @@ TEST_F(MonoFwRun, SigintMidRunWritesEverythingComputedSoFar) {
 }
 
 TEST_F(MonoFwRun, SigtermEarlyStillWritesTheOutputs) {
+  ASSERT_EQ(full_->result.exit_code, 0);
   const std::string dir = FreshDir("sigterm");
   const std::string out = dir + "/out";
   const CommandResult result = RunCommand(
-      "timeout --preserve-status -s TERM 1 " +
+      "timeout --preserve-status -s TERM " + std::to_string(EarlyDelaySeconds()) + " " +
           MonoFwCommand({VocabularyPath(), settings_, FixtureDir(), "--out", out, "--quiet"}),
       dir);
   EXPECT_EQ(result.exit_code, 143) << result.err;
