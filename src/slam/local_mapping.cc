@@ -222,7 +222,8 @@ void LocalMapping::SearchInNeighbors(Map& map, const std::shared_ptr<KeyFrame>& 
 
 void LocalMapping::LocalBundleAdjustment(Map& map, const std::shared_ptr<KeyFrame>& keyframe) {
   std::vector<std::shared_ptr<KeyFrame>> local{keyframe};
-  for (const std::shared_ptr<KeyFrame>& neighbour : keyframe->GetCovisibles()) {
+  for (const std::shared_ptr<KeyFrame>& neighbour :
+       keyframe->GetBestCovisibles(options_.local_ba_max_keyframes - 1)) {
     if (!neighbour->IsBad()) local.push_back(neighbour);
   }
   BundleAdjustmentOptions options;

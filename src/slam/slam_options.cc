@@ -61,6 +61,7 @@ void LocalMappingOptions::Check() const {
   Require(culling_check_age < culling_watch_age,
           "LocalMappingOptions: culling_check_age must be < culling_watch_age");
   Require(fuse_radius_factor > 0, "LocalMappingOptions: fuse_radius_factor must be > 0");
+  Require(local_ba_max_keyframes > 0, "LocalMappingOptions: local_ba_max_keyframes must be > 0");
   Require(local_ba_iterations > 0, "LocalMappingOptions: local_ba_iterations must be > 0");
   Require(local_ba_refine_iterations >= 0, "LocalMappingOptions: local_ba_refine_iterations must be >= 0");
   Require(redundant_ratio > 0 && redundant_ratio <= 1,

@@ -100,6 +100,12 @@ struct LocalMappingOptions {
   size_t fuse_neighbours = 20;       ///< First-order neighbours searched for duplicates.
   size_t fuse_second_neighbours = 5;    ///< Their best covisibles added to the search.
   double fuse_radius_factor = 3.0;      ///< Fuse projection radius factor.
+  /// Free keyframes of local BA: the new keyframe and its best covisibles up
+  /// to this many. ORB-SLAM frees every covisible; on a flight that keeps the
+  /// scene in view that is the whole map, and the solve grows with it (1.2 s
+  /// per keyframe after 6 s at 1080p). Keyframes beyond the cap that see the
+  /// window's points enter fixed, as the window border does.
+  size_t local_ba_max_keyframes = 10;
   int local_ba_iterations = 5;          ///< LM iterations of local BA.
   int local_ba_refine_iterations = 10;  ///< LM iterations after removing outliers.
   double redundant_ratio = 0.9;         ///< Keyframe culled when this fraction of its points ...
