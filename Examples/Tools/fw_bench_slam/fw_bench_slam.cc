@@ -11,8 +11,16 @@
 //   fw_synth --preset straight --seconds 10 --width 640 --height 480 --out /tmp/seq480
 //   fw_bench_slam /tmp/seq480 --features 1000
 //
-// Options: --features N (ORBextractor.nFeatures), --no-frontend, --deterministic.
+// Options: --features N (ORBextractor.nFeatures), --no-frontend, --deterministic,
+// --default-malloc.
+//
+// By default the bench keeps freed heap memory in the process (glibc mallopt,
+// below) as a camera-rate application should: with glibc's defaults every
+// frame's multi-megabyte buffers go back to the kernel and come back as page
+// faults, which cost the tracking thread about a third of its CPU time at
+// 1080p. --default-malloc measures glibc's defaults.
 
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -38,6 +46,17 @@ double ThreadCpuMs() {
   return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
+// Freed blocks this large and above stay in the heap instead of being unmapped:
+// larger than any frame buffer at 1920x1080 (a CV_32F image is 8 MB).
+constexpr int kKeepFreedBytes = 256 << 20;
+
+void KeepFreedMemory() {
+  // Large blocks from the heap rather than fresh mmaps, and no trimming of the
+  // heap's top while less than this is free.
+  mallopt(M_MMAP_THRESHOLD, kKeepFreedBytes);
+  mallopt(M_TRIM_THRESHOLD, kKeepFreedBytes);
+}
+
 double ProcessCpuS() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -53,6 +72,7 @@ int main(int argc, char** argv) {
     int features = 0;
     bool frontend = true;
     bool deterministic = false;
+    bool default_malloc = false;
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
       if (arg == "--features" && i + 1 < argc)
@@ -61,13 +81,17 @@ int main(int argc, char** argv) {
         frontend = false;
       else if (arg == "--deterministic")
         deterministic = true;
+      else if (arg == "--default-malloc")
+        default_malloc = true;
       else if (!arg.empty() && arg[0] != '-')
         dir = arg;
       else
         throw fwslam::Error("fw_bench_slam: unknown option " + arg);
     }
     if (dir.empty())
-      throw fwslam::Error("usage: fw_bench_slam SEQUENCE [--features N] [--no-frontend] [--deterministic]");
+      throw fwslam::Error(
+          "usage: fw_bench_slam SEQUENCE [--features N] [--no-frontend] [--deterministic] [--default-malloc]");
+    if (!default_malloc) KeepFreedMemory();
 
     const fwslam::Settings settings = fwslam::LoadSettings(dir + "/camera.yaml");
     fwslam::SystemSettings system_settings = fwslam::ToSystemSettings(settings);
@@ -98,9 +122,10 @@ int main(int argc, char** argv) {
     const double total_s = wall.ElapsedMs() / 1000.0;
     const double process_cpu_s = ProcessCpuS() - cpu_start_s;
 
-    std::printf("sequence %s: %zu frames %dx%d, %d features, front-end %s, %s mode\n", dir.c_str(),
+    std::printf("sequence %s: %zu frames %dx%d, %d features, front-end %s, %s mode, %s malloc\n", dir.c_str(),
                 images.size(), settings.width, settings.height, system_settings.orb.num_features,
-                frontend ? "on" : "off", deterministic ? "deterministic" : "threaded");
+                frontend ? "on" : "off", deterministic ? "deterministic" : "threaded",
+                default_malloc ? "default" : "keep-freed");
     const fwslam::StageStatistics& stats = system.GetTracking().Statistics();
     for (const char* stage : {"preprocess", "extract", "track"}) {
       std::printf("tracking %-12s median %8.2f ms  mean %8.2f ms per frame\n", stage, stats.Median(stage),
@@ -115,6 +140,15 @@ int main(int argc, char** argv) {
         "(tracking + mapping) = %.2f ms per frame\n",
         fwslam::Median(tracking_cpu_ms), 1000.0 / fwslam::Median(tracking_cpu_ms), process_cpu_s,
         1000.0 * process_cpu_s / images.size());
+    // Everything but the tracking thread: local mapping, and the OpenCV workers
+    // of extraction and preprocessing.
+    double tracking_cpu_s = 0.0;
+    for (const double ms : tracking_cpu_ms) tracking_cpu_s += ms / 1000.0;
+    const size_t mapped = system.GetLocalMapping().NumProcessed();
+    std::printf(
+        "other threads CPU    %.2f s (mapping + OpenCV workers) = %.2f ms per frame, %.2f ms per mapped keyframe\n",
+        process_cpu_s - tracking_cpu_s, 1000.0 * (process_cpu_s - tracking_cpu_s) / images.size(),
+        mapped > 0 ? 1000.0 * (process_cpu_s - tracking_cpu_s) / mapped : 0.0);
     const fwslam::StageStatistics mapping = system.GetLocalMapping().Statistics();
     for (const std::string& stage : mapping.Stages()) {
       std::printf("mapping  %-14s median %8.2f ms  mean %8.2f ms per keyframe\n", stage.c_str(),
