@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <unordered_map>
 
 #include "fwslam/geometry/two_view_geometry.h"
 #include "map_optimization.h"
@@ -236,6 +237,28 @@ void LocalMapping::LocalBundleAdjustment(Map& map, const std::shared_ptr<KeyFram
 
 void LocalMapping::KeyFrameCulling(Map& map, const std::shared_ptr<KeyFrame>& keyframe) {
   const std::shared_ptr<KeyFrame> root = map.RootKeyFrame();
+  // Each point's observers with their keypoint levels, read once per call:
+  // the candidates share most of their points, and copying a point's
+  // observations for every candidate that sees it was most of this stage.
+  // Erasing a candidate only makes it bad (checked below when counting) and
+  // can make points bad (checked live), so the cache never changes a verdict.
+  struct Observer {
+    std::shared_ptr<KeyFrame> keyframe;
+    int level;
+  };
+  std::unordered_map<MapPointId, std::vector<Observer>> observers_of;
+  auto observers = [&](const MapPoint& point) -> const std::vector<Observer>& {
+    auto [it, inserted] = observers_of.try_emplace(point.Id());
+    if (inserted) {
+      for (const auto& [id, observation] : point.Observations()) {
+        std::shared_ptr<KeyFrame> other = observation.keyframe.lock();
+        if (!other) continue;
+        const int level = other->UndistortedKeypoint(observation.index).octave;
+        it->second.push_back({std::move(other), level});
+      }
+    }
+    return it->second;
+  };
   for (const std::shared_ptr<KeyFrame>& candidate : keyframe->GetCovisibles()) {
     if (candidate->IsBad() || candidate == root) continue;
     int num_points = 0;
@@ -247,16 +270,14 @@ void LocalMapping::KeyFrameCulling(Map& map, const std::shared_ptr<KeyFrame>& ke
       ++num_points;
       if (static_cast<int>(point->NumObservations()) <= options_.redundant_observers) continue;
       const int level = candidate->UndistortedKeypoint(i).octave;
-      int observers = 0;
-      for (const auto& [id, observation] : point->Observations()) {
-        if (id == candidate->Id()) continue;
-        const std::shared_ptr<KeyFrame> other = observation.keyframe.lock();
-        if (!other || other->IsBad()) continue;
+      int count = 0;
+      for (const Observer& observer : observers(*point)) {
+        if (observer.keyframe == candidate || observer.keyframe->IsBad()) continue;
         // Seen at the same or a finer scale (one level of slack).
-        if (other->UndistortedKeypoint(observation.index).octave <= level + 1) ++observers;
-        if (observers >= options_.redundant_observers) break;
+        if (observer.level <= level + 1) ++count;
+        if (count >= options_.redundant_observers) break;
       }
-      if (observers >= options_.redundant_observers) ++redundant;
+      if (count >= options_.redundant_observers) ++redundant;
     }
     if (num_points > 0 && redundant > options_.redundant_ratio * num_points &&
         map.EraseKeyFrame(candidate->Id()) && database_)
