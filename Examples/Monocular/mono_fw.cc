@@ -25,6 +25,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "fwslam/core/error.h"
+#include "fwslam/core/heap.h"
 #include "fwslam/core/timer.h"
 #include "fwslam/io/image_sequence.h"
 #include "fwslam/io/ply_writer.h"
@@ -344,6 +345,7 @@ int Run(const Arguments& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  fwslam::KeepFreedHeapMemory();
   // mono_fw reports unreadable frames itself, one line naming the file;
   // OpenCV's own decoder warnings would only repeat them.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);

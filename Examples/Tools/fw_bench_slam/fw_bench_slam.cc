@@ -14,13 +14,10 @@
 // Options: --features N (ORBextractor.nFeatures), --no-frontend, --deterministic,
 // --default-malloc.
 //
-// By default the bench keeps freed heap memory in the process (glibc mallopt,
-// below) as a camera-rate application should: with glibc's defaults every
-// frame's multi-megabyte buffers go back to the kernel and come back as page
-// faults, which cost the tracking thread about a third of its CPU time at
-// 1080p. --default-malloc measures glibc's defaults.
+// By default the bench keeps freed heap memory in the process
+// (fwslam::KeepFreedHeapMemory, as mono_fw does); --default-malloc measures
+// glibc's defaults.
 
-#include <malloc.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -31,6 +28,7 @@
 #include <vector>
 
 #include "fwslam/core/error.h"
+#include "fwslam/core/heap.h"
 #include "fwslam/io/image_sequence.h"
 #include "fwslam/io/settings.h"
 #include "fwslam/io/system_settings.h"
@@ -44,17 +42,6 @@ double ThreadCpuMs() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
-// Freed blocks this large and above stay in the heap instead of being unmapped:
-// larger than any frame buffer at 1920x1080 (a CV_32F image is 8 MB).
-constexpr int kKeepFreedBytes = 256 << 20;
-
-void KeepFreedMemory() {
-  // Large blocks from the heap rather than fresh mmaps, and no trimming of the
-  // heap's top while less than this is free.
-  mallopt(M_MMAP_THRESHOLD, kKeepFreedBytes);
-  mallopt(M_TRIM_THRESHOLD, kKeepFreedBytes);
 }
 
 double ProcessCpuS() {
@@ -91,7 +78,7 @@ int main(int argc, char** argv) {
     if (dir.empty())
       throw fwslam::Error(
           "usage: fw_bench_slam SEQUENCE [--features N] [--no-frontend] [--deterministic] [--default-malloc]");
-    if (!default_malloc) KeepFreedMemory();
+    if (!default_malloc) fwslam::KeepFreedHeapMemory();
 
     const fwslam::Settings settings = fwslam::LoadSettings(dir + "/camera.yaml");
     fwslam::SystemSettings system_settings = fwslam::ToSystemSettings(settings);
