@@ -28,6 +28,12 @@ endif()
 if(FWSLAM_SANITIZE)
   add_compile_options(-fsanitize=${FWSLAM_SANITIZE} -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=${FWSLAM_SANITIZE})
+  if(FWSLAM_SANITIZE MATCHES "undefined")
+    # Undefined behaviour aborts the test that hits it instead of printing a
+    # line nobody reads in a passing test's output.
+    add_compile_options(-fno-sanitize-recover=undefined)
+    add_link_options(-fno-sanitize-recover=undefined)
+  endif()
   if(FWSLAM_SANITIZE MATCHES "address")
     # Under ASan Eigen stops assuming malloc alignment; Eigen objects allocated
     # in the uninstrumented libceres and freed in our code then look corrupted.

@@ -2,69 +2,100 @@
 # Builds the project under the sanitizers (the FWSLAM_SANITIZE CMake option)
 # and runs the CTest suite there, then prints one summary line per build.
 #   asan: AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/, the
-#         whole suite.
+#         whole suite; UB aborts the test (-fno-sanitize-recover=undefined).
 #   tsan: ThreadSanitizer in build-tsan/, the threaded tests only (end-to-end
 #         SLAM and the concurrency tests); OpenCV, TBB and Ceres are not
 #         instrumented, see tests/sanitizers/tsan.supp.
 # Usage: scripts/run_sanitizers.sh [asan|tsan|all] [extra ctest arguments...]
-# Environment: FWSLAM_SANITIZE_JOBS (default 2) for the build and ctest -j.
+# Environment: FWSLAM_SANITIZE_JOBS (default 2) for the build and ctest -j;
+#   FWSLAM_SANITIZE_BUILD_PREFIX (default <source>/build-) names the build
+#   directories <prefix>asan and <prefix>tsan, e.g. /tmp/b_ for /tmp/b_asan.
+# Exit status 0 only if every build passed all its tests with no report.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 which="${1:-all}"
 (($#)) && shift
 jobs="${FWSLAM_SANITIZE_JOBS:-2}"
+prefix="${FWSLAM_SANITIZE_BUILD_PREFIX:-$root/build-}"
 
-# The tests TSan runs (every thread our code starts is exercised by these) and
-# the targets they need, so the TSan build compiles only those.
-tsan_tests='^(test_slam_|test_map_concurrency$|test_place_recognition_concurrency$)'
-tsan_targets=(fw_synth test_slam_system test_slam_straight_clean test_slam_jitter
-              test_slam_deterministic test_map_concurrency test_place_recognition_concurrency)
+# The tests TSan runs and the targets they need, so the TSan build compiles
+# only those. Every thread our code starts is exercised here: LocalMapping and
+# LoopClosing threads (System life cycle, threaded end-to-end runs with and
+# without relocalization), the two-view std::async, BlockingQueue and the Map /
+# KeyFrameDatabase concurrency tests. The deterministic-mode end-to-end tests
+# (test_slam_deterministic, test_slam_jitter) start no thread of ours beyond
+# those and are left to the ASan build.
+tsan_tests='^(test_core|test_map_concurrency|test_place_recognition_concurrency|test_slam_system|test_slam_straight_clean|test_slam_relocalization)$'
+tsan_targets=(fw_synth test_core test_map_concurrency test_place_recognition_concurrency
+              test_slam_system test_slam_straight_clean test_slam_relocalization)
 
-summary=()
+# Runtime options. Every process (a test or a tool a test starts) writes its
+# reports to <build>/sanitizer_reports/<tool>.<pid> (log_path, set per build),
+# so a report counts even where a test expects its child to fail.
+supp="$root/tests/sanitizers"
+# UB aborts the test that hit it (also compiled -fno-sanitize-recover).
+ubsan_options="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp"
+# detect_leaks stays on: a leak in our code is a finding too.
+asan_options="detect_leaks=1:strict_string_checks=1:check_initialization_order=1"
+lsan_options="suppressions=$supp/lsan.supp:print_suppressions=0"
+tsan_options="suppressions=$supp/tsan.supp:second_deadlock_stack=1:history_size=4"
+
+# count PATTERN DIR: number of lines matching PATTERN in the report files.
+count() { cat "$2"/* 2>/dev/null | grep -c "$1"; }
 
 # run_one NAME SANITIZERS CTEST_REGEX TARGETS [ctest args...]: configure,
 # build TARGETS (a space-separated list; empty: everything), test, summarize.
 run_one() {
   local name="$1" sanitizers="$2" regex="$3" targets="$4"
   shift 4
-  local build="$root/build-$name"
-  local log="$build/sanitizer_ctest.log"
+  local build="$prefix$name"
+  local log="$build/sanitizer_ctest.log" reports="$build/sanitizer_reports"
   echo "== $name: configuring $build (FWSLAM_SANITIZE=$sanitizers)"
   if ! cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
        -DFWSLAM_SANITIZE="$sanitizers" >/dev/null; then
-    summary+=("$name: configure FAILED")
+    summary+=("$name ($sanitizers): configure FAILED")
     return
   fi
   echo "== $name: building (-j$jobs)"
   local target_args=()
   [[ -n "$targets" ]] && target_args=(--target $targets)
   if ! cmake --build "$build" -j"$jobs" "${target_args[@]}"; then
-    summary+=("$name: build FAILED")
+    summary+=("$name ($sanitizers): build FAILED")
     return
   fi
   local select=()
   [[ -n "$regex" ]] && select=(-R "$regex")
+  rm -rf "$reports" && mkdir -p "$reports"
   echo "== $name: running ctest ${select[*]} $*"
-  (cd "$build" && ctest --output-on-failure -j"$jobs" "${select[@]}" "$@") \
-    2>&1 | tee "$log"
-  local result
-  result="$(grep -E 'tests passed|tests failed' "$log" | tail -n 1)"
-  # Sanitizer reports, counted from the output of the tests that failed
-  # (ctest prints a passing test's output only with -V).
-  local asan ubsan tsan leaks
-  asan="$(grep -c 'ERROR: AddressSanitizer' "$log")"
-  ubsan="$(grep -c 'runtime error:' "$log")"
-  tsan="$(grep -c 'WARNING: ThreadSanitizer' "$log")"
-  leaks="$(grep -c 'ERROR: LeakSanitizer' "$log")"
-  summary+=("$name: ${result:-no ctest result} | reports: asan=$asan ubsan=$ubsan lsan=$leaks tsan=$tsan | log $log")
+  (cd "$build" &&
+   ASAN_OPTIONS="$asan_options:log_path=$reports/asan" \
+   LSAN_OPTIONS="$lsan_options" \
+   UBSAN_OPTIONS="$ubsan_options:log_path=$reports/ubsan" \
+   TSAN_OPTIONS="$tsan_options:log_path=$reports/tsan" \
+   ctest --output-on-failure -j"$jobs" "${select[@]}" "$@") 2>&1 | tee "$log"
+  local failed total
+  read -r failed total < <(sed -nE 's/.* ([0-9]+) tests? failed out of ([0-9]+).*/\1 \2/p' "$log" | tail -n 1)
+  local asan lsan ubsan tsan
+  asan="$(count 'ERROR: AddressSanitizer' "$reports")"
+  lsan="$(count 'ERROR: LeakSanitizer' "$reports")"
+  ubsan="$(count 'runtime error:' "$reports")"
+  tsan="$(count 'WARNING: ThreadSanitizer' "$reports")"
+  local file
+  for file in "$reports"/*; do
+    [[ -e "$file" ]] && echo "== $name report $file: $(grep -m1 '^SUMMARY:' "$file")"
+  done
+  local findings
+  case "$name" in
+    asan) findings="asan=$asan lsan=$lsan ubsan=$ubsan" ;;
+    *) findings="tsan=$tsan" ;;
+  esac
+  local line="$name ($sanitizers): $((${total:-0} - ${failed:-0}))/${total:-0} tests passed | findings: $findings | reports $reports"
+  summary+=("$line")
+  [[ -n "$total" && "$failed" == 0 && $((asan + lsan + ubsan + tsan)) == 0 ]] || status=1
 }
 
-# UBSan findings fail the test that hit them, with a stack to read.
-export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
-# detect_leaks stays on: a leak in our code is a finding too.
-export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1"
-export TSAN_OPTIONS="suppressions=$root/tests/sanitizers/tsan.supp:second_deadlock_stack=1:history_size=4"
-
+status=0
+summary=()
 case "$which" in
   asan) run_one asan address,undefined "" "" "$@" ;;
   tsan) run_one tsan thread "$tsan_tests" "${tsan_targets[*]}" "$@" ;;
@@ -76,9 +107,5 @@ case "$which" in
 esac
 
 echo "== sanitizer summary"
-status=0
-for line in "${summary[@]}"; do
-  echo "$line"
-  [[ "$line" == *"100% tests passed"* && "$line" == *"asan=0 ubsan=0 lsan=0 tsan=0"* ]] || status=1
-done
+printf '%s\n' "${summary[@]}"
 exit "$status"
