@@ -40,6 +40,14 @@ if(FWSLAM_SANITIZE)
     add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   endif()
 endif()
+# Sanitized binaries run 2-3x (ASan) to 5-15x (TSan) slower than Release; test
+# and fixture timeouts registered through cmake/fwslam_helpers.cmake are
+# multiplied by this so a slow but correct run is not reported as a failure.
+if(FWSLAM_SANITIZE)
+  set(FWSLAM_TEST_TIMEOUT_SCALE 10)
+else()
+  set(FWSLAM_TEST_TIMEOUT_SCALE 1)
+endif()
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio video
              calib3d features2d ximgproc)
