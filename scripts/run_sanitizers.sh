@@ -94,14 +94,33 @@ run_one() {
   [[ -n "$total" && "$failed" == 0 && $((asan + lsan + ubsan + tsan)) == 0 ]] || status=1
 }
 
+# reuse_sequences: ctest arguments for the tsan run. fw_synth starts no thread
+# of ours and renders a sequence in well over 5 minutes under TSan, so the tsan
+# run takes the sequences the asan run rendered (same source and seeds) and
+# skips those fixtures' setup (-FS); sequences asan did not render (tsan run
+# alone, or a render that failed) are rendered under TSan as usual.
+tsan_sequences=(straight_clean straight_flap8)
+reuse_sequences() {
+  local asan_log="${prefix}asan/sanitizer_ctest.log" reused=() seq
+  for seq in "${tsan_sequences[@]}"; do
+    if [[ -f "$asan_log" ]] && grep -Eq "render_$seq \.+ +Passed" "$asan_log"; then
+      mkdir -p "${prefix}tsan/test_data"
+      rm -rf "${prefix}tsan/test_data/$seq"
+      cp -r "${prefix}asan/test_data/$seq" "${prefix}tsan/test_data/$seq"
+      reused+=("$seq")
+    fi
+  done
+  ((${#reused[@]})) && echo "-FS ^seq_($(IFS='|'; echo "${reused[*]}"))\$"
+}
+
 status=0
 summary=()
 case "$which" in
   asan) run_one asan address,undefined "" "" "$@" ;;
-  tsan) run_one tsan thread "$tsan_tests" "${tsan_targets[*]}" "$@" ;;
+  tsan) run_one tsan thread "$tsan_tests" "${tsan_targets[*]}" $(reuse_sequences) "$@" ;;
   all)
     run_one asan address,undefined "" "" "$@"
-    run_one tsan thread "$tsan_tests" "${tsan_targets[*]}" "$@"
+    run_one tsan thread "$tsan_tests" "${tsan_targets[*]}" $(reuse_sequences) "$@"
     ;;
   *) echo "run_sanitizers.sh: unknown build '$which' (asan, tsan or all)" >&2; exit 2 ;;
 esac
