@@ -28,11 +28,25 @@ endif()
 if(FWSLAM_SANITIZE)
   add_compile_options(-fsanitize=${FWSLAM_SANITIZE} -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=${FWSLAM_SANITIZE})
+  if(FWSLAM_SANITIZE MATCHES "undefined")
+    # Undefined behaviour aborts the test that hits it instead of printing a
+    # line nobody reads in a passing test's output.
+    add_compile_options(-fno-sanitize-recover=undefined)
+    add_link_options(-fno-sanitize-recover=undefined)
+  endif()
   if(FWSLAM_SANITIZE MATCHES "address")
     # Under ASan Eigen stops assuming malloc alignment; Eigen objects allocated
     # in the uninstrumented libceres and freed in our code then look corrupted.
     add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   endif()
+endif()
+# Sanitized binaries run 2-3x (ASan) to 5-15x (TSan) slower than Release; test
+# and fixture timeouts registered through cmake/fwslam_helpers.cmake are
+# multiplied by this so a slow but correct run is not reported as a failure.
+if(FWSLAM_SANITIZE)
+  set(FWSLAM_TEST_TIMEOUT_SCALE 10)
+else()
+  set(FWSLAM_TEST_TIMEOUT_SCALE 1)
 endif()
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio video
