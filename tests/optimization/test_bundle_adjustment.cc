@@ -254,8 +254,10 @@ TEST(BundleAdjustment, AbortFlagSetBeforehandStopsAtOnceAndKeepsInput) {
 }
 
 // LocalMapping raises the flag from another thread when a keyframe arrives.
-// The flag is raised a third of the way into the time a full solve takes, so
-// the check holds on a loaded machine too.
+// The flag is raised a third of the way into the time a full solve takes. On a
+// loaded machine the solver thread may not have finished one iteration by then
+// (or may finish before the flag): the delay is then doubled (or halved) and
+// the run repeated, a few times at most, until the stop lands mid-solve.
 TEST(BundleAdjustment, AbortFlagFromAnotherThreadStopsARunningSolve) {
   const SyntheticScene scene = LocalScene(10, 1500, 0.0, 53);
   const BundleAdjustmentProblem problem = Perturbed(scene, 2, 0.5, 0.05, 0.05, 9);
@@ -268,14 +270,22 @@ TEST(BundleAdjustment, AbortFlagFromAnotherThreadStopsARunningSolve) {
   ASSERT_FALSE(full.summary.aborted);
   ASSERT_GE(full.summary.iterations, 10);
 
-  std::atomic<bool> abort{false};
-  options.abort = &abort;
-  auto future = std::async(std::launch::async, [&] { return BundleAdjustment(problem, options); });
-  std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int>(full.summary.solve_ms * 1e3 / 3)));
-  abort = true;
-  const BundleAdjustmentResult result = future.get();
-  std::printf("full solve: %d iterations in %.0f ms; aborted after %d iterations\n", full.summary.iterations,
-              full.summary.solve_ms, result.summary.iterations);
+  constexpr int kMaxAttempts = 6;
+  double delay_us = full.summary.solve_ms * 1e3 / 3;
+  BundleAdjustmentResult result;
+  for (int attempt = 0; attempt < kMaxAttempts; ++attempt) {
+    std::atomic<bool> abort{false};
+    options.abort = &abort;
+    auto future = std::async(std::launch::async, [&] { return BundleAdjustment(problem, options); });
+    std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int64_t>(delay_us)));
+    abort = true;
+    result = future.get();
+    std::printf("full solve: %d iterations in %.0f ms; flag after %.0f ms: aborted %d after %d iterations\n",
+                full.summary.iterations, full.summary.solve_ms, delay_us / 1e3, result.summary.aborted,
+                result.summary.iterations);
+    if (result.summary.aborted && result.summary.iterations > 0) break;
+    delay_us = result.summary.aborted ? 2 * delay_us : delay_us / 2;
+  }
   EXPECT_TRUE(result.summary.aborted);
   EXPECT_GT(result.summary.iterations, 0);
   EXPECT_LT(result.summary.iterations, full.summary.iterations);
