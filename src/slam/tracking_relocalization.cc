@@ -129,10 +129,7 @@ int Tracking::RelocalizeAgainst(Frame& frame, const KeyFrame& candidate, const s
   Vec3 t;
   cv::cv2eigen(R_cv, R);
   cv::cv2eigen(tvec, t);
-  SE3 T_c_w = SE3::Identity();
-  T_c_w.linear() = R;
-  T_c_w.translation() = t;
-  frame.SetPose(T_c_w);
+  frame.SetPose(MakeSE3(Quat(R), t));
   ClearAssociations(frame);
   for (const int i : inliers) {
     const BowMatch& match = *used[static_cast<size_t>(i)];

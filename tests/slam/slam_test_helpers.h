@@ -108,22 +108,32 @@ inline std::map<double, Quat> ReadGroundTruthRotations(const std::string& path) 
   return rotations;
 }
 
+/// Ground-truth timestamps match an estimate's within this, seconds.
+constexpr double kTruthMatchTolerance_s = 1e-3;
+
+/// The ground-truth entry at time t (within kTruthMatchTolerance_s), or null.
+template <typename T>
+const T* TruthAt(const std::map<double, T>& truth, double t) {
+  const auto it = truth.lower_bound(t - kTruthMatchTolerance_s);
+  if (it == truth.end() || std::abs(it->first - t) > kTruthMatchTolerance_s) return nullptr;
+  return &it->second;
+}
+
 /// RMS, degrees, of the orientation error relative to the first matched
 /// frame: angle of (R_gt_0^T R_gt_i)^T (R_est_0^T R_est_i). Independent of the
 /// Sim(3) alignment, whose rotation a straight path leaves ill-determined. The
 /// REAL camera's flapping rotations must be in the estimate for this to be small.
 inline double RelativeRotationErrorDeg(const std::vector<StampedPoseTUM>& estimate,
                                        const std::map<double, Quat>& truth) {
-  constexpr double kMatchTolerance_s = 1e-3;
   bool have_first = false;
   Mat3 R_est0, R_gt0;
   double sum = 0.0;
   int n = 0;
   for (const StampedPoseTUM& pose : estimate) {
-    const auto it = truth.lower_bound(pose.timestamp - kMatchTolerance_s);
-    if (it == truth.end() || std::abs(it->first - pose.timestamp) > kMatchTolerance_s) continue;
+    const Quat* q_gt = TruthAt(truth, pose.timestamp);
+    if (!q_gt) continue;
     const Mat3 R_est = pose.T_w_c.rotation();
-    const Mat3 R_gt = it->second.toRotationMatrix();
+    const Mat3 R_gt = q_gt->toRotationMatrix();
     if (!have_first) {
       R_est0 = R_est;
       R_gt0 = R_gt;
@@ -153,13 +163,12 @@ inline double PathLength(const std::string& meta_json) {
 /// estimate onto the ground truth; timestamps matched within 1 ms.
 inline double AbsoluteTrajectoryError(const std::vector<StampedPoseTUM>& estimate,
                                       const std::map<double, Vec3>& truth) {
-  constexpr double kMatchTolerance_s = 1e-3;
   std::vector<Vec3> est, gt;
   for (const StampedPoseTUM& pose : estimate) {
-    const auto it = truth.lower_bound(pose.timestamp - kMatchTolerance_s);
-    if (it == truth.end() || std::abs(it->first - pose.timestamp) > kMatchTolerance_s) continue;
+    const Vec3* c_gt = TruthAt(truth, pose.timestamp);
+    if (!c_gt) continue;
     est.push_back(pose.T_w_c.translation());
-    gt.push_back(it->second);
+    gt.push_back(*c_gt);
   }
   if (est.size() < 3) return std::numeric_limits<double>::infinity();
   Eigen::Matrix3Xd src(3, est.size()), dst(3, gt.size());

@@ -70,16 +70,13 @@ GapRun RunWithGap(const std::string& dir, const SystemSettings& settings, const 
   return run;
 }
 
-constexpr double kMatchTolerance_s = 1e-3;
-
 /// Estimated and true camera centres of the poses with a ground-truth match.
 void Pair(const std::vector<StampedPoseTUM>& poses, const std::map<double, Vec3>& truth, Eigen::Matrix3Xd* est,
           Eigen::Matrix3Xd* gt) {
   std::vector<std::pair<Vec3, Vec3>> pairs;
   for (const StampedPoseTUM& pose : poses) {
-    const auto it = truth.lower_bound(pose.timestamp - kMatchTolerance_s);
-    if (it == truth.end() || std::abs(it->first - pose.timestamp) > kMatchTolerance_s) continue;
-    pairs.emplace_back(pose.T_w_c.translation(), it->second);
+    const Vec3* c_gt = TruthAt(truth, pose.timestamp);
+    if (c_gt) pairs.emplace_back(pose.T_w_c.translation(), *c_gt);
   }
   est->resize(3, static_cast<Eigen::Index>(pairs.size()));
   gt->resize(3, static_cast<Eigen::Index>(pairs.size()));
@@ -114,7 +111,7 @@ void CheckRecovery(const GapRun& run, const std::string& dir, const char* mode, 
   std::map<int, double> time_of;
   for (const TrackedFrame& frame : run.frames) time_of[frame.index] = frame.timestamp;
   ASSERT_EQ(time_of.size(), static_cast<size_t>(kFrames));
-  const double path_length = PathLengthUntil(truth, time_of.rbegin()->second + kMatchTolerance_s);
+  const double path_length = PathLengthUntil(truth, time_of.rbegin()->second + kTruthMatchTolerance_s);
 
   int first_after = -1;
   int first_relocalized = -1;

@@ -18,13 +18,11 @@ namespace {
 
 double AngleDeg(const Mat3& R) { return Eigen::AngleAxisd(R).angle() * 180.0 / M_PI; }
 
-const Quat& TruthAt(const std::map<double, Quat>& truth, double t) {
-  constexpr double kMatchTolerance_s = 1e-3;
-  auto it = truth.lower_bound(t - kMatchTolerance_s);
-  if (it == truth.end() || std::abs(it->first - t) > kMatchTolerance_s) {
-    throw Error("no ground truth at t=" + std::to_string(t));
-  }
-  return it->second;
+/// The ground-truth orientation R_w_c at t; throws when there is none.
+Mat3 TruthRotationAt(const std::map<double, Quat>& truth, double t) {
+  const Quat* q = TruthAt(truth, t);
+  if (!q) throw Error("no ground truth at t=" + std::to_string(t));
+  return q->toRotationMatrix();
 }
 
 TEST(StabilizerRotationPrior, ConvertsBetweenRealAndVirtualFrames) {
@@ -56,7 +54,7 @@ TEST(StabilizerRotationPrior, MeasuresFlappingRotationBetterThanConstantVelocity
   for (PreprocessedFrame& frame : preprocessor.Flush()) frames.push_back(std::move(frame));
   std::vector<Mat3> R_real_w, R_virtual_w;  // Ground truth; R_v_w = R_virtual_real R_real_w.
   for (const PreprocessedFrame& frame : frames) {
-    R_real_w.push_back(TruthAt(truth, frame.timestamp).toRotationMatrix().transpose());
+    R_real_w.push_back(TruthRotationAt(truth, frame.timestamp).transpose());
     R_virtual_w.push_back(frame.R_virtual_real * R_real_w.back());
   }
   struct Errors {
