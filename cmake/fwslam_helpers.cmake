@@ -17,7 +17,7 @@ endfunction()
 function(fwslam_add_gtest name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} fwslam_test_main)
   target_compile_definitions(${name} PRIVATE
       FWSLAM_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
       FWSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

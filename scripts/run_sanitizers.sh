@@ -4,8 +4,11 @@
 #   asan: AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/, the
 #         whole suite; UB aborts the test (-fno-sanitize-recover=undefined).
 #   tsan: ThreadSanitizer in build-tsan/, the threaded tests only (end-to-end
-#         SLAM and the concurrency tests); OpenCV, TBB and Ceres are not
-#         instrumented, see tests/sanitizers/tsan.supp.
+#         SLAM and the concurrency tests). OpenCV runs its parallel loops
+#         serially there (FWSLAM_TEST_OPENCV_THREADS=0, tests/testing/
+#         test_main.cc): its oneTBB back-end is not instrumented, so TSan
+#         would report every parallel_for_ hand-off; what is left to
+#         suppress is in tests/sanitizers/tsan.supp.
 # Usage: scripts/run_sanitizers.sh [asan|tsan|all] [extra ctest arguments...]
 # Environment: FWSLAM_SANITIZE_JOBS (default 2) for the build and ctest -j;
 #   FWSLAM_SANITIZE_BUILD_PREFIX (default <source>/build-) names the build
@@ -51,6 +54,8 @@ run_one() {
   local name="$1" sanitizers="$2" regex="$3" targets="$4"
   shift 4
   local build="$prefix$name"
+  local opencv_threads=""  # OpenCV's default: its thread pool
+  [[ "$sanitizers" == thread ]] && opencv_threads=0
   local log="$build/sanitizer_ctest.log" reports="$build/sanitizer_reports"
   echo "== $name: configuring $build (FWSLAM_SANITIZE=$sanitizers)"
   if ! cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -74,6 +79,7 @@ run_one() {
    LSAN_OPTIONS="$lsan_options" \
    UBSAN_OPTIONS="$ubsan_options:log_path=$reports/ubsan" \
    TSAN_OPTIONS="$tsan_options:log_path=$reports/tsan" \
+   FWSLAM_TEST_OPENCV_THREADS="$opencv_threads" \
    ctest --output-on-failure -j"$jobs" "${select[@]}" "$@") 2>&1 | tee "$log"
   local failed total
   read -r failed total < <(sed -nE 's/.* ([0-9]+) tests? failed out of ([0-9]+).*/\1 \2/p' "$log" | tail -n 1)
