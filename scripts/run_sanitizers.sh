@@ -41,8 +41,7 @@ ubsan_options="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp"
 # detect_leaks stays on: a leak in our code is a finding too.
 asan_options="detect_leaks=1:strict_string_checks=1:check_initialization_order=1"
 lsan_options="suppressions=$supp/lsan.supp:print_suppressions=0"
-# history_size=7 (the most) keeps the TBB workers' stacks restorable, so the
-# parallel_for_ entries of tsan.supp match both sides of a report.
+# history_size=7 (the most) keeps both stacks of a report restorable.
 tsan_options="suppressions=$supp/tsan.supp:second_deadlock_stack=1:history_size=7"
 
 # count PATTERN DIR: number of lines matching PATTERN in the report files.
