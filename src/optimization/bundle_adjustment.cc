@@ -114,6 +114,9 @@ void BundleAdjustmentOptions::Check() const {
   if (!(function_tolerance >= 0) || !(gradient_tolerance >= 0) || !(parameter_tolerance >= 0)) {
     internal::Fail(kWhere, "tolerances must be >= 0");
   }
+  if (!(refine_min_outlier_fraction >= 0 && refine_min_outlier_fraction < 1)) {
+    internal::Fail(kWhere, "refine_min_outlier_fraction must be in [0, 1) (got ", refine_min_outlier_fraction, ")");
+  }
   if (dense_schur_max_free_keyframes < 0) {
     internal::Fail(kWhere, "dense_schur_max_free_keyframes must be >= 0 (got ",
                    dense_schur_max_free_keyframes, ")");
@@ -135,77 +138,91 @@ BundleAdjustmentResult BundleAdjustment(const BundleAdjustmentProblem& problem,
 
   const std::unique_ptr<ceres::Manifold> manifold = MakePoseManifold();
   // One loss shared by every residual; the refine stage swaps the Huber kernel
-  // for the plain square in O(1) instead of re-adding the residuals.
+  // for the plain square.
   ceres::LossFunctionWrapper loss(new ceres::HuberLoss(std::sqrt(options.chi2_threshold)), ceres::TAKE_OWNERSHIP);
   std::vector<std::unique_ptr<ceres::CostFunction>> costs;
   costs.reserve(num_obs);
+  for (const BAObservation& obs : problem.observations) {
+    costs.push_back(std::make_unique<ReprojectionError>(problem.intrinsics, obs.pixel, obs.information,
+                                                        options.min_depth));
+  }
 
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.enable_fast_removal = options.refine_iterations > 0;
   problem_options.disable_all_safety_checks = true;  // CheckProblem validated the input.
-  ceres::Problem ceres_problem(problem_options);
 
-  // Points first (Schur group 0), then poses (group 1). Fixed blocks are
-  // constant; blocks without observations never enter the problem.
-  std::vector<bool> pose_added(poses.size(), false);
-  std::vector<bool> point_added(points.size(), false);
-  auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+  // The observations not in `excluded` (null: all) as a Ceres problem. Points
+  // are Schur group 0, poses group 1; fixed blocks are constant, blocks
+  // without observations never enter. The refine stage builds a second
+  // problem of the inliers: cheaper than Ceres' fast removal, whose hash set
+  // every residual of every solve would pay for.
+  struct CeresProblem {
+    std::unique_ptr<ceres::Problem> problem;
+    std::shared_ptr<ceres::ParameterBlockOrdering> ordering;
+    std::vector<bool> pose_added, point_added;
+    int num_free_keyframes = 0, num_free_points = 0;
+  };
+  auto build = [&](const std::vector<bool>* excluded) {
+    CeresProblem built{std::make_unique<ceres::Problem>(problem_options),
+                       std::make_shared<ceres::ParameterBlockOrdering>(),
+                       std::vector<bool>(poses.size(), false), std::vector<bool>(points.size(), false)};
+    for (size_t i = 0; i < num_obs; ++i) {
+      if (excluded != nullptr && (*excluded)[i]) continue;
+      const BAObservation& obs = problem.observations[i];
+      double* pose = poses[obs.keyframe].data();
+      double* point = points[obs.point].data();
+      if (!built.pose_added[obs.keyframe]) {
+        built.pose_added[obs.keyframe] = true;
+        built.problem->AddParameterBlock(pose, kPoseBlockSize, manifold.get());
+        if (problem.keyframes[obs.keyframe].fixed) {
+          built.problem->SetParameterBlockConstant(pose);
+        } else {
+          ++built.num_free_keyframes;
+        }
+        built.ordering->AddElementToGroup(pose, 1);
+      }
+      if (!built.point_added[obs.point]) {
+        built.point_added[obs.point] = true;
+        built.problem->AddParameterBlock(point, 3);
+        if (problem.points[obs.point].fixed) {
+          built.problem->SetParameterBlockConstant(point);
+        } else {
+          ++built.num_free_points;
+        }
+        built.ordering->AddElementToGroup(point, 0);
+      }
+      built.problem->AddResidualBlock(costs[i].get(), &loss, pose, point);
+    }
+    return built;
+  };
+
   BundleAdjustmentResult result;
   BundleAdjustmentSummary& summary = result.summary;
-  std::vector<ceres::ResidualBlockId> residual_ids(num_obs);
-  for (size_t i = 0; i < num_obs; ++i) {
-    const BAObservation& obs = problem.observations[i];
-    double* pose = poses[obs.keyframe].data();
-    double* point = points[obs.point].data();
-    if (!pose_added[obs.keyframe]) {
-      pose_added[obs.keyframe] = true;
-      ceres_problem.AddParameterBlock(pose, kPoseBlockSize, manifold.get());
-      if (problem.keyframes[obs.keyframe].fixed) {
-        ceres_problem.SetParameterBlockConstant(pose);
-      } else {
-        ++summary.num_free_keyframes;
-      }
-      ordering->AddElementToGroup(pose, 1);
-    }
-    if (!point_added[obs.point]) {
-      point_added[obs.point] = true;
-      ceres_problem.AddParameterBlock(point, 3);
-      if (problem.points[obs.point].fixed) {
-        ceres_problem.SetParameterBlockConstant(point);
-      } else {
-        ++summary.num_free_points;
-      }
-      ordering->AddElementToGroup(point, 0);
-    }
-    costs.push_back(std::make_unique<ReprojectionError>(problem.intrinsics, obs.pixel, obs.information,
-                                                        options.min_depth));
-    residual_ids[i] = ceres_problem.AddResidualBlock(costs.back().get(), &loss, pose, point);
-  }
+  CeresProblem ceres_problem = build(nullptr);
+  const std::vector<bool> pose_added = ceres_problem.pose_added;
+  summary.num_free_keyframes = ceres_problem.num_free_keyframes;
+  summary.num_free_points = ceres_problem.num_free_points;
   summary.num_residuals = static_cast<int>(num_obs);
 
-  ceres::Solver::Options solver_options = internal::QuietSolverOptions();
-  summary.linear_solver =
-      ConfigureLinearSolver(options, summary.num_free_keyframes, summary.num_free_points, &solver_options);
-  if (solver_options.linear_solver_type == ceres::DENSE_SCHUR ||
-      solver_options.linear_solver_type == ceres::SPARSE_SCHUR) {
-    solver_options.linear_solver_ordering = ordering;
-  }
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = options.function_tolerance;
-  solver_options.gradient_tolerance = options.gradient_tolerance;
-  solver_options.parameter_tolerance = options.parameter_tolerance;
-  solver_options.num_threads = options.num_threads;
   internal::AbortCallback abort_callback(options.abort);
-  solver_options.callbacks.push_back(&abort_callback);
-
-  const bool has_free_blocks = summary.num_free_keyframes + summary.num_free_points > 0;
-  auto solve = [&](int max_iterations) {
-    ceres::Solver::Summary ceres_summary;
+  auto solve = [&](const CeresProblem& target, int max_iterations) {
+    ceres::Solver::Options solver_options = internal::QuietSolverOptions();
+    summary.linear_solver = ConfigureLinearSolver(options, target.num_free_keyframes, target.num_free_points,
+                                                  &solver_options);
+    if (solver_options.linear_solver_type == ceres::DENSE_SCHUR ||
+        solver_options.linear_solver_type == ceres::SPARSE_SCHUR) {
+      solver_options.linear_solver_ordering = target.ordering;
+    }
     solver_options.max_num_iterations = max_iterations;
-    ceres::Solve(solver_options, &ceres_problem, &ceres_summary);
+    solver_options.function_tolerance = options.function_tolerance;
+    solver_options.gradient_tolerance = options.gradient_tolerance;
+    solver_options.parameter_tolerance = options.parameter_tolerance;
+    solver_options.num_threads = options.num_threads;
+    solver_options.callbacks.push_back(&abort_callback);
+    ceres::Solver::Summary ceres_summary;
+    ceres::Solve(solver_options, target.problem.get(), &ceres_summary);
     summary.preprocessor_ms += 1e3 * ceres_summary.preprocessor_time_in_seconds;
     summary.evaluation_ms += 1e3 * (ceres_summary.residual_evaluation_time_in_seconds +
                                     ceres_summary.jacobian_evaluation_time_in_seconds);
@@ -216,6 +233,7 @@ BundleAdjustmentResult BundleAdjustment(const BundleAdjustmentProblem& problem,
     summary.termination = ceres_summary.message;
     return ceres_summary.initial_cost;
   };
+  const bool has_free_blocks = summary.num_free_keyframes + summary.num_free_points > 0;
   std::vector<SE3> current_poses(poses.size());
   auto classify = [&]() {
     for (size_t k = 0; k < poses.size(); ++k) current_poses[k] = FromPoseBlock(poses[k]);
@@ -229,19 +247,22 @@ BundleAdjustmentResult BundleAdjustment(const BundleAdjustmentProblem& problem,
   };
 
   if (has_free_blocks) {
-    summary.initial_cost = solve(options.max_iterations);
+    summary.initial_cost = solve(ceres_problem, options.max_iterations);
   }
   classify();
   const int num_outliers = static_cast<int>(std::count(result.outliers.begin(), result.outliers.end(), true));
   summary.aborted = abort_callback.Aborted();
   // Without outliers every residual is inside the Huber threshold, where the
   // kernel is the plain square: the refine stage would solve the same problem.
-  if (has_free_blocks && options.refine_iterations > 0 && !summary.aborted && num_outliers > 0) {
-    for (size_t i = 0; i < num_obs; ++i) {
-      if (result.outliers[i]) ceres_problem.RemoveResidualBlock(residual_ids[i]);
-    }
+  const bool enough_outliers =
+      num_outliers > 0 && num_outliers > options.refine_min_outlier_fraction * static_cast<double>(num_obs);
+  if (has_free_blocks && options.refine_iterations > 0 && !summary.aborted && enough_outliers) {
+    const std::vector<bool> excluded = result.outliers;
+    ceres_problem = build(&excluded);
     if (!options.robust_in_refine) loss.Reset(nullptr, ceres::TAKE_OWNERSHIP);
-    solve(options.refine_iterations);
+    if (ceres_problem.num_free_keyframes + ceres_problem.num_free_points > 0) {
+      solve(ceres_problem, options.refine_iterations);
+    }
     classify();
     summary.aborted = abort_callback.Aborted();
   }

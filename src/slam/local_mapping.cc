@@ -230,6 +230,7 @@ void LocalMapping::LocalBundleAdjustment(Map& map, const std::shared_ptr<KeyFram
   BundleAdjustmentOptions options;
   options.max_iterations = options_.local_ba_iterations;
   options.refine_iterations = options_.local_ba_refine_iterations;
+  options.refine_min_outlier_fraction = options_.local_ba_refine_min_outlier_fraction;
   options.num_threads = options_.ceres_threads;
   if (threaded_) options.abort = &abort_ba_;
   BundleAdjustMap(map, local, options);

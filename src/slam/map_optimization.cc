@@ -80,6 +80,7 @@ MapBAStats BundleAdjustMap(Map& map, const std::vector<std::shared_ptr<KeyFrame>
   if (!problem.observations.empty()) {
     const BundleAdjustmentResult result = BundleAdjustment(problem, options);
     stats.aborted = result.summary.aborted;
+    stats.iterations = result.summary.iterations;
     stats.solve_ms = result.summary.solve_ms;
     {
       std::lock_guard<std::mutex> lock(map.UpdateMutex());

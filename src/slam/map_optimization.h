@@ -20,6 +20,7 @@ struct MapBAStats {
   int num_points = 0;
   int num_outliers = 0;  ///< Observations erased.
   bool aborted = false;
+  int iterations = 0;  ///< LM iterations over both stages.
   double solve_ms = 0.0;
 };
 

@@ -64,6 +64,8 @@ void LocalMappingOptions::Check() const {
   Require(local_ba_max_keyframes > 0, "LocalMappingOptions: local_ba_max_keyframes must be > 0");
   Require(local_ba_iterations > 0, "LocalMappingOptions: local_ba_iterations must be > 0");
   Require(local_ba_refine_iterations >= 0, "LocalMappingOptions: local_ba_refine_iterations must be >= 0");
+  Require(local_ba_refine_min_outlier_fraction >= 0 && local_ba_refine_min_outlier_fraction < 1,
+          "LocalMappingOptions: local_ba_refine_min_outlier_fraction must be in [0, 1)");
   Require(redundant_ratio > 0 && redundant_ratio <= 1,
           "LocalMappingOptions: redundant_ratio must be in (0, 1]");
   Require(redundant_observers > 0, "LocalMappingOptions: redundant_observers must be > 0");

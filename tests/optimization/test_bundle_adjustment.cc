@@ -153,6 +153,43 @@ TEST(BundleAdjustment, ReportsInjectedOutliers) {
   EXPECT_LT(result.rms_pixel_error, kPixelNoise * std::sqrt(2.0));
 }
 
+// 0.5 % outliers: below refine_min_outlier_fraction the refine stage is
+// skipped (exactly the first stage's iterations, as with refine_iterations =
+// 0), above it runs; the skipped refine moves the keyframe centres by a small
+// part of their error against the truth (the 15 mm bound of
+// LocalBARecoversPerturbedPosesAndStructure), and the outliers are reported.
+TEST(BundleAdjustment, RefineStageRunsOnlyAboveTheOutlierFraction) {
+  const SyntheticScene scene = LocalScene(6, 500, 0.005, 43);
+  const BundleAdjustmentProblem problem = Perturbed(scene, 2, 0.5, 0.05, 0.05, 4);
+  BundleAdjustmentOptions converged;  // The first stage runs to convergence.
+  converged.max_iterations = 20;
+  BundleAdjustmentOptions first_only = converged;
+  first_only.refine_iterations = 0;
+  BundleAdjustmentOptions skipped = converged;
+  skipped.refine_min_outlier_fraction = 0.01;
+  BundleAdjustmentOptions refined = converged;
+  refined.refine_min_outlier_fraction = 0.001;
+  const BundleAdjustmentResult a = BundleAdjustment(problem, first_only);
+  const BundleAdjustmentResult b = BundleAdjustment(problem, skipped);
+  const BundleAdjustmentResult c = BundleAdjustment(problem, refined);
+  double worst_centre = 0, worst_skipped = 0, worst_refined = 0;
+  for (size_t k = 0; k < problem.keyframes.size(); ++k) {
+    worst_centre = std::max(worst_centre, CentreError(b.T_c_w[k], c.T_c_w[k]));
+    worst_skipped = std::max(worst_skipped, CentreError(b.T_c_w[k], scene.T_c_w[k]));
+    worst_refined = std::max(worst_refined, CentreError(c.T_c_w[k], scene.T_c_w[k]));
+  }
+  std::printf("iterations: first stage %d, skipped refine %d, refined %d; outliers %zu / %zu; worst centre: "
+              "skipped vs refined %.2f mm, vs truth %.2f / %.2f mm\n",
+              a.summary.iterations, b.summary.iterations, c.summary.iterations, b.outlier_indices.size(),
+              c.outlier_indices.size(), worst_centre * 1e3, worst_skipped * 1e3, worst_refined * 1e3);
+  EXPECT_EQ(b.summary.iterations, a.summary.iterations);
+  EXPECT_GT(c.summary.iterations, a.summary.iterations);
+  EXPECT_EQ(b.outliers, a.outliers);
+  EXPECT_GT(b.outlier_indices.size(), 5u);
+  EXPECT_LT(worst_centre, 0.0025);
+  EXPECT_LT(worst_skipped, 0.015);
+}
+
 // The initial map of monocular SLAM: two keyframes 1 m apart, the first fixed.
 // The scale stays free (the caller sets it by median depth), so the check is
 // up to scale.

@@ -18,7 +18,8 @@
 // refine_iterations > 0 they are removed and the inliers re-solved without the
 // kernel, like ORB-SLAM's second local-BA stage (with no outliers every
 // residual is already inside the kernel's quadratic zone, so the stage is
-// skipped). The caller erases the reported outliers from the map.
+// skipped, as it is with fewer than refine_min_outlier_fraction of them). The
+// caller erases the reported outliers from the map.
 //
 // Use from LocalMapping: keyframes = the local window (free) plus the
 // keyframes that see local points but are not in the window (fixed); points =
@@ -68,6 +69,13 @@ struct BundleAdjustmentOptions {
   /// of the initial map can afford 20.
   int max_iterations = 5;
   int refine_iterations = 5;      ///< LM iterations after removing outliers; 0 skips the stage.
+  /// The refine stage runs only when more than this fraction of the
+  /// observations are outliers. Under the Huber kernel an outlier pulls no
+  /// harder than an inlier at the threshold, so a few in ten thousand move the
+  /// solution by less than the noise, and the second solve (Ceres
+  /// preprocessing again, most of local BA's cost) buys nothing. 0: refine
+  /// whenever there is an outlier.
+  double refine_min_outlier_fraction = 0.0;
   bool robust_in_refine = false;  ///< Keep the Huber kernel in the refine stage.
   double chi2_threshold = 5.991;  ///< Chi-square 2 dof, 95 %: inlier bound on information*|e|^2.
   double min_depth = 1e-6;        ///< Observations closer than this (camera z, scene units) are outliers.

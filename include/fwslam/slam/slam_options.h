@@ -108,6 +108,8 @@ struct LocalMappingOptions {
   size_t local_ba_max_keyframes = 10;
   int local_ba_iterations = 5;          ///< LM iterations of local BA.
   int local_ba_refine_iterations = 10;  ///< LM iterations after removing outliers.
+  /// ... run only when more than this fraction of the observations are outliers.
+  double local_ba_refine_min_outlier_fraction = 0.0;
   double redundant_ratio = 0.9;         ///< Keyframe culled when this fraction of its points ...
   int redundant_observers = 3;          ///< ... is seen by this many other keyframes at similar scale.
   size_t queue_capacity = 8;            ///< Keyframes waiting for mapping (threaded mode).
