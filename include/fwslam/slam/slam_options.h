@@ -104,12 +104,17 @@ struct LocalMappingOptions {
   /// to this many. ORB-SLAM frees every covisible; on a flight that keeps the
   /// scene in view that is the whole map, and the solve grows with it (1.2 s
   /// per keyframe after 6 s at 1080p). Keyframes beyond the cap that see the
-  /// window's points enter fixed, as the window border does.
-  size_t local_ba_max_keyframes = 10;
+  /// window's points enter fixed, as the window border does. 10 let the scale
+  /// drift 2.6 % over the 1280x720 circle of the ORB-SLAM3 bar (ATE 0.63 m,
+  /// deterministic); 30 holds all of the ~23 covisibles a keyframe has there
+  /// (1.3 %, 0.35 m).
+  size_t local_ba_max_keyframes = 30;
   int local_ba_iterations = 5;          ///< LM iterations of local BA.
   int local_ba_refine_iterations = 10;  ///< LM iterations after removing outliers.
-  /// ... run only when more than this fraction of the observations are outliers.
-  double local_ba_refine_min_outlier_fraction = 0.0;
+  /// ... run only when more than this fraction of the observations are
+  /// outliers (local BA flags ~2 of ~30 000 on the circle; the second solve
+  /// cost a quarter of the stage at 1080p).
+  double local_ba_refine_min_outlier_fraction = 0.01;
   double redundant_ratio = 0.9;         ///< Keyframe culled when this fraction of its points ...
   int redundant_observers = 3;          ///< ... is seen by this many other keyframes at similar scale.
   size_t queue_capacity = 8;            ///< Keyframes waiting for mapping (threaded mode).
