@@ -2,7 +2,7 @@
 // (not a test). Runs the System in its threaded mode, as a camera would feed
 // it, and prints per-frame medians and means by stage (preprocess, extract,
 // track, total), the tracking frame rate, local-mapping time per keyframe,
-// and the tracked fraction. Wall times grow when other processes share the
+// the frame the map was initialized at, and the tracked fraction. Wall times grow when other processes share the
 // cores, so the tracking thread's CPU time and the process CPU time are
 // printed too.
 //
@@ -141,6 +141,11 @@ int main(int argc, char** argv) {
       std::printf("mapping  %-14s median %8.2f ms  mean %8.2f ms per keyframe\n", stage.c_str(),
                   mapping.Median(stage), mapping.Mean(stage));
     }
+    // When the map starts: a late initialization loses the flight's first
+    // second (ORB-SLAM3 needs a few frames of parallax too).
+    std::printf("initialized at frame %d (first tracked frame), %d initializations, %zu maps\n",
+                system.GetTracking().FirstTrackedIndex(), system.GetTracking().NumInitializations(),
+                system.GetAtlas().NumMaps());
     const size_t tracked = system.GetTrajectory().size();
     std::printf(
         "keyframes mapped %zu, in map %zu; tracked %zu of %zu frames (%.1f %%); shutdown wait %.2f s\n",
