@@ -2,8 +2,8 @@
 // motion-only BA and the keyframe insertion policy.
 
 #include <algorithm>
-#include <set>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "fwslam/slam/tracking.h"
 #include "map_optimization.h"
@@ -102,22 +102,31 @@ bool Tracking::TrackLocalMap(Frame& frame, double radius_factor) {
 }
 
 void Tracking::UpdateLocalMap(const Frame& frame) {
-  // Keyframes that see the frame's points, by how many they see.
-  std::unordered_map<KeyFrameId, std::pair<std::shared_ptr<KeyFrame>, int>> counts;
+  // Keyframes that see the frame's points, by how many they see. Each
+  // keyframe's weak reference is locked once, not once per observation (a
+  // frame has ~1000 observations of a few dozen keyframes at 1080p).
+  struct Seen {
+    std::shared_ptr<KeyFrame> keyframe;  ///< Null when expired or bad.
+    int count = 0;
+  };
+  std::unordered_map<KeyFrameId, Seen> counts;
   for (const std::shared_ptr<MapPoint>& point : frame.MapPoints()) {
     if (!point || point->IsBad()) continue;
     for (const auto& [id, observation] : point->Observations()) {
-      std::shared_ptr<KeyFrame> keyframe = observation.keyframe.lock();
-      if (!keyframe || keyframe->IsBad()) continue;
-      auto& entry = counts[id];
-      entry.first = std::move(keyframe);
-      ++entry.second;
+      const auto [it, inserted] = counts.try_emplace(id);
+      if (inserted) {
+        it->second.keyframe = observation.keyframe.lock();
+        if (it->second.keyframe && it->second.keyframe->IsBad()) it->second.keyframe.reset();
+      }
+      ++it->second.count;
     }
   }
-  if (counts.empty()) return;
   std::vector<std::pair<std::shared_ptr<KeyFrame>, int>> ranked;
   ranked.reserve(counts.size());
-  for (auto& [id, entry] : counts) ranked.push_back(entry);
+  for (auto& [id, seen] : counts) {
+    if (seen.keyframe) ranked.emplace_back(std::move(seen.keyframe), seen.count);
+  }
+  if (ranked.empty()) return;
   std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
     return a.second != b.second ? a.second > b.second : a.first->Id() < b.first->Id();
   });
@@ -125,7 +134,7 @@ void Tracking::UpdateLocalMap(const Frame& frame) {
 
   const TrackingOptions& options = settings_.tracking;
   local_keyframes_.clear();
-  std::set<KeyFrameId> included;
+  std::unordered_set<KeyFrameId> included;
   for (const auto& entry : ranked) {
     if (local_keyframes_.size() >= options.max_local_keyframes) break;
     local_keyframes_.push_back(entry.first);
@@ -146,8 +155,11 @@ void Tracking::UpdateLocalMap(const Frame& frame) {
     }
   }
 
+  // Membership only (the order comes from the keyframes): a hash set, not a
+  // tree of a few thousand nodes per frame, sized by the last local map.
+  std::unordered_set<MapPointId> seen;
+  seen.reserve(local_points_.size());
   local_points_.clear();
-  std::set<MapPointId> seen;
   for (const std::shared_ptr<KeyFrame>& keyframe : local_keyframes_) {
     for (const std::shared_ptr<MapPoint>& point : keyframe->GetMapPoints()) {
       if (seen.insert(point->Id()).second) local_points_.push_back(point);
