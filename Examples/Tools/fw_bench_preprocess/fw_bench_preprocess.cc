@@ -1,7 +1,8 @@
-// fw_bench_preprocess [--frames N] [--threads T] [--colour] [--flow-width W]
+// fw_bench_preprocess [--frames N] [--threads T] [--colour] [--flow-width W] [--settings FILE]
 // Per-stage time per frame of the preprocessing front-end (flow, fit, fft,
 // remap, enhance, colour) at 1920x1080 and 640x480 on synthetic jittered
-// frames. Prints figures; not a test. One OpenCV thread by default (the
+// frames, or with --settings at that file's camera and front-end
+// configuration (e.g. config/fw_1920x1080.yaml). Prints figures; not a test. One OpenCV thread by default (the
 // 10 ms / 1080p target is for one core). The "wall" column is the chain's
 // own StageTimes (wall clock); on a shared, loaded machine wall time
 // overstates the cost, so the "cpu" column gives each stage's thread CPU
@@ -24,11 +25,13 @@
 
 #include "fwslam/core/error.h"
 #include "fwslam/core/timer.h"
+#include "fwslam/io/settings.h"
 #include "fwslam/preprocess/preprocessor.h"
 
 namespace {
 
 constexpr int kWarmupFrames = 5;  // Not measured: allocation, the first flow.
+constexpr double kFps = 30.0;     // Frame rate of the built-in cameras' frames.
 
 double ThreadCpuMs() {
   timespec t{};
@@ -41,6 +44,7 @@ struct Options {
   int threads = 1;
   bool colour = false;
   int flow_width = 0;  // 0: the StabilizerConfig default.
+  std::string settings;  // Empty: the built-in cameras and default configuration.
 };
 
 Options Parse(int argc, char** argv) {
@@ -53,11 +57,14 @@ Options Parse(int argc, char** argv) {
       options.threads = std::stoi(argv[++i]);
     } else if (arg == "--flow-width" && i + 1 < argc) {
       options.flow_width = std::stoi(argv[++i]);
+    } else if (arg == "--settings" && i + 1 < argc) {
+      options.settings = argv[++i];
     } else if (arg == "--colour") {
       options.colour = true;
     } else {
       throw fwslam::Error("fw_bench_preprocess: unknown argument '" + arg +
-                          "' (usage: fw_bench_preprocess [--frames N] [--threads T] [--colour] [--flow-width W])");
+                          "' (usage: fw_bench_preprocess [--frames N] [--threads T] [--colour] [--flow-width W] "
+                          "[--settings FILE])");
     }
   }
   if (options.frames < 10) throw fwslam::Error("fw_bench_preprocess: --frames must be >= 10");
@@ -87,17 +94,14 @@ double CpuMs(F&& f) {
   return ThreadCpuMs() - start;
 }
 
-void Bench(int width, int height, const Options& options) {
-  const double f = 0.78 * width;
-  fwslam::PinholeRadTanCamera camera({f, f, width / 2.0, height / 2.0}, {-0.1, 0.03, 0.0, 0.0, 0.0},
-                                     width, height);
-  fwslam::PreprocessorConfig config;
+void Bench(const fwslam::CameraModel& camera, fwslam::PreprocessorConfig config, double fps, const Options& options) {
+  const int width = camera.width, height = camera.height;
   config.keep_colour = options.colour;
   if (options.flow_width > 0) config.stabilizer.flow_width_px = options.flow_width;
   const cv::Mat texture = Texture(cv::Size(width * 5 / 4, height * 5 / 4));
   std::vector<cv::Mat> frames;
   for (int i = 0; i < options.frames; ++i) {
-    const double t = i / 30.0;
+    const double t = i / fps;
     const double dy = 0.05 * height * std::sin(2 * CV_PI * 8.0 * t);
     const cv::Mat A = (cv::Mat_<double>(2, 3) << 1, 0, -width / 8.0 + 2.0 * i, 0, 1, -height / 8.0 + dy);
     cv::Mat frame;
@@ -109,7 +113,7 @@ void Bench(int width, int height, const Options& options) {
 
   // 1. The whole chain: wall-clock stage times (StageTimes) and the thread
   //    CPU time per pushed frame.
-  fwslam::Preprocessor preprocessor(config, camera, 30.0);
+  fwslam::Preprocessor preprocessor(config, camera, fps);
   fwslam::StageStatistics statistics;
   std::vector<double> totals, cpu;
   auto record = [&](const fwslam::PreprocessedFrame& frame) {
@@ -119,7 +123,7 @@ void Bench(int width, int height, const Options& options) {
   };
   for (int i = 0; i < options.frames; ++i) {
     std::optional<fwslam::PreprocessedFrame> out;
-    const double ms = CpuMs([&] { out = preprocessor.Push(i / 30.0, frames[i]); });
+    const double ms = CpuMs([&] { out = preprocessor.Push(i / fps, frames[i]); });
     if (measured(i)) cpu.push_back(ms);
     if (out) record(*out);
   }
@@ -128,7 +132,7 @@ void Bench(int width, int height, const Options& options) {
   // 2. Thread CPU time per stage, from the components run alone on the same
   //    frames: the stabilizer without the enhancer, its warp alone, the
   //    enhancer and the colour path alone. flow = stabilizer - remap - fit - fft.
-  fwslam::VideoStabilizer stabilizer(config.stabilizer, camera, 30.0);
+  fwslam::VideoStabilizer stabilizer(config.stabilizer, camera, fps);
   fwslam::VirtualCameraWarper warper(camera, config.stabilizer.warp);
   fwslam::ContrastEnhancer enhancer(config.enhancer);
   const fwslam::ColorBalance balance(config.color_balance);
@@ -141,7 +145,7 @@ void Bench(int width, int height, const Options& options) {
   cv::Mat warped, mask, grey, enhanced;
   for (int i = 0; i < options.frames; ++i) {
     std::optional<fwslam::StabilizedFrame> out;
-    const double push_ms = CpuMs([&] { out = stabilizer.Push(i / 30.0, frames[i]); });
+    const double push_ms = CpuMs([&] { out = stabilizer.Push(i / fps, frames[i]); });
     if (!measured(i)) continue;
     stabilizer_cpu.push_back(push_ms);
     remap_cpu.push_back(CpuMs([&] { warper.Warp(frames[i], R_real_virtual, &warped, &mask); }));
@@ -195,8 +199,18 @@ int main(int argc, char** argv) {
   try {
     const Options options = Parse(argc, argv);
     cv::setNumThreads(options.threads);
-    Bench(1920, 1080, options);
-    Bench(640, 480, options);
+    if (!options.settings.empty()) {
+      const fwslam::Settings settings = fwslam::LoadSettings(options.settings);
+      std::printf("%s\n", options.settings.c_str());
+      Bench(*settings.camera, settings.preprocess, settings.fps, options);
+      return 0;
+    }
+    for (const cv::Size size : {cv::Size(1920, 1080), cv::Size(640, 480)}) {
+      const double f = 0.78 * size.width;
+      const fwslam::PinholeRadTanCamera camera({f, f, size.width / 2.0, size.height / 2.0},
+                                               {-0.1, 0.03, 0.0, 0.0, 0.0}, size.width, size.height);
+      Bench(camera, fwslam::PreprocessorConfig(), kFps, options);
+    }
   } catch (const std::exception& e) {
     std::cerr << e.what() << "\n";
     return 1;
