@@ -10,6 +10,7 @@
 #include "fwslam/preprocess/flapping_estimator.h"
 #include "fwslam/preprocess/path_filter.h"
 #include "fwslam/preprocess/rotation_fit.h"
+#include "fwslam/preprocess/video_stabilizer.h"
 #include "fwslam/preprocess/virtual_camera_warper.h"
 #include "synthetic_rotation.h"
 
@@ -105,9 +106,27 @@ TEST(PathFilter, KeepsTheTrendAndRemovesFlappingAndVibration) {
 }
 
 TEST(VirtualCameraWarper, CoarseMapsMatchExactMaps) {
-  for (int width : {640, 1920}) {
+  // The virtual camera must stay an exact pinhole image: the coarse grid's
+  // bilinear interpolation close to the exact map everywhere, also at the
+  // largest correction the stabilizer applies. The error scales with the
+  // map's curvature per pixel, so with the default 16 px step it is larger
+  // on small images: 0.02 px at 1920x1080 (measured <= 0.011), 0.05 px at
+  // 640x360 (measured 0.027-0.031; Stabilizer.map_grid_step 8 would quarter it).
+  const double max_correction_deg = StabilizerConfig().max_correction_deg;
+  for (const auto& [width, bound_px] : {std::pair<int, double>{640, 0.05}, {1920, 0.02}}) {
     const auto camera = testing::TestCamera(width, width * 9 / 16);
     const VirtualCameraWarper warper(camera, {});
+    for (const Vec3& tilt : {Vec3(0.0, max_correction_deg, 0.0), Vec3(max_correction_deg, 0.0, 0.0)}) {
+      cv::Mat grid_x, grid_y, grid_mask, exact_x, exact_y;
+      warper.BuildMaps(ExpSO3(tilt * kDeg), &grid_x, &grid_y, &grid_mask);
+      BuildVirtualCameraMaps(camera, camera.Intrinsics(), ExpSO3(tilt * kDeg), camera.width, camera.height,
+                             &exact_x, &exact_y);
+      cv::Mat dx = grid_x - exact_x, dy = grid_y - exact_y, error;
+      cv::magnitude(dx, dy, error);
+      double max_tilt_error = 0.0;
+      cv::minMaxLoc(error, nullptr, &max_tilt_error);
+      EXPECT_LT(max_tilt_error, bound_px) << width << " px, tilt " << tilt.transpose() << " deg";
+    }
     const Mat3 R_real_virtual = ExpSO3(Vec3(3.0, -1.5, 2.0) * kDeg);
     cv::Mat map_x, map_y, mask, exact_x, exact_y;
     warper.BuildMaps(R_real_virtual, &map_x, &map_y, &mask);
@@ -130,7 +149,7 @@ TEST(VirtualCameraWarper, CoarseMapsMatchExactMaps) {
         }
       }
     }
-    EXPECT_LT(max_error, 0.05) << width;
+    EXPECT_LT(max_error, bound_px) << width;
     // The fixed-point maps Warp uses decode to the same positions within 1/64 px per axis.
     cv::Mat map_xy, map_frac, mask_fixed;
     warper.BuildFixedPointMaps(R_real_virtual, &map_xy, &map_frac, &mask_fixed);
