@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
@@ -10,6 +11,23 @@
 #include "fwslam/core/error.h"
 
 namespace fwslam {
+namespace {
+
+// Element-wise min / max / sqrt and broadcast (Splat, to the type of its first
+// argument) of floats and of SIMD vectors, so the per-pixel gain is written
+// once for both.
+float Min(float a, float b) { return std::min(a, b); }
+float Max(float a, float b) { return std::max(a, b); }
+float Sqrt(float a) { return std::sqrt(a); }
+float Splat(float /*like*/, float x) { return x; }
+#if CV_SIMD
+cv::v_float32 Min(const cv::v_float32& a, const cv::v_float32& b) { return cv::v_min(a, b); }
+cv::v_float32 Max(const cv::v_float32& a, const cv::v_float32& b) { return cv::v_max(a, b); }
+cv::v_float32 Sqrt(const cv::v_float32& a) { return cv::v_sqrt(a); }
+cv::v_float32 Splat(const cv::v_float32& /*like*/, float x) { return cv::vx_setall_f32(x); }
+#endif
+
+}  // namespace
 
 void ContrastEnhancerConfig::Check() const {
   if (block_size_px < 3) throw Error("ContrastEnhancerConfig: block_size_px must be >= 3");
@@ -55,26 +73,41 @@ void ContrastEnhancer::Coefficients(const cv::Mat& L, cv::Mat* A, cv::Mat* B) {
   cv::Mat& enhanced = scratch_.enhanced;
   enhanced.create(L.size(), CV_32F);
   A->create(L.size(), CV_32F);
+  // Per low-resolution pixel (the same code for one float and for a SIMD
+  // vector of them): L, u_B and the block mean of L^2 in, the Eq. 11 image and
+  // A out.
+  auto gain = [&](auto l, auto m, auto m2, auto* e, auto* a) {
+    using V = std::decay_t<decltype(l)>;
+    const V zero = Splat(l, 0.0f), one = Splat(l, 1.0f);
+    const V variance = Max(zero, m2 - m * m);  // Eq. 10
+    const V local_std = Max(Sqrt(variance), Splat(l, min_local));
+    const V lifted = Min(Max(m + Splat(l, lift), zero), one);
+    // Headroom: headroom_sigmas local stds, amplified, must stay in [0, 1].
+    const V headroom = Min(lifted, one - lifted) / (Splat(l, sigmas) * local_std);
+    const V alpha = Min(Max(Min(Splat(l, reference) / local_std, headroom), one), Splat(l, beta));  // Eq. 11 cutoff
+    *e = Min(Max(lifted + alpha * (l - m), zero), one);                                               // Eq. 11
+    // The guided filter's edge gate kappa = var / (var + eps) (Eq. 12) on the
+    // block variance of the enhanced image: the share of the detail finer than
+    // the low resolution that is kept (edges ~1, flat noise ~0).
+    const V enhanced_variance = alpha * alpha * variance;
+    *a = radius > 0 ? alpha * enhanced_variance / (enhanced_variance + Splat(l, eps)) : alpha;
+  };
   for (int v = 0; v < L.rows; ++v) {
     const float* l = L.ptr<float>(v);
     const float* m = mean.ptr<float>(v);
     const float* m2 = mean_sq.ptr<float>(v);
     float* a = A->ptr<float>(v);
     float* e = enhanced.ptr<float>(v);
-    for (int u = 0; u < L.cols; ++u) {
-      const float variance = std::max(0.0f, m2[u] - m[u] * m[u]);  // Eq. 10
-      const float local_std = std::max(std::sqrt(variance), min_local);
-      const float lifted = std::clamp(m[u] + lift, 0.0f, 1.0f);
-      // Headroom: headroom_sigmas local stds, amplified, must stay in [0, 1].
-      const float headroom = std::min(lifted, 1.0f - lifted) / (sigmas * local_std);
-      const float alpha = std::clamp(std::min(reference / local_std, headroom), 1.0f, beta);  // Eq. 11 cutoff
-      e[u] = std::clamp(lifted + alpha * (l[u] - m[u]), 0.0f, 1.0f);                          // Eq. 11
-      // The guided filter's edge gate kappa = var / (var + eps) (Eq. 12) on
-      // the block variance of the enhanced image: the share of the detail
-      // finer than the low resolution that is kept (edges ~1, flat noise ~0).
-      const float enhanced_variance = alpha * alpha * variance;
-      a[u] = radius > 0 ? alpha * enhanced_variance / (enhanced_variance + eps) : alpha;
+    int u = 0;
+#if CV_SIMD
+    for (; u + cv::v_float32::nlanes <= L.cols; u += cv::v_float32::nlanes) {
+      cv::v_float32 e_u, a_u;
+      gain(cv::vx_load(l + u), cv::vx_load(m + u), cv::vx_load(m2 + u), &e_u, &a_u);
+      cv::v_store(e + u, e_u);
+      cv::v_store(a + u, a_u);
     }
+#endif
+    for (; u < L.cols; ++u) gain(l[u], m[u], m2[u], e + u, a + u);
   }
   // Eq. 12 on the low-resolution image, self-guided.
   cv::Mat filtered = enhanced;

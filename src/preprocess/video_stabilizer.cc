@@ -155,8 +155,12 @@ void VideoStabilizer::MeasureMotion(const cv::Mat& grey, Pending* frame) {
   // d(t), Eq. 3, averaged over the image, in full-resolution pixels.
   double sum_magnitude = 0.0;
   for (int v = 0; v < flow.rows; ++v) {
-    const cv::Vec2f* row = flow.ptr<cv::Vec2f>(v);
-    for (int u = 0; u < flow.cols; ++u) sum_magnitude += std::hypot(row[u][0], row[u][1]);
+    // sqrt, not std::hypot: no overflow risk at these magnitudes, and
+    // std::hypot's exact rounding is several times slower.
+    const float* row = flow.ptr<float>(v);
+    float row_sum = 0.0f;
+    for (int u = 0; u < 2 * flow.cols; u += 2) row_sum += std::sqrt(row[u] * row[u] + row[u + 1] * row[u + 1]);
+    sum_magnitude += row_sum;
   }
   const double displacement_px = sum_magnitude / (flow.total() * flow_scale_);
   frame->times.Add("flow", timer.ElapsedMs());
