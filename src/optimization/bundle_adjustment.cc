@@ -257,8 +257,7 @@ BundleAdjustmentResult BundleAdjustment(const BundleAdjustmentProblem& problem,
   const bool enough_outliers =
       num_outliers > 0 && num_outliers > options.refine_min_outlier_fraction * static_cast<double>(num_obs);
   if (has_free_blocks && options.refine_iterations > 0 && !summary.aborted && enough_outliers) {
-    const std::vector<bool> excluded = result.outliers;
-    ceres_problem = build(&excluded);
+    ceres_problem = build(&result.outliers);  // classify() rewrites the outliers only after the build.
     if (!options.robust_in_refine) loss.Reset(nullptr, ceres::TAKE_OWNERSHIP);
     if (ceres_problem.num_free_keyframes + ceres_problem.num_free_points > 0) {
       solve(ceres_problem, options.refine_iterations);
