@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Per-stage time per frame of the preprocessing front-end (flow, fit, fft,
 # remap, enhance, colour) at 1920x1080 and 640x480 on one core.
-#   bash scripts/benchmark_preprocess.sh [--frames N] [--colour]
+#   bash scripts/benchmark_preprocess.sh [--frames N] [--colour | --colour-input] [--settings FILE]
 # Builds fw_bench_preprocess in ${FWSLAM_BUILD_DIR:-build} if needed.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -23,7 +23,11 @@ Preprocessor::Preprocessor(const PreprocessorConfig& config, const CameraModel& 
 
 std::optional<PreprocessedFrame> Preprocessor::Push(double timestamp, const cv::Mat& image) {
   if (stabilizer_) {
-    std::optional<StabilizedFrame> frame = stabilizer_->Push(timestamp, image);
+    // Without a colour output only the grey image is warped: one channel to
+    // remap instead of three (the stabilizer measures motion on grey anyway).
+    cv::Mat input = image;
+    if (!config_.keep_colour && image.type() == CV_8UC3) cv::cvtColor(image, input, cv::COLOR_BGR2GRAY);
+    std::optional<StabilizedFrame> frame = stabilizer_->Push(timestamp, input);
     if (!frame) return std::nullopt;
     return Finish(std::move(*frame));
   }

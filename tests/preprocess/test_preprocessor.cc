@@ -61,6 +61,29 @@ TEST(Preprocessor, FullChainWithColour) {
   EXPECT_LT(std::hypot(after[0], after[1]), 0.2 * std::hypot(before[0], before[1]));
 }
 
+// A colour camera without a colour output: only the grey image is warped, and
+// it is what the chain makes with the colour output on (converting to grey
+// before or after the bilinear warp differs by rounding only).
+TEST(Preprocessor, ColourInputGreyOutputMatchesTheColourChain) {
+  const auto frames = ColourFrames(12);
+  PreprocessorConfig grey_only;
+  PreprocessorConfig with_colour;
+  with_colour.keep_colour = true;
+  const auto grey = RunChain(grey_only, frames);
+  const auto colour = RunChain(with_colour, frames);
+  ASSERT_EQ(grey.size(), colour.size());
+  for (size_t i = 0; i < grey.size(); ++i) {
+    EXPECT_TRUE(grey[i].colour.empty());
+    EXPECT_EQ(grey[i].stabilized_grey.type(), CV_8UC1);
+    EXPECT_EQ(cv::countNonZero(grey[i].mask != colour[i].mask), 0) << "frame " << i;
+    cv::Mat difference;
+    cv::absdiff(grey[i].stabilized_grey, colour[i].stabilized_grey, difference);
+    double max_difference = 0.0;
+    cv::minMaxLoc(difference, nullptr, &max_difference, nullptr, nullptr, grey[i].mask);
+    EXPECT_LE(max_difference, 1.0) << "frame " << i;
+  }
+}
+
 TEST(Preprocessor, StagesOffPassFramesThrough) {
   PreprocessorConfig config;
   config.stabilizer_enable = false;

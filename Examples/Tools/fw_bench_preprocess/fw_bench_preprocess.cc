@@ -1,4 +1,4 @@
-// fw_bench_preprocess [--frames N] [--threads T] [--colour] [--flow-width W] [--settings FILE]
+// fw_bench_preprocess [--frames N] [--threads T] [--colour | --colour-input] [--flow-width W] [--settings FILE]
 // Per-stage time per frame of the preprocessing front-end (flow, fit, fft,
 // remap, enhance, colour) at 1920x1080 and 640x480 on synthetic jittered
 // frames, or with --settings at that file's camera and front-end
@@ -8,6 +8,8 @@
 // overstates the cost, so the "cpu" column gives each stage's thread CPU
 // time, measured on the stage's component run alone on the same frames, and
 // "chain" the thread CPU time of the whole chain per frame.
+// --colour: colour frames in, grey and colour out (the colour stage runs);
+// --colour-input: colour frames in, grey out (a colour camera feeding SLAM).
 
 #include <algorithm>
 #include <cmath>
@@ -42,7 +44,8 @@ double ThreadCpuMs() {
 struct Options {
   int frames = 120;
   int threads = 1;
-  bool colour = false;
+  bool colour = false;        // Colour frames in, colour output too.
+  bool colour_input = false;  // Colour frames in, grey output only.
   int flow_width = 0;  // 0: the StabilizerConfig default.
   std::string settings;  // Empty: the built-in cameras and default configuration.
 };
@@ -61,13 +64,17 @@ Options Parse(int argc, char** argv) {
       options.settings = argv[++i];
     } else if (arg == "--colour") {
       options.colour = true;
+    } else if (arg == "--colour-input") {
+      options.colour_input = true;
     } else {
       throw fwslam::Error("fw_bench_preprocess: unknown argument '" + arg +
-                          "' (usage: fw_bench_preprocess [--frames N] [--threads T] [--colour] [--flow-width W] "
+                          "' (usage: fw_bench_preprocess [--frames N] [--threads T] [--colour | --colour-input] [--flow-width W] "
                           "[--settings FILE])");
     }
   }
   if (options.frames < 10) throw fwslam::Error("fw_bench_preprocess: --frames must be >= 10");
+  if (options.colour && options.colour_input)
+    throw fwslam::Error("fw_bench_preprocess: --colour and --colour-input exclude each other");
   return options;
 }
 
@@ -106,9 +113,13 @@ void Bench(const fwslam::CameraModel& camera, fwslam::PreprocessorConfig config,
     const cv::Mat A = (cv::Mat_<double>(2, 3) << 1, 0, -width / 8.0 + 2.0 * i, 0, 1, -height / 8.0 + dy);
     cv::Mat frame;
     cv::warpAffine(texture, frame, A, cv::Size(width, height), cv::INTER_LINEAR, cv::BORDER_REFLECT);
-    if (!options.colour) cv::cvtColor(frame, frame, cv::COLOR_BGR2GRAY);
+    if (!options.colour && !options.colour_input) cv::cvtColor(frame, frame, cv::COLOR_BGR2GRAY);
     frames.push_back(frame);
   }
+  // What the chain hands its stabilizer: without a colour output, grey.
+  std::vector<cv::Mat> stabilizer_frames = frames;
+  if (options.colour_input)
+    for (cv::Mat& frame : stabilizer_frames) cv::cvtColor(frame, frame, cv::COLOR_BGR2GRAY);
   auto measured = [&](int i) { return i >= kWarmupFrames; };
 
   // 1. The whole chain: wall-clock stage times (StageTimes) and the thread
@@ -145,10 +156,10 @@ void Bench(const fwslam::CameraModel& camera, fwslam::PreprocessorConfig config,
   cv::Mat warped, mask, grey, enhanced;
   for (int i = 0; i < options.frames; ++i) {
     std::optional<fwslam::StabilizedFrame> out;
-    const double push_ms = CpuMs([&] { out = stabilizer.Push(i / fps, frames[i]); });
+    const double push_ms = CpuMs([&] { out = stabilizer.Push(i / fps, stabilizer_frames[i]); });
     if (!measured(i)) continue;
     stabilizer_cpu.push_back(push_ms);
-    remap_cpu.push_back(CpuMs([&] { warper.Warp(frames[i], R_real_virtual, &warped, &mask); }));
+    remap_cpu.push_back(CpuMs([&] { warper.Warp(stabilizer_frames[i], R_real_virtual, &warped, &mask); }));
     enhance_cpu.push_back(CpuMs([&] {
       if (frames[i].channels() == 3) {
         cv::cvtColor(frames[i], grey, cv::COLOR_BGR2GRAY);
@@ -178,7 +189,7 @@ void Bench(const fwslam::CameraModel& camera, fwslam::PreprocessorConfig config,
       {"colour", fwslam::Median(colour_cpu)}};
 
   std::printf("%dx%d (%s, flow %d px wide, %d frames, %d thread%s): median ms per frame\n", width, height,
-              options.colour ? "colour" : "grey", config.stabilizer.flow_width_px, options.frames,
+              options.colour ? "colour" : options.colour_input ? "colour in, grey out" : "grey", config.stabilizer.flow_width_px, options.frames,
               options.threads, options.threads == 1 ? "" : "s");
   std::printf("  %-8s %7s %7s\n", "stage", "wall", "cpu");
   double cpu_sum = 0.0;
