@@ -42,3 +42,10 @@ ORBextractor.minThFAST: 7
 System.deterministic: 0
 System.seed: 0
 System.useStabilizerRotationPrior: 1
+
+# The front-end (paper Sec. III.B-C). Only the stage switches are listed; the
+# other Stabilizer.* and Enhancer.* keys take the defaults documented in
+# config/reference.yaml (tuned on 640x360 to 1920x1080 renders).
+Stabilizer.enable: 1
+Enhancer.enable: 1
+Enhancer.color_balance: 1
