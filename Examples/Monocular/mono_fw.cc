@@ -30,6 +30,7 @@
 #include "fwslam/io/image_sequence.h"
 #include "fwslam/io/ply_writer.h"
 #include "fwslam/io/run_stats.h"
+#include "fwslam/io/sequence_prefetcher.h"
 #include "fwslam/io/settings.h"
 #include "fwslam/io/system_settings.h"
 #include "fwslam/slam/system.h"
@@ -69,6 +70,7 @@ constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitSignalBase = 128;  ///< Shell convention: 128 + signal number.
 constexpr double kProgressInterval_s = 0.1;  ///< Progress line refresh period, s.
+constexpr size_t kPrefetchFrames = 2;        ///< Decoded frames waiting ahead of the tracker.
 constexpr double kMsPerSecond = 1000.0;
 
 // The only global state: written by the signal handler only, read by
@@ -299,25 +301,43 @@ int Run(const Arguments& args) {
 
   ProgressLine progress(!args.quiet && isatty(STDERR_FILENO) == 1);
   const fwslam::Timer wall;
-  for (size_t i = 0; i < n && stop_signal == 0; ++i) {
-    const fwslam::ImageSequence::Frame frame = sequence->Read(i);
-    if (!frame.ok()) {
-      progress.Finish();
-      std::cerr << "mono_fw: warning: " << frame.error << "; frame " << i << " skipped\n";
-      info.skipped.push_back({i, frame.error});
-      continue;
-    }
-    cv::Mat image;
+  // Frames are decoded one ahead, in the prefetcher's thread, while the
+  // previous one is tracked.
+  fwslam::SequencePrefetcher prefetcher(*sequence, n, kPrefetchFrames);
+  // An error in the middle of the run (a frame of another size, a video that
+  // fails) ends it like a signal does: what was computed is still written.
+  std::string run_error;
+  while (stop_signal == 0) {
     try {
-      image = settings.ToWorkingSize(frame.image);
-    } catch (const fwslam::Error& e) {
-      throw fwslam::Error(sequence->FrameName(i) + ": " + e.what());
+      std::optional<fwslam::SequencePrefetcher::Item> next = prefetcher.Next();
+      if (!next) break;
+      const size_t i = next->index;
+      const fwslam::ImageSequence::Frame& frame = next->frame;
+      if (!frame.ok()) {
+        progress.Finish();
+        std::cerr << "mono_fw: warning: " << frame.error << "; frame " << i << " skipped\n";
+        info.skipped.push_back({i, frame.error});
+        continue;
+      }
+      cv::Mat image;
+      try {
+        image = settings.ToWorkingSize(frame.image);
+      } catch (const fwslam::Error& e) {
+        throw fwslam::Error(sequence->FrameName(i) + ": " + e.what());
+      }
+      info.pushed.push_back(i);  // Before the push: the frame saver looks its number up.
+      system.TrackMonocular(image, sequence->timestamp(i));
+      progress.Update(i + 1, n, system, wall.ElapsedMs() / kMsPerSecond, i + 1 == n);
+    } catch (const std::exception& e) {
+      run_error = e.what();
+      break;
     }
-    info.pushed.push_back(i);  // Before the push: the frame saver looks its number up.
-    system.TrackMonocular(image, sequence->timestamp(i));
-    progress.Update(i + 1, n, system, wall.ElapsedMs() / kMsPerSecond, i + 1 == n);
   }
   progress.Finish();
+  if (!run_error.empty()) {
+    if (info.pushed.empty()) throw fwslam::Error(run_error);  // Nothing computed yet: a plain input error.
+    info.stopped_by = "error";
+  }
   if (stop_signal != 0) {
     std::cerr << "mono_fw: " << SignalName(stop_signal) << ": stopping after " << info.pushed.size()
               << " frames, writing the outputs\n";
@@ -338,6 +358,11 @@ int Run(const Arguments& args) {
   std::cout << "outputs     " << (out / "CameraTrajectory.txt").string() << ' '
             << (out / "KeyFrameTrajectory.txt").string() << ' ' << (out / "MapPoints.ply").string() << ' '
             << (out / "stats.json").string() << (saver ? " " + (out / "frames").string() + "/" : "") << '\n';
+  if (!run_error.empty()) {
+    std::cerr << "mono_fw: " << run_error << "; stopped after " << info.pushed.size()
+              << " frames, their outputs are written\n";
+    return kExitFailure;
+  }
   const int signal = stop_signal;
   return signal != 0 ? kExitSignalBase + signal : 0;
 }

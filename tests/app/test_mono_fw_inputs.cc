@@ -128,6 +128,26 @@ TEST_F(MonoFwInputs, FrameOfTheWrongSize) {
                   ": frame is 320x180 but Camera.width x Camera.height is 640x360");
 }
 
+// A frame of another size in the middle of the run ends it, but what was
+// computed before it is written: every output file, stats.json saying why.
+TEST_F(MonoFwInputs, FrameOfTheWrongSizeMidRunKeepsTheOutputsSoFar) {
+  const std::string sequence = MakeSequence(dir_ + "/mixed", 5, 5);
+  cv::imwrite(sequence + "/images/000003.png", cv::Mat(180, 320, CV_8UC1, cv::Scalar(40)));
+  const std::string out = dir_ + "/out";
+  const CommandResult result = RunCommand(MonoFwCommand({VocabularyPath(), SettingsPath(), sequence, "--out", out}), dir_);
+  EXPECT_EQ(result.exit_code, kExitFailure) << result.err;
+  EXPECT_EQ(result.err, "mono_fw: " + sequence + "/images/000003.png: " + SettingsPath() +
+                            ": frame is 320x180 but Camera.width x Camera.height is 640x360; stopped after 3 "
+                            "frames, their outputs are written\n");
+  for (const char* file : {"CameraTrajectory.txt", "KeyFrameTrajectory.txt", "MapPoints.ply", "stats.json"})
+    EXPECT_TRUE(fs::exists(out + "/" + file)) << file;
+  const std::vector<std::string> v =
+      JsonQuery(out + "/stats.json", {"summary.frames_processed", "summary.interrupted", "summary.stopped_by"}, dir_);
+  EXPECT_EQ(v[0], "3");
+  EXPECT_EQ(v[1], "true");
+  EXPECT_EQ(v[2], "\"error\"");
+}
+
 TEST_F(MonoFwInputs, OutputFolderNotWritable) {
   const std::string file = dir_ + "/a_file";
   WriteText(file, "x");

@@ -42,7 +42,7 @@ struct RunInfo {
   std::vector<size_t> pushed;
   std::vector<SkippedFrame> skipped;
   double wall_s = 0.0;        ///< From the first frame read to the end of Shutdown, s.
-  std::string stopped_by;     ///< "SIGINT" / "SIGTERM" when interrupted, else empty.
+  std::string stopped_by;     ///< "SIGINT" / "SIGTERM" when interrupted, "error" when a frame failed, else empty.
 };
 
 /// The figures of a run, as stats.json's "summary" names them.
