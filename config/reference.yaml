@@ -110,6 +110,10 @@ System.seed: 0
 # Give tracking the inter-frame rotation estimated by the stabilizer as its
 # motion prior instead of the constant-velocity model alone (0/1). Default 1.
 System.useStabilizerRotationPrior: 1
+# Run the preprocessing front-end in a thread of its own, one frame ahead of
+# tracking (0/1): the same results one frame later, with the front-end off the
+# tracking thread's critical path. Default 1; 0 runs it in the tracking thread.
+System.pipelinePreprocessing: 1
 
 #------------------------------------------------------------------------------
 # Stabilizer.* and Enhancer.* (the preprocessing front-end)

@@ -126,6 +126,7 @@ void ReadSystemConfig(SettingsReader& reader, SystemConfig* config) {
   reader.Read("System.deterministic", &config->deterministic);
   reader.Read("System.seed", &config->seed, 0, std::numeric_limits<int>::max());
   reader.Read("System.useStabilizerRotationPrior", &config->use_stabilizer_rotation_prior);
+  reader.Read("System.pipelinePreprocessing", &config->pipeline_preprocessing);
 }
 
 Settings LoadSettings(const std::string& path) {
@@ -169,7 +170,8 @@ std::string DescribeSettings(const Settings& settings) {
       << " minThFAST=" << orb.min_fast_threshold << "\n";
   const auto& system = settings.system;
   out << "  System: deterministic=" << system.deterministic << " seed=" << system.seed
-      << " useStabilizerRotationPrior=" << system.use_stabilizer_rotation_prior << "\n";
+      << " useStabilizerRotationPrior=" << system.use_stabilizer_rotation_prior
+      << " pipelinePreprocessing=" << system.pipeline_preprocessing << "\n";
   out << DescribePreprocessorConfig(settings.preprocess);
   for (const auto& warning : settings.warnings) out << "  warning: " << warning << "\n";
   return out.str();

@@ -29,16 +29,15 @@ Tracking::Tracking(const SystemSettings& settings, std::shared_ptr<Atlas> atlas,
       atlas_(std::move(atlas)),
       local_mapping_(local_mapping),
       database_(std::move(database)),
-      preprocessor_(settings.preprocess, *settings.camera, settings.fps),
+      preprocessor_(settings.preprocess, *settings.camera, settings.fps, settings.system.pipeline_preprocessing),
       extractor_(settings.orb) {
   settings_.Check();
   if (!atlas_) throw Error("Tracking: null Atlas");
 }
 
 std::vector<TrackedFrame> Tracking::GrabImageMonocular(const cv::Mat& image, double timestamp) {
-  Timer timer;
-  std::optional<PreprocessedFrame> ready = preprocessor_.Push(timestamp, image);
-  const double preprocess_ms = timer.ElapsedMs();
+  double preprocess_ms = 0.0;
+  std::optional<PreprocessedFrame> ready = preprocessor_.Push(timestamp, image, &preprocess_ms);
   std::vector<TrackedFrame> out;
   if (ready) {
     out.push_back(Track(std::move(*ready)));
@@ -124,8 +123,8 @@ TrackedFrame Tracking::Track(PreprocessedFrame input) {
   }
 
   if (relocalized) {
-    // The last frame is the coasting guess from before the gap: no velocity.
-    velocity_.reset();
+    // The last frame is the coasting guess, not a measurement: the velocity
+    // measured before the loss (kept while coasting) predicts the next frame.
   } else if (tracked && !initialized_now && last_frame_ && last_frame_->HasPose()) {
     velocity_ = frame.T_c_w() * last_frame_->T_w_c();
   }

@@ -51,6 +51,8 @@ class Preprocessor {
   Preprocessor(const PreprocessorConfig& config, const CameraModel& camera, double fps);
 
   /// Pushes a frame (CV_8UC1 or CV_8UC3); returns the frame that became ready, if any.
+  /// The stabilizer keeps a reference to the frame for its look-ahead: its
+  /// pixels must not change until it is output (PreprocessingStage copies).
   std::optional<PreprocessedFrame> Push(double timestamp, const cv::Mat& image);
   /// The frames still held back by the stabilizer's look-ahead.
   std::vector<PreprocessedFrame> Flush();

@@ -22,6 +22,11 @@ struct SystemConfig {
   /// constant-velocity model alone (flapping makes the latter wrong every
   /// half wing beat).
   bool use_stabilizer_rotation_prior = true;
+  /// System.pipelinePreprocessing: run the preprocessing front-end in a thread
+  /// of its own, one frame ahead of tracking (same results, one frame more of
+  /// delay), so it leaves the tracking thread's critical path. Off: in the
+  /// tracking thread.
+  bool pipeline_preprocessing = true;
 
   /// Throws Error naming the first inconsistent option.
   void Check() const {

@@ -39,7 +39,7 @@
 #include "fwslam/matching/orb_matcher.h"
 #include "fwslam/place_recognition/bow_matcher.h"
 #include "fwslam/place_recognition/key_frame_database.h"
-#include "fwslam/preprocess/preprocessor.h"
+#include "fwslam/preprocess/preprocessing_stage.h"
 #include "fwslam/slam/local_mapping.h"
 #include "fwslam/slam/slam_options.h"
 
@@ -168,7 +168,7 @@ class Tracking {
   std::shared_ptr<Atlas> atlas_;
   LocalMapping& local_mapping_;
   std::shared_ptr<KeyFrameDatabase> database_;  ///< Null without vocabulary; guarded by its own mutex.
-  Preprocessor preprocessor_;
+  PreprocessingStage preprocessor_;  ///< Its own thread with System.pipelinePreprocessing.
   ORBextractor extractor_;
   ORBmatcher matcher_;
   TrackingState state_ = TrackingState::kNotInitialized;

@@ -1,0 +1,74 @@
+#pragma once
+// The preprocessing chain as the tracking pipeline's first stage, either
+// inline (in the caller's thread) or in a thread of its own, one frame ahead:
+// while the caller extracts and tracks frame k, the stage's thread already
+// stabilizes and enhances frame k+1, so on two or more cores the front-end
+// leaves the tracking thread's critical path.
+//
+// Both modes give the same frames in the same order with the same pixels (the
+// chain is a function of the pushed frames only, so a deterministic run stays
+// deterministic); the threaded mode releases each frame one Push later. An
+// error the chain throws for a frame is rethrown by the call that would have
+// returned its output. Push copies the image (the chain keeps frames for the
+// stabilizer's look-ahead), so the caller may reuse its buffer, as
+// cv::VideoCapture does. One caller thread uses a stage.
+
+#include <exception>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "fwslam/core/blocking_queue.h"
+#include "fwslam/preprocess/preprocessor.h"
+
+namespace fwslam {
+
+class PreprocessingStage {
+ public:
+  PreprocessingStage(const PreprocessorConfig& config, const CameraModel& camera, double fps, bool threaded);
+  /// Stops and joins the thread (frames still inside are dropped).
+  ~PreprocessingStage();
+  PreprocessingStage(const PreprocessingStage&) = delete;
+  PreprocessingStage& operator=(const PreprocessingStage&) = delete;
+
+  /// Hands a frame (CV_8UC1 or CV_8UC3) to the chain; returns the frame that
+  /// left it, if any, and in `push_ms` the wall time the chain spent on the
+  /// push that released it (in the threaded mode the previous push, measured
+  /// in the stage's thread; 0 when nothing left).
+  std::optional<PreprocessedFrame> Push(double timestamp, const cv::Mat& image, double* push_ms);
+  /// The frames still inside, in order.
+  std::vector<PreprocessedFrame> Flush();
+
+  const PreprocessorConfig& Config() const { return preprocessor_.Config(); }
+  bool Threaded() const { return threaded_; }
+
+ private:
+  struct Job {
+    double timestamp = 0.0;
+    cv::Mat image;       // Owned by the job (see OwnedCopy).
+    bool flush = false;  // Flush the chain instead of pushing a frame.
+  };
+  struct Result {
+    std::optional<PreprocessedFrame> frame;
+    std::vector<PreprocessedFrame> flushed;
+    double push_ms = 0.0;
+    std::exception_ptr error;
+  };
+  /// The pixels the chain may keep: a colour frame without colour output
+  /// converted to grey (what the chain would do first anyway), else a copy.
+  cv::Mat OwnedCopy(const cv::Mat& image) const;
+  Result Process(Job job);
+  static Result Rethrown(Result result);
+  void Work();
+
+  Preprocessor preprocessor_;  ///< Inline: used by the caller; threaded: by worker_ only.
+  const bool threaded_;
+  BlockingQueue<Job> jobs_{1};        ///< Caller -> worker_ (threaded mode); thread-safe itself.
+  BlockingQueue<Result> results_{1};  ///< worker_ -> caller, one per job.
+  bool result_pending_ = false;       ///< A job's result not yet taken; caller thread only.
+  std::thread worker_;
+};
+
+}  // namespace fwslam

@@ -1,0 +1,100 @@
+#include "fwslam/preprocess/preprocessing_stage.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include "fwslam/core/error.h"
+#include "fwslam/core/timer.h"
+
+namespace fwslam {
+
+PreprocessingStage::PreprocessingStage(const PreprocessorConfig& config, const CameraModel& camera, double fps,
+                                       bool threaded)
+    : preprocessor_(config, camera, fps), threaded_(threaded) {
+  if (threaded_) worker_ = std::thread([this] { Work(); });
+}
+
+PreprocessingStage::~PreprocessingStage() {
+  if (!threaded_) return;
+  jobs_.Stop();
+  results_.Stop();
+  worker_.join();
+}
+
+cv::Mat PreprocessingStage::OwnedCopy(const cv::Mat& image) const {
+  cv::Mat copy;
+  if (!preprocessor_.Config().keep_colour && image.type() == CV_8UC3) {
+    cv::cvtColor(image, copy, cv::COLOR_BGR2GRAY);
+  } else {
+    copy = image.clone();
+  }
+  return copy;
+}
+
+PreprocessingStage::Result PreprocessingStage::Process(Job job) {
+  Result result;
+  try {
+    Timer timer;
+    if (job.flush) {
+      result.flushed = preprocessor_.Flush();
+    } else {
+      result.frame = preprocessor_.Push(job.timestamp, job.image);
+      result.push_ms = result.frame ? timer.ElapsedMs() : 0.0;
+    }
+  } catch (...) {
+    result.error = std::current_exception();
+  }
+  return result;
+}
+
+PreprocessingStage::Result PreprocessingStage::Rethrown(Result result) {
+  if (result.error) std::rethrow_exception(result.error);
+  return result;
+}
+
+void PreprocessingStage::Work() {
+  while (std::optional<Job> job = jobs_.Pop()) {
+    if (!results_.Push(Process(std::move(*job)))) return;
+  }
+}
+
+std::optional<PreprocessedFrame> PreprocessingStage::Push(double timestamp, const cv::Mat& image, double* push_ms) {
+  Job job{timestamp, image.empty() ? image : OwnedCopy(image), false};
+  Result result;
+  if (!threaded_) {
+    result = Rethrown(Process(std::move(job)));
+  } else {
+    // Queue this frame first, then wait for the previous one: the worker
+    // starts on this frame while the caller goes on with the previous one.
+    const bool had_pending = result_pending_;
+    if (!jobs_.Push(std::move(job))) throw Error("PreprocessingStage: pushed after the stage stopped");
+    result_pending_ = true;
+    if (!had_pending) {
+      if (push_ms) *push_ms = 0.0;
+      return std::nullopt;
+    }
+    std::optional<Result> previous = results_.Pop();
+    if (!previous) throw Error("PreprocessingStage: the stage stopped");
+    result = Rethrown(std::move(*previous));
+  }
+  if (push_ms) *push_ms = result.push_ms;
+  return std::move(result.frame);
+}
+
+std::vector<PreprocessedFrame> PreprocessingStage::Flush() {
+  if (!threaded_) return Rethrown(Process(Job{0.0, cv::Mat(), true})).flushed;
+  std::vector<PreprocessedFrame> out;
+  if (result_pending_) {
+    std::optional<Result> last = results_.Pop();
+    result_pending_ = false;
+    if (!last) throw Error("PreprocessingStage: the stage stopped");
+    Result result = Rethrown(std::move(*last));
+    if (result.frame) out.push_back(std::move(*result.frame));
+  }
+  if (!jobs_.Push(Job{0.0, cv::Mat(), true})) throw Error("PreprocessingStage: flushed after the stage stopped");
+  std::optional<Result> flushed = results_.Pop();
+  if (!flushed) throw Error("PreprocessingStage: the stage stopped");
+  for (PreprocessedFrame& frame : Rethrown(std::move(*flushed)).flushed) out.push_back(std::move(frame));
+  return out;
+}
+
+}  // namespace fwslam
