@@ -24,12 +24,14 @@ prefix="${FWSLAM_SANITIZE_BUILD_PREFIX:-$root/build-}"
 # The tests TSan runs and the targets they need, so the TSan build compiles
 # only those. Every thread our code starts is exercised here: LocalMapping and
 # LoopClosing threads (System life cycle, threaded end-to-end runs with and
-# without relocalization), the two-view std::async, BlockingQueue and the Map /
-# KeyFrameDatabase concurrency tests. The deterministic-mode end-to-end tests
+# without relocalization; the PreprocessingStage thread in every System run),
+# the two-view std::async, BlockingQueue, the Map / KeyFrameDatabase
+# concurrency tests, PreprocessingStage alone (test_preprocess_enhance) and
+# mono_fw's SequencePrefetcher (test_io). The deterministic-mode end-to-end tests
 # (test_slam_deterministic, test_slam_jitter) start no thread of ours beyond
 # those and are left to the ASan build.
-tsan_tests='^(test_core|test_map_concurrency|test_place_recognition_concurrency|test_slam_system|test_slam_straight_clean|test_slam_relocalization)$'
-tsan_targets=(fw_synth test_core test_map_concurrency test_place_recognition_concurrency
+tsan_tests='^(test_core|test_io|test_preprocess_enhance|test_map_concurrency|test_place_recognition_concurrency|test_slam_system|test_slam_straight_clean|test_slam_relocalization)$'
+tsan_targets=(fw_synth test_core test_io test_preprocess_enhance test_map_concurrency test_place_recognition_concurrency
               test_slam_system test_slam_straight_clean test_slam_relocalization)
 
 # Runtime options. Every process (a test or a tool a test starts) writes its
