@@ -58,7 +58,10 @@ void PreprocessingStage::Work() {
 }
 
 std::optional<PreprocessedFrame> PreprocessingStage::Push(double timestamp, const cv::Mat& image, double* push_ms) {
-  Job job{timestamp, image.empty() ? image : OwnedCopy(image), false};
+  // Checked here, so a bad frame throws in this call in both modes.
+  preprocessor_.CheckFrame(pushed_, image);
+  ++pushed_;  // A rejected frame takes no index, as in the chain.
+  Job job{timestamp, OwnedCopy(image), false};
   Result result;
   if (!threaded_) {
     result = Rethrown(Process(std::move(job)));

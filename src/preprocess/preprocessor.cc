@@ -21,7 +21,18 @@ Preprocessor::Preprocessor(const PreprocessorConfig& config, const CameraModel& 
   if (config_.stabilizer_enable) stabilizer_ = std::make_unique<VideoStabilizer>(config_.stabilizer, camera, fps);
 }
 
+void Preprocessor::CheckFrame(int index, const cv::Mat& image) const {
+  const std::string where = "Preprocessor: frame " + std::to_string(index);
+  if (image.empty()) throw Error(where + " is empty");
+  if (image.size() != size_)
+    throw Error(where + " is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) + ", the camera is " +
+                std::to_string(size_.width) + "x" + std::to_string(size_.height));
+  if (image.type() != CV_8UC1 && image.type() != CV_8UC3) throw Error(where + " must be 8-bit grey or BGR");
+}
+
 std::optional<PreprocessedFrame> Preprocessor::Push(double timestamp, const cv::Mat& image) {
+  CheckFrame(next_index_, image);
+  const int index = next_index_++;
   if (stabilizer_) {
     // Without a colour output only the grey image is warped: one channel to
     // remap instead of three (the stabilizer measures motion on grey anyway).
@@ -31,12 +42,8 @@ std::optional<PreprocessedFrame> Preprocessor::Push(double timestamp, const cv::
     if (!frame) return std::nullopt;
     return Finish(std::move(*frame));
   }
-  const std::string where = "Preprocessor: frame " + std::to_string(next_index_);
-  if (image.empty()) throw Error(where + " is empty");
-  if (image.size() != size_) throw Error(where + " differs in size from the camera");
-  if (image.type() != CV_8UC1 && image.type() != CV_8UC3) throw Error(where + " must be 8-bit grey or BGR");
   StabilizedFrame frame;
-  frame.index = next_index_++;
+  frame.index = index;
   frame.timestamp = timestamp;
   frame.image = image;
   frame.mask = cv::Mat(image.size(), CV_8U, cv::Scalar(255));

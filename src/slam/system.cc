@@ -1,6 +1,7 @@
 #include "fwslam/slam/system.h"
 
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <iomanip>
 
@@ -46,7 +47,13 @@ System::System(const std::string& vocabulary_path, const SystemSettings& setting
   tracking_ = std::make_unique<Tracking>(settings_, atlas_, *local_mapping_, database_);
 }
 
-System::~System() { Shutdown(); }
+System::~System() {
+  // A destructor must not throw; a caller who wants Flush's error calls Shutdown().
+  try {
+    Shutdown();
+  } catch (...) {
+  }
+}
 
 std::optional<SE3> System::TrackMonocular(const cv::Mat& image, double timestamp) {
   if (shut_down_) throw Error("System::TrackMonocular: called after Shutdown()");
@@ -62,9 +69,16 @@ std::optional<SE3> System::TrackMonocular(const cv::Mat& image, double timestamp
 void System::Shutdown() {
   if (shut_down_) return;
   shut_down_ = true;
-  for (TrackedFrame& frame : tracking_->Flush()) tracked_frames_.push_back(std::move(frame));
+  // The threads stop even when tracking the last frames throws.
+  std::exception_ptr flush_error;
+  try {
+    for (TrackedFrame& frame : tracking_->Flush()) tracked_frames_.push_back(std::move(frame));
+  } catch (...) {
+    flush_error = std::current_exception();
+  }
   local_mapping_->Shutdown();
   loop_closing_->Shutdown();
+  if (flush_error) std::rethrow_exception(flush_error);
 }
 
 std::vector<StampedPoseTUM> System::GetTrajectory() const {

@@ -72,17 +72,25 @@ TEST(PreprocessingStage, InlineAndThreadedGiveTheChainsFramesDespiteABufferReuse
   }
 }
 
-TEST(PreprocessingStage, ThreadedRethrowsTheChainsErrorAtTheNextCall) {
+TEST(PreprocessingStage, BadFrameThrowsInItsOwnPushInBothModes) {
   const auto frames = GreyFrames(3);
-  PreprocessingStage stage(PreprocessorConfig(), testing::TestCamera(), 30.0, true);
-  double push_ms = 0.0;
-  EXPECT_FALSE(stage.Push(0.0, frames[0], &push_ms));
-  EXPECT_FALSE(stage.Push(1 / 30.0, cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)), &push_ms));
-  try {
-    stage.Flush();  // Frame 1's push, taken here, failed.
-    FAIL() << "expected the size error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("VideoStabilizer: frame 1 is 10x10"), std::string::npos) << e.what();
+  const auto camera = testing::TestCamera();
+  for (const bool threaded : {false, true}) {
+    PreprocessingStage stage(PreprocessorConfig(), camera, 30.0, threaded);
+    double push_ms = 0.0;
+    EXPECT_FALSE(stage.Push(0.0, frames[0], &push_ms));
+    try {
+      stage.Push(1 / 30.0, cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)), &push_ms);
+      FAIL() << "expected the size error";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()), "Preprocessor: frame 1 is 10x10, the camera is " + std::to_string(camera.width) +
+                                           "x" + std::to_string(camera.height));
+    }
+    EXPECT_THROW(stage.Push(2 / 30.0, cv::Mat(), &push_ms), Error);
+    EXPECT_THROW(stage.Push(3 / 30.0, cv::Mat(camera.height, camera.width, CV_32F), &push_ms), Error);
+    // The stage goes on with good frames.
+    EXPECT_FALSE(stage.Push(4 / 30.0, frames[1], &push_ms));
+    EXPECT_EQ(stage.Flush().size(), 2u) << "threaded " << threaded;
   }
 }
 

@@ -126,7 +126,8 @@ TEST(Preprocessor, BadConfigAndFrames) {
     preprocessor.Push(0.0, cv::Mat(100, 100, CV_8U));
     FAIL();
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "Preprocessor: frame 0 differs in size from the camera");
+    EXPECT_STREQ(e.what(), ("Preprocessor: frame 0 is 100x100, the camera is " + std::to_string(testing::TestCamera().width) +
+                           "x" + std::to_string(testing::TestCamera().height)).c_str());
   }
 }
 

@@ -102,6 +102,26 @@ TEST(SlamSystem, FeaturelessFramesNeverInitializeAndShutdownJoins) {
   }
 }
 
+// A frame of the wrong size throws in its own TrackMonocular call, with the
+// front-end inline or in its thread, and the System goes on with good frames.
+TEST(SlamSystem, WrongSizeFrameThrowsInItsOwnCallAndTheRunGoesOn) {
+  for (const bool pipelined : {false, true}) {
+    SystemSettings settings = TestSettings(false);
+    settings.system.pipeline_preprocessing = pipelined;
+    System system("", settings);
+    const cv::Mat blank(180, 320, CV_8UC1, cv::Scalar(128));
+    system.TrackMonocular(blank, 0.0);
+    EXPECT_EQ(ErrorOf([&] { system.TrackMonocular(cv::Mat(90, 160, CV_8UC1, cv::Scalar(0)), 1 / 30.0); }),
+              "Preprocessor: frame 1 is 160x90, the camera is 320x180")
+        << "pipelined " << pipelined;
+    for (int i = 2; i < 6; ++i) system.TrackMonocular(blank, i / 30.0);
+    EXPECT_EQ(ErrorOf([&] { system.TrackMonocular(cv::Mat(), 6 / 30.0); }), "Preprocessor: frame 5 is empty")
+        << "a rejected frame takes no index";
+    system.Shutdown();
+    EXPECT_EQ(system.GetTrackedFrames().size(), 5u) << "pipelined " << pipelined;
+  }
+}
+
 TEST(SlamSystem, LoopClosingDrainsItsQueueBeforeShutdownReturns) {
   LoopClosing loop_closing(/*threaded=*/true, /*queue_capacity=*/2);
   for (int i = 0; i < 25; ++i) loop_closing.InsertKeyFrame({});

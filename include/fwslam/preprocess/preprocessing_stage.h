@@ -7,9 +7,10 @@
 //
 // Both modes give the same frames in the same order with the same pixels (the
 // chain is a function of the pushed frames only, so a deterministic run stays
-// deterministic); the threaded mode releases each frame one Push later. An
-// error the chain throws for a frame is rethrown by the call that would have
-// returned its output. Push copies the image (the chain keeps frames for the
+// deterministic); the threaded mode releases each frame one Push later. A
+// frame the chain does not take throws in its own Push (in both modes); any
+// other error the chain throws is rethrown by the call that would have
+// returned that frame's output. Push copies the image (the chain keeps frames for the
 // stabilizer's look-ahead), so the caller may reuse its buffer, as
 // cv::VideoCapture does. One caller thread uses a stage.
 
@@ -68,6 +69,7 @@ class PreprocessingStage {
   BlockingQueue<Job> jobs_{1};        ///< Caller -> worker_ (threaded mode); thread-safe itself.
   BlockingQueue<Result> results_{1};  ///< worker_ -> caller, one per job.
   bool result_pending_ = false;       ///< A job's result not yet taken; caller thread only.
+  int pushed_ = 0;                    ///< Frames pushed; caller thread only.
   std::thread worker_;
 };
 

@@ -54,6 +54,10 @@ class Preprocessor {
   /// The stabilizer keeps a reference to the frame for its look-ahead: its
   /// pixels must not change until it is output (PreprocessingStage copies).
   std::optional<PreprocessedFrame> Push(double timestamp, const cv::Mat& image);
+  /// Throws Error ("Preprocessor: frame <index> ...") unless `image` is a frame
+  /// the chain takes: non-empty, the camera's size, CV_8UC1 or CV_8UC3. Reads
+  /// only the configuration, so another thread may call it during a Push.
+  void CheckFrame(int index, const cv::Mat& image) const;
   /// The frames still held back by the stabilizer's look-ahead.
   std::vector<PreprocessedFrame> Flush();
 

@@ -41,7 +41,7 @@ class System {
   /// Throws Error on invalid settings, or Error("<path>: <problem>") when a
   /// non-empty vocabulary path names a missing, truncated or corrupt file.
   System(const std::string& vocabulary_path, const SystemSettings& settings);
-  /// Calls Shutdown().
+  /// Calls Shutdown(), swallowing its error (call Shutdown() to see it).
   ~System();
   System(const System&) = delete;
   System& operator=(const System&) = delete;
@@ -52,7 +52,8 @@ class System {
   /// is an earlier frame), or nothing when no frame left it or it was not tracked.
   std::optional<SE3> TrackMonocular(const cv::Mat& image, double timestamp);
   /// Tracks the frames the stabilizer still holds, then stops and joins
-  /// LocalMapping and LoopClosing. Idempotent; TrackMonocular throws after it.
+  /// LocalMapping and LoopClosing (also when tracking those frames throws,
+  /// which it then rethrows). Idempotent; TrackMonocular throws after it.
   void Shutdown();
 
   /// Every tracked frame of the active map (T_w_c of the real camera).
