@@ -17,7 +17,8 @@
 namespace fwslam {
 namespace {
 
-constexpr int kMinimalSampleSize = 8;  // Eight-point algorithm (also plenty for the 4-point homography).
+constexpr int kMinimalSampleSize = 8;
+constexpr double kChi2OneDofGate = 3.841;  // 95 % quantile, 1 degree of freedom (two_view_models.cc).  // Eight-point algorithm (also plenty for the 4-point homography).
 
 struct ModelFit {
   Mat3 M = Mat3::Zero();
@@ -74,6 +75,92 @@ double SampsonError(const Mat3& F, const Vec2& x1, const Vec2& x2) {
   return x2.homogeneous().dot(Fx1) / std::sqrt(denominator);
 }
 
+// `refine(use, &R21, &t21)` is the least-squares motion fit over the used
+// correspondences; it replaces the eight-point refits on the inliers.
+template <typename Refine>
+ModelFit FitEssential(const PinholeIntrinsics& intrinsics, const TwoViewReconstructionOptions& options,
+                      const std::vector<Vec2>& x1, const std::vector<Vec2>& x2, Refine refine) {
+  // Five-point RANSAC (Nister) in the calibrated camera: E has the 5 degrees
+  // of freedom of the motion, where the eight-point F has 7; at the sub-degree
+  // parallax of a fast start the extra two let F absorb noise, and its
+  // projection onto the essential manifold then fits few of its own inliers.
+  cv::Mat points1(static_cast<int>(x1.size()), 2, CV_64F), points2(static_cast<int>(x2.size()), 2, CV_64F);
+  for (size_t i = 0; i < x1.size(); ++i) {
+    const int r = static_cast<int>(i);
+    points1.at<double>(r, 0) = x1[i].x();
+    points1.at<double>(r, 1) = x1[i].y();
+    points2.at<double>(r, 0) = x2[i].x();
+    points2.at<double>(r, 1) = x2[i].y();
+  }
+  cv::Mat K;
+  cv::eigen2cv(intrinsics.K(), K);
+  // OpenCV's gate is on the Sampson distance in pixels: the 1-DOF chi-square
+  // bound of the fundamental score.
+  const double threshold_px = options.sigma_px * std::sqrt(kChi2OneDofGate);
+  const cv::Mat E = cv::findEssentialMat(points1, points2, K, cv::RANSAC, options.essential_confidence,
+                                         threshold_px, options.essential_max_iterations);
+  // Several solutions come stacked as 3k x 3; keep the best scoring one.
+  ModelFit best;
+  const Mat3 Kinv = intrinsics.Kinv();
+  for (int block = 0; block + 3 <= E.rows && E.cols == 3; block += 3) {
+    Mat3 E21;
+    cv::cv2eigen(cv::Mat(E.rowRange(block, block + 3)), E21);
+    const Mat3 F21 = Kinv.transpose() * E21 * Kinv;
+    std::vector<bool> inliers;
+    const double s = ScoreFundamental(F21, x1, x2, options.sigma_px, &inliers);
+    if (s > best.score) {
+      best.M = F21;
+      best.score = s;
+      best.inliers = std::move(inliers);
+    }
+  }
+  if (best.score < 0.0) return best;
+  // RANSAC keeps the best minimal sample; refit the motion on its inliers while
+  // the score improves (the motion of E is the cheirality winner among its four).
+  constexpr int kMaxRefits = 3;
+  for (int refit = 0; refit < kMaxRefits; ++refit) {
+    cv::Mat mask(static_cast<int>(x1.size()), 1, CV_8U);
+    for (size_t i = 0; i < x1.size(); ++i) mask.at<uint8_t>(static_cast<int>(i)) = best.inliers[i] ? 1 : 0;
+    cv::Mat E_cv, R_cv, t_cv;
+    cv::eigen2cv(Mat3(intrinsics.K().transpose() * best.M * intrinsics.K()), E_cv);
+    if (cv::recoverPose(E_cv, points1, points2, K, R_cv, t_cv, mask) <= 0) break;
+    Mat3 R21;
+    Vec3 t21;
+    cv::cv2eigen(R_cv, R21);
+    cv::cv2eigen(t_cv, t21);
+    refine(best.inliers, &R21, &t21);
+    const Mat3 F21 = Kinv.transpose() * Skew(t21) * R21 * Kinv;
+    std::vector<bool> inliers;
+    const double s = ScoreFundamental(F21, x1, x2, options.sigma_px, &inliers);
+    if (!(s > best.score)) break;
+    best.M = F21;
+    best.score = s;
+    best.inliers = std::move(inliers);
+  }
+  return best;
+}
+
+// The (R21, unit t21) motions of a homography's decomposition (up to four).
+std::vector<std::pair<Mat3, Vec3>> HomographyMotions(const Mat3& H21, const PinholeIntrinsics& intrinsics) {
+  cv::Mat H, K;
+  cv::eigen2cv(H21, H);
+  cv::eigen2cv(intrinsics.K(), K);
+  std::vector<cv::Mat> rotations, translations, normals;
+  cv::decomposeHomographyMat(H, K, rotations, translations, normals);
+  std::vector<std::pair<Mat3, Vec3>> motions;
+  for (size_t h = 0; h < rotations.size(); ++h) {
+    Mat3 R;
+    Vec3 t;
+    cv::cv2eigen(rotations[h], R);
+    cv::cv2eigen(translations[h], t);
+    // t is t/d; a pure rotation leaves it ~0 and its direction undefined.
+    motions.emplace_back(R, t.norm() > 0.0 ? Vec3(t.normalized()) : Vec3::UnitZ());
+  }
+  return motions;
+}
+
+double RotationAngleDeg(const Mat3& R) { return LogSO3(R).norm() * kRadToDeg; }
+
 std::string ModelName(TwoViewReconstruction::Model model) {
   return model == TwoViewReconstruction::Model::kHomography ? "homography" : "fundamental";
 }
@@ -94,6 +181,14 @@ void TwoViewReconstructionOptions::Check() const {
     throw Error("TwoViewReconstructionOptions: max_runner_up_fraction must be in (0, 1]");
   if (!(max_reprojection_px > 0.0)) throw Error("TwoViewReconstructionOptions: max_reprojection_px must be > 0");
   if (refine_iterations < 0) throw Error("TwoViewReconstructionOptions: refine_iterations must be >= 0");
+  if (!(essential_confidence > 0.0 && essential_confidence < 1.0))
+    throw Error("TwoViewReconstructionOptions: essential_confidence must be in (0, 1)");
+  if (!(max_twin_score_ratio > 0.0)) throw Error("TwoViewReconstructionOptions: max_twin_score_ratio must be > 0");
+  if (!(distinct_rotation_deg > 0.0)) throw Error("TwoViewReconstructionOptions: distinct_rotation_deg must be > 0");
+  if (!(distinct_translation_deg > 0.0 && distinct_translation_deg <= 90.0))
+    throw Error("TwoViewReconstructionOptions: distinct_translation_deg must be in (0, 90]");
+  if (essential_max_iterations < 1)
+    throw Error("TwoViewReconstructionOptions: essential_max_iterations must be >= 1");
 }
 
 SE3 TwoViewReconstruction::Result::T_2_1() const {
@@ -219,10 +314,51 @@ void TwoViewReconstruction::RefinePose(const std::vector<Vec2>& x1, const std::v
   *t21 = t;
 }
 
+double TwoViewReconstruction::PlanarTwinScoreRatio(const std::vector<Vec2>& x1, const std::vector<Vec2>& x2,
+                                                   const std::vector<bool>& inliers, const Mat3& H21,
+                                                   const Mat3& R21, const Vec3& t21) const {
+  const Mat3 Kinv = intrinsics_.Kinv();
+  auto score = [&](const Mat3& R, const Vec3& t) {
+    return ScoreFundamental(Mat3(Kinv.transpose() * Skew(t) * R * Kinv), x1, x2, options_.sigma_px, nullptr);
+  };
+  // The same essential matrix up to the sign of t is the same motion.
+  auto same_motion = [&](const Mat3& R, const Vec3& t) {
+    const double line_angle_deg = std::acos(std::min(1.0, std::abs(t.normalized().dot(t21.normalized())))) * kRadToDeg;
+    return RotationAngleDeg(R.transpose() * R21) <= options_.distinct_rotation_deg &&
+           line_angle_deg <= options_.distinct_translation_deg;
+  };
+  const double own = score(R21, t21);
+  if (!(own > 0.0)) return 0.0;
+  double ratio = 0.0;
+  for (auto [R, t] : HomographyMotions(H21, intrinsics_)) {
+    if (same_motion(R, t)) continue;
+    RefinePose(x1, x2, inliers, &R, &t);
+    if (same_motion(R, t)) continue;  // Refined into ours: no rival.
+    ratio = std::max(ratio, score(R, t) / own);
+  }
+  return ratio;
+}
+
 TwoViewReconstruction::Summary TwoViewReconstruction::Reconstruct(const std::vector<cv::KeyPoint>& keypoints1,
                                                                   const std::vector<cv::KeyPoint>& keypoints2,
                                                                   const std::vector<int>& matches12,
                                                                   Result* result) const {
+  bool too_few_good = false;
+  Summary summary = ReconstructWith(keypoints1, keypoints2, matches12, EpipolarSolver::kEightPoint, result,
+                                    &too_few_good);
+  if (summary.success || !too_few_good || !options_.essential_fallback) return summary;
+  summary = ReconstructWith(keypoints1, keypoints2, matches12, EpipolarSolver::kFivePoint, result, &too_few_good);
+  summary.five_point = true;
+  summary.message = "five-point fallback: " + summary.message;
+  return summary;
+}
+
+TwoViewReconstruction::Summary TwoViewReconstruction::ReconstructWith(const std::vector<cv::KeyPoint>& keypoints1,
+                                                                      const std::vector<cv::KeyPoint>& keypoints2,
+                                                                      const std::vector<int>& matches12,
+                                                                      EpipolarSolver solver, Result* result,
+                                                                      bool* too_few_good) const {
+  *too_few_good = false;
   if (result == nullptr) throw Error("TwoViewReconstruction: null result");
   if (matches12.size() != keypoints1.size())
     throw Error("TwoViewReconstruction: matches12 must hold one entry per keypoint of view 1");
@@ -273,6 +409,9 @@ TwoViewReconstruction::Summary TwoViewReconstruction::Reconstruct(const std::vec
         [&](const Mat3& H, std::vector<bool>* inl) { return ScoreHomography(H, x1, x2, sigma, inl); });
   };
   auto fit_fundamental = [&]() {
+    if (solver == EpipolarSolver::kFivePoint) return FitEssential(intrinsics_, options_, x1, x2, [&](const std::vector<bool>& use, Mat3* R21, Vec3* t21) {
+        RefinePose(x1, x2, use, R21, t21);
+      });
     return FitModel(
         samples,
         [&](const std::vector<int>& idx) { return Mat3(T2.transpose() * FundamentalEightPoint(x1n, x2n, idx) * T1); },
@@ -302,19 +441,7 @@ TwoViewReconstruction::Summary TwoViewReconstruction::Reconstruct(const std::vec
   // Motion hypotheses of the selected model.
   std::vector<std::pair<Mat3, Vec3>> hypotheses;
   if (summary.model == Model::kHomography) {
-    cv::Mat H, K;
-    cv::eigen2cv(fit.M, H);
-    cv::eigen2cv(intrinsics_.K(), K);
-    std::vector<cv::Mat> rotations, translations, normals;
-    cv::decomposeHomographyMat(H, K, rotations, translations, normals);
-    for (size_t h = 0; h < rotations.size(); ++h) {
-      Mat3 R;
-      Vec3 t;
-      cv::cv2eigen(rotations[h], R);
-      cv::cv2eigen(translations[h], t);
-      // t is t/d; a pure rotation leaves it ~0 and its direction undefined.
-      hypotheses.emplace_back(R, t.norm() > 0.0 ? Vec3(t.normalized()) : Vec3::UnitZ());
-    }
+    hypotheses = HomographyMotions(fit.M, intrinsics_);
   } else {
     const Mat3 E = intrinsics_.K().transpose() * fit.M * intrinsics_.K();
     Mat3 Ra, Rb;
@@ -337,6 +464,7 @@ TwoViewReconstruction::Summary TwoViewReconstruction::Reconstruct(const std::vec
   auto refusal = [&](const Evaluation& e) -> std::string {
     std::ostringstream why;
     if (e.good < min_good) {
+      *too_few_good = summary.model == Model::kFundamental;
       why << ModelName(summary.model) << ": " << e.good << " good points of " << summary.num_inliers
           << " inliers, need " << min_good;
     } else if (summary.num_runner_up >= options_.max_runner_up_fraction * e.good) {
@@ -365,8 +493,17 @@ TwoViewReconstruction::Summary TwoViewReconstruction::Reconstruct(const std::vec
     summary.num_triangulated = refined.good;
     summary.parallax_deg = refined.parallax_deg;
     summary.message = refusal(refined);
-    if (!summary.message.empty()) return summary;
+      if (!summary.message.empty()) return summary;
     chosen = std::move(refined);
+  }
+  if (solver == EpipolarSolver::kFivePoint && summary.model == Model::kFundamental && homography.score > 0.0) {
+    summary.twin_score_ratio = PlanarTwinScoreRatio(x1, x2, fit.inliers, homography.M, R21, t21);
+    if (summary.twin_score_ratio > options_.max_twin_score_ratio) {
+      std::ostringstream why;
+      why << "fundamental: ambiguous, the planar twin motion scores " << summary.twin_score_ratio << " of ours";
+      summary.message = why.str();
+      return summary;
+    }
   }
 
   result->R21 = R21;

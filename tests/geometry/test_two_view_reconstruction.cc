@@ -210,6 +210,67 @@ TEST(TwoViewReconstruction, SurvivesOutliers) {
   EXPECT_LE(summary.num_inliers, 0.85 * s.points.size());
 }
 
+// The fast start of a flight over flat ground: a plane seen 60 degrees from
+// its normal, camera 2 a few centimetres further along a forward-down path
+// and turned 2 degrees (parallax 0.5-2 deg), 150 matches. The epipolar model
+// is forced, as Tracking's fallback after an ambiguous homography does. The
+// plane's twin motion explains the matches as well as the true one (35-40 deg
+// off in translation, 1-4 deg in rotation) and the five-point RANSAC returns
+// either: a five-point reconstruction may be refused, but one that is
+// accepted must be the true motion.
+TEST(TwoViewReconstruction, FivePointFallbackNeverAcceptsThePlanarTwin) {
+  TwoViewReconstructionOptions options;
+  options.homography_ratio = 0.999999;
+  const TwoViewReconstruction reconstruction(Scene().k, options);
+  int five_point = 0, accepted = 0, twins_refused = 0;
+  for (const double relief : {0.0, 0.03}) {  // Bumps as a fraction of the depth.
+    for (const double baseline : {0.1, 0.15, 0.2, 0.3}) {
+      for (uint64_t seed = 1; seed <= 10; ++seed) {
+        const Vec3 centre(0.3 * baseline, 0.5 * baseline, baseline);
+        Scene s = PlanarScene(Motion(2.0, Vec3(1.0, 0.3, 0.1), centre), 150, seed, 60.0);
+        std::mt19937 rng(static_cast<unsigned>(seed + 100));
+        std::uniform_real_distribution<double> bump(0.0, relief);
+        for (Vec3& p : s.points) p.y() -= bump(rng) * p.z();
+        s.Project(0.5, seed + 30);
+        TwoViewReconstruction::Result result;
+        const auto summary = reconstruction.Reconstruct(s.keypoints1, s.keypoints2, s.matches12, &result);
+        if (!summary.five_point) continue;
+        ++five_point;
+        if (summary.message.find("twin") != std::string::npos) ++twins_refused;
+        if (!summary.success) continue;
+        ++accepted;
+        const Accuracy a = Measure(s, result);
+        EXPECT_LT(a.rotation_deg, 0.3) << "relief " << relief << " baseline " << baseline << " seed " << seed;
+        EXPECT_LT(a.translation_deg, 5.0) << "relief " << relief << " baseline " << baseline << " seed " << seed;
+      }
+    }
+  }
+  std::printf("near-planar small baselines: %d of 80 went to the five-point fallback, %d accepted, %d refused as "
+              "planar twins\n", five_point, accepted, twins_refused);
+  EXPECT_GT(twins_refused, 0);
+
+  // Buildings and trees (40 % of the points up to 30 % nearer than the
+  // ground) tell the true motion from the twin: accepted and accurate.
+  for (const double baseline : {0.2, 0.3}) {
+    for (uint64_t seed = 1; seed <= 10; ++seed) {
+      const Vec3 centre(0.3 * baseline, 0.5 * baseline, baseline);
+      Scene s = PlanarScene(Motion(1.5, Vec3(1.0, 0.3, 0.1), centre), 150, seed, 60.0);
+      std::mt19937 rng(static_cast<unsigned>(seed + 100));
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      for (Vec3& p : s.points) {
+        if (u(rng) < 0.4) p *= 1.0 - 0.3 * u(rng);
+      }
+      s.Project(0.5, seed + 30);
+      TwoViewReconstruction::Result result;
+      const auto summary = reconstruction.Reconstruct(s.keypoints1, s.keypoints2, s.matches12, &result);
+      ASSERT_TRUE(summary.success) << "baseline " << baseline << " seed " << seed << ": " << summary.message;
+      const Accuracy a = Measure(s, result);
+      EXPECT_LT(a.rotation_deg, 0.3) << "baseline " << baseline << " seed " << seed;
+      EXPECT_LT(a.translation_deg, 5.0) << "baseline " << baseline << " seed " << seed;
+    }
+  }
+}
+
 TEST(TwoViewReconstruction, RefusesPureRotationAndTinyBaselines) {
   for (const double baseline : {0.0, 0.005}) {
     for (const bool planar : {false, true}) {
