@@ -9,3 +9,6 @@ fwslam_add_sequence_fixture(straight_flap6  --preset straight --seconds 10 --fla
 fwslam_add_sequence_fixture(straight_flap8  --preset straight --seconds 10 --flap-hz 7.8:8.2 --seed 13)
 fwslam_add_sequence_fixture(straight_flap10 --preset straight --seconds 10 --flap-hz 9.8:10.2 --seed 14)
 fwslam_add_sequence_fixture(sharp_flap8     --preset sharp --width 640 --height 360 --seconds 10 --flap-hz 7.8:8.2 --seed 41)
+# The start of the ORB-SLAM3 comparison's jittered circle (1280x720, its speed and bank).
+fwslam_add_sequence_fixture(circle_jitter_720 --preset circle --width 1280 --height 720 --seconds 1.2
+                            --speed 25.8624 --max-bank 45 --seed 12)

@@ -48,10 +48,15 @@ inline SystemSettings SequenceSettings(const std::string& dir, bool frontend, bo
   return out;
 }
 
-/// Runs the first `max_frames` frames (all when negative).
-inline RunOutcome RunSequence(const std::string& dir, const SystemSettings& settings, int max_frames = -1) {
+/// The project's ORB vocabulary (enables BoW tracking and relocalization).
+inline std::string VocabularyPath() { return std::string(FWSLAM_SOURCE_DIR) + "/Vocabulary/fw_orb_vocab.bin"; }
+
+/// Runs the first `max_frames` frames (all when negative), without place
+/// recognition unless a vocabulary is given.
+inline RunOutcome RunSequence(const std::string& dir, const SystemSettings& settings, int max_frames = -1,
+                              const std::string& vocabulary = "") {
   const std::unique_ptr<ImageSequence> sequence = ImageSequence::Open(dir, settings.fps);
-  System system("", settings);
+  System system(vocabulary, settings);
   RunOutcome outcome;
   const size_t n =
       max_frames < 0 ? sequence->size() : std::min(sequence->size(), static_cast<size_t>(max_frames));

@@ -34,7 +34,6 @@ constexpr int kMaxRecoveryFrames = 10;  ///< Frames after the gap by which track
 constexpr int kRecoveredFrames = 12;    ///< Frames after the gap whose poses are checked on the jittered flight ...
 constexpr int kMinRecoveredFrames = 5;  ///< ... at least this many while the stabilizer detects the flapping.
 
-std::string VocabularyPath() { return std::string(FWSLAM_SOURCE_DIR) + "/Vocabulary/fw_orb_vocab.bin"; }
 
 struct GapRun {
   std::vector<TrackedFrame> frames;
