@@ -17,8 +17,8 @@
 namespace fwslam {
 namespace {
 
-constexpr int kMinimalSampleSize = 8;
-constexpr double kChi2OneDofGate = 3.841;  // 95 % quantile, 1 degree of freedom (two_view_models.cc).  // Eight-point algorithm (also plenty for the 4-point homography).
+constexpr int kMinimalSampleSize = 8;  // Eight-point algorithm (also plenty for the 4-point homography).
+constexpr double kChi2OneDofGate = 3.841;  // 95 % quantile, 1 degree of freedom (two_view_models.cc).
 
 struct ModelFit {
   Mat3 M = Mat3::Zero();
@@ -323,7 +323,8 @@ double TwoViewReconstruction::PlanarTwinScoreRatio(const std::vector<Vec2>& x1, 
   };
   // The same essential matrix up to the sign of t is the same motion.
   auto same_motion = [&](const Mat3& R, const Vec3& t) {
-    const double line_angle_deg = std::acos(std::min(1.0, std::abs(t.normalized().dot(t21.normalized())))) * kRadToDeg;
+    const double line_angle_deg =
+        std::acos(std::min(1.0, std::abs(t.normalized().dot(t21.normalized())))) * kRadToDeg;
     return RotationAngleDeg(R.transpose() * R21) <= options_.distinct_rotation_deg &&
            line_angle_deg <= options_.distinct_translation_deg;
   };
@@ -409,9 +410,10 @@ TwoViewReconstruction::Summary TwoViewReconstruction::ReconstructWith(const std:
         [&](const Mat3& H, std::vector<bool>* inl) { return ScoreHomography(H, x1, x2, sigma, inl); });
   };
   auto fit_fundamental = [&]() {
-    if (solver == EpipolarSolver::kFivePoint) return FitEssential(intrinsics_, options_, x1, x2, [&](const std::vector<bool>& use, Mat3* R21, Vec3* t21) {
-        RefinePose(x1, x2, use, R21, t21);
-      });
+    if (solver == EpipolarSolver::kFivePoint) {
+      return FitEssential(intrinsics_, options_, x1, x2,
+                          [&](const std::vector<bool>& use, Mat3* R21, Vec3* t21) { RefinePose(x1, x2, use, R21, t21); });
+    }
     return FitModel(
         samples,
         [&](const std::vector<int>& idx) { return Mat3(T2.transpose() * FundamentalEightPoint(x1n, x2n, idx) * T1); },
@@ -493,9 +495,10 @@ TwoViewReconstruction::Summary TwoViewReconstruction::ReconstructWith(const std:
     summary.num_triangulated = refined.good;
     summary.parallax_deg = refined.parallax_deg;
     summary.message = refusal(refined);
-      if (!summary.message.empty()) return summary;
+    if (!summary.message.empty()) return summary;
     chosen = std::move(refined);
   }
+  // The five-point RANSAC may have returned the plane's twin (see max_twin_score_ratio).
   if (solver == EpipolarSolver::kFivePoint && summary.model == Model::kFundamental && homography.score > 0.0) {
     summary.twin_score_ratio = PlanarTwinScoreRatio(x1, x2, fit.inliers, homography.M, R21, t21);
     if (summary.twin_score_ratio > options_.max_twin_score_ratio) {
