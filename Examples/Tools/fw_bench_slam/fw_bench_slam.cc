@@ -12,7 +12,9 @@
 //   fw_bench_slam /tmp/seq480 --features 1000
 //
 // Options: --features N (ORBextractor.nFeatures), --no-frontend, --deterministic,
-// --default-malloc.
+// --default-malloc, --opencv-threads T (cv::setNumThreads before the run; 1 runs
+// every cv::parallel_for_ body in the calling thread, so the "other threads"
+// line is local mapping alone).
 //
 // By default the bench keeps freed heap memory in the process
 // (fwslam::KeepFreedHeapMemory, as mono_fw does); --default-malloc measures
@@ -26,6 +28,8 @@
 #include <iostream>
 #include <string>
 #include <vector>
+
+#include <opencv2/core/utility.hpp>
 
 #include "fwslam/core/error.h"
 #include "fwslam/core/heap.h"
@@ -60,6 +64,7 @@ int main(int argc, char** argv) {
     bool frontend = true;
     bool deterministic = false;
     bool default_malloc = false;
+    int opencv_threads = -1;  // -1: OpenCV's default.
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
       if (arg == "--features" && i + 1 < argc)
@@ -70,6 +75,8 @@ int main(int argc, char** argv) {
         deterministic = true;
       else if (arg == "--default-malloc")
         default_malloc = true;
+      else if (arg == "--opencv-threads" && i + 1 < argc)
+        opencv_threads = std::stoi(argv[++i]);
       else if (!arg.empty() && arg[0] != '-')
         dir = arg;
       else
@@ -77,8 +84,10 @@ int main(int argc, char** argv) {
     }
     if (dir.empty())
       throw fwslam::Error(
-          "usage: fw_bench_slam SEQUENCE [--features N] [--no-frontend] [--deterministic] [--default-malloc]");
+          "usage: fw_bench_slam SEQUENCE [--features N] [--no-frontend] [--deterministic] [--default-malloc] "
+          "[--opencv-threads T]");
     if (!default_malloc) fwslam::KeepFreedHeapMemory();
+    if (opencv_threads >= 0) cv::setNumThreads(opencv_threads);
 
     const fwslam::Settings settings = fwslam::LoadSettings(dir + "/camera.yaml");
     fwslam::SystemSettings system_settings = fwslam::ToSystemSettings(settings);
@@ -109,10 +118,10 @@ int main(int argc, char** argv) {
     const double total_s = wall.ElapsedMs() / 1000.0;
     const double process_cpu_s = ProcessCpuS() - cpu_start_s;
 
-    std::printf("sequence %s: %zu frames %dx%d, %d features, front-end %s, %s mode, %s malloc\n", dir.c_str(),
-                images.size(), settings.width, settings.height, system_settings.orb.num_features,
+    std::printf("sequence %s: %zu frames %dx%d, %d features, front-end %s, %s mode, %s malloc, %d OpenCV threads\n",
+                dir.c_str(), images.size(), settings.width, settings.height, system_settings.orb.num_features,
                 frontend ? "on" : "off", deterministic ? "deterministic" : "threaded",
-                default_malloc ? "default" : "keep-freed");
+                default_malloc ? "default" : "keep-freed", cv::getNumThreads());
     const fwslam::StageStatistics& stats = system.GetTracking().Statistics();
     for (const char* stage : {"preprocess", "extract", "track"}) {
       std::printf("tracking %-12s median %8.2f ms  mean %8.2f ms per frame\n", stage, stats.Median(stage),
