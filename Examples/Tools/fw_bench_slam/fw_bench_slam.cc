@@ -14,7 +14,8 @@
 // Options: --features N (ORBextractor.nFeatures), --no-frontend, --deterministic,
 // --default-malloc, --opencv-threads T (cv::setNumThreads before the run; 1 runs
 // every cv::parallel_for_ body in the calling thread, so the "other threads"
-// line is local mapping alone).
+// line is local mapping alone), --max-frames N (the first N frames; e.g. for a
+// run under valgrind --tool=callgrind).
 //
 // By default the bench keeps freed heap memory in the process
 // (fwslam::KeepFreedHeapMemory, as mono_fw does); --default-malloc measures
@@ -65,6 +66,7 @@ int main(int argc, char** argv) {
     bool deterministic = false;
     bool default_malloc = false;
     int opencv_threads = -1;  // -1: OpenCV's default.
+    size_t max_frames = 0;    // 0: every frame.
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
       if (arg == "--features" && i + 1 < argc)
@@ -77,6 +79,8 @@ int main(int argc, char** argv) {
         default_malloc = true;
       else if (arg == "--opencv-threads" && i + 1 < argc)
         opencv_threads = std::stoi(argv[++i]);
+      else if (arg == "--max-frames" && i + 1 < argc)
+        max_frames = static_cast<size_t>(std::stoul(argv[++i]));
       else if (!arg.empty() && arg[0] != '-')
         dir = arg;
       else
@@ -85,7 +89,7 @@ int main(int argc, char** argv) {
     if (dir.empty())
       throw fwslam::Error(
           "usage: fw_bench_slam SEQUENCE [--features N] [--no-frontend] [--deterministic] [--default-malloc] "
-          "[--opencv-threads T]");
+          "[--opencv-threads T] [--max-frames N]");
     if (!default_malloc) fwslam::KeepFreedHeapMemory();
     if (opencv_threads >= 0) cv::setNumThreads(opencv_threads);
 
@@ -99,7 +103,8 @@ int main(int argc, char** argv) {
     const std::unique_ptr<fwslam::ImageSequence> sequence = fwslam::ImageSequence::Open(dir, settings.fps);
     // Decoding is not part of the pipeline: read every frame first.
     std::vector<cv::Mat> images;
-    for (size_t i = 0; i < sequence->size(); ++i) {
+    const size_t num_frames = max_frames > 0 ? std::min(max_frames, sequence->size()) : sequence->size();
+    for (size_t i = 0; i < num_frames; ++i) {
       fwslam::ImageSequence::Frame frame = sequence->Read(i);
       if (!frame.ok()) throw fwslam::Error(frame.error);
       images.push_back(settings.ToWorkingSize(frame.image));
