@@ -40,12 +40,12 @@ double MapPoint::MaxDistance() const {
 }
 
 void MapPoint::UpdateNormalAndDepth() {
-  std::map<KeyFrameId, Observation> observations;
+  std::vector<std::pair<KeyFrameId, Observation>> observations;
   std::shared_ptr<KeyFrame> reference;
   {
     std::lock_guard<std::mutex> lock(features_mutex_);
     if (bad_) return;
-    observations = observations_;
+    observations.assign(observations_.begin(), observations_.end());
     reference = reference_.lock();
   }
   if (observations.empty() || !reference) return;
@@ -61,7 +61,9 @@ void MapPoint::UpdateNormalAndDepth() {
     normal_sum += ray.normalized();
     ++n;
   }
-  const auto reference_observation = observations.find(reference->Id());
+  const auto reference_observation =
+      std::find_if(observations.begin(), observations.end(),
+                   [&](const auto& entry) { return entry.first == reference->Id(); });
   if (n == 0 || reference_observation == observations.end()) return;
 
   // The reference keyframe saw the point at level L from distance d, so at
@@ -88,9 +90,9 @@ int MapPoint::PredictScale(double distance, const ScalePyramid& pyramid) const {
   return std::clamp(level, 0, top);
 }
 
-std::map<KeyFrameId, MapPoint::Observation> MapPoint::Observations() const {
+std::vector<std::pair<KeyFrameId, MapPoint::Observation>> MapPoint::Observations() const {
   std::lock_guard<std::mutex> lock(features_mutex_);
-  return observations_;
+  return {observations_.begin(), observations_.end()};
 }
 
 size_t MapPoint::NumObservations() const {
@@ -130,11 +132,11 @@ bool MapPoint::GetDescriptor(std::array<uint8_t, kDescriptorBytes>* out) const {
 }
 
 void MapPoint::ComputeDistinctiveDescriptor() {
-  std::map<KeyFrameId, Observation> observations;
+  std::vector<std::pair<KeyFrameId, Observation>> observations;
   {
     std::lock_guard<std::mutex> lock(features_mutex_);
     if (bad_) return;
-    observations = observations_;
+    observations.assign(observations_.begin(), observations_.end());
   }
   // Descriptors are immutable parts of the keyframes' FeatureSets; the
   // shared_ptrs keep them alive while we read.

@@ -1,9 +1,8 @@
 #include "map_optimization.h"
 
 #include <algorithm>
-#include <map>
-#include <set>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace fwslam {
 
@@ -12,7 +11,7 @@ MapBAStats BundleAdjustMap(Map& map, const std::vector<std::shared_ptr<KeyFrame>
   MapBAStats stats;
   BundleAdjustmentProblem problem;
   std::vector<std::shared_ptr<KeyFrame>> keyframes;
-  std::map<KeyFrameId, int> keyframe_index;
+  std::unordered_map<KeyFrameId, int> keyframe_index;
   const std::shared_ptr<KeyFrame> root = map.RootKeyFrame();
   auto add_keyframe = [&](const std::shared_ptr<KeyFrame>& keyframe, bool fixed) {
     const auto it = keyframe_index.find(keyframe->Id());
@@ -30,7 +29,7 @@ MapBAStats BundleAdjustMap(Map& map, const std::vector<std::shared_ptr<KeyFrame>
   problem.intrinsics = keyframes.front()->Intrinsics();
 
   std::vector<std::shared_ptr<MapPoint>> points;
-  std::set<MapPointId> seen;
+  std::unordered_set<MapPointId> seen;
   for (size_t k = 0; k < local.size(); ++k) {
     if (!local[k] || local[k]->IsBad()) continue;
     for (const std::shared_ptr<MapPoint>& point : local[k]->GetMapPoints()) {

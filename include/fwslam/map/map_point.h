@@ -21,6 +21,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -65,7 +66,11 @@ class MapPoint {
   int PredictScale(double distance, const ScalePyramid& pyramid) const;
 
   // ---- Observations and descriptor (features_mutex_). ----
-  std::map<KeyFrameId, Observation> Observations() const;
+  /// A snapshot of the observations in keyframe-id order. A vector, not a
+  /// copy of the map: one allocation instead of one per observation (local
+  /// BA, covisibility updates and descriptor choice take thousands of these
+  /// snapshots per keyframe).
+  std::vector<std::pair<KeyFrameId, Observation>> Observations() const;
   size_t NumObservations() const;
   bool IsObservedBy(KeyFrameId keyframe) const;
   /// Keypoint index of this point in `keyframe`, if observed there.
