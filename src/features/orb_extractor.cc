@@ -123,12 +123,25 @@ void ORBextractor::Distribute(int level, int budget) {
 void ORBextractor::BuildInvalidIntegral(const cv::Mat& mask) {
   if (mask.empty()) {
     invalid_integral_.release();
+    coarse_invalid_integral_.release();
     return;
   }
   cv::Mat invalid;
   cv::compare(mask, 0, invalid, cv::CMP_EQ);
   invalid /= 255;
   cv::integral(invalid, invalid_integral_, CV_32S);
+  // The integral sampled every kCoarseMaskStep pixels (and at the last row and
+  // column): small enough to stay in cache, where the full one (8 MB at 1080p)
+  // costs a cache miss per corner looked up.
+  const int cols = invalid_integral_.cols - 1, rows = invalid_integral_.rows - 1;
+  const int coarse_cols = (cols + kCoarseMaskStep - 1) / kCoarseMaskStep + 1;
+  const int coarse_rows = (rows + kCoarseMaskStep - 1) / kCoarseMaskStep + 1;
+  coarse_invalid_integral_.create(coarse_rows, coarse_cols, CV_32S);
+  for (int j = 0; j < coarse_rows; ++j) {
+    const int* source = invalid_integral_.ptr<int>(std::min(j * kCoarseMaskStep, rows));
+    int* target = coarse_invalid_integral_.ptr<int>(j);
+    for (int i = 0; i < coarse_cols; ++i) target[i] = source[std::min(i * kCoarseMaskStep, cols)];
+  }
 }
 
 bool ORBextractor::CornerTouchesMask(int level, int x, int y) {
@@ -160,6 +173,14 @@ long ORBextractor::CountInvalid(int level, const cv::Rect2f& box, long* area) co
   const int y1 = std::clamp(static_cast<int>(std::ceil((box.y + box.height) * scale)) + 1, 0, rows);
   if (area != nullptr) *area = static_cast<long>(std::max(0, x1 - x0)) * std::max(0, y1 - y0);
   if (x0 >= x1 || y0 >= y1) return 0;
+  // The enclosing box on the coarse grid holds at least as many invalid
+  // pixels: none there (the common case, away from the mask) means none here.
+  const int cx0 = x0 / kCoarseMaskStep, cy0 = y0 / kCoarseMaskStep;
+  const int cx1 = (x1 + kCoarseMaskStep - 1) / kCoarseMaskStep, cy1 = (y1 + kCoarseMaskStep - 1) / kCoarseMaskStep;
+  const cv::Mat& coarse = coarse_invalid_integral_;
+  if (coarse.at<int>(cy1, cx1) - coarse.at<int>(cy0, cx1) - coarse.at<int>(cy1, cx0) + coarse.at<int>(cy0, cx0) == 0) {
+    return 0;
+  }
   return static_cast<long>(invalid_integral_.at<int>(y1, x1)) - invalid_integral_.at<int>(y0, x1) -
          invalid_integral_.at<int>(y1, x0) + invalid_integral_.at<int>(y0, x0);
 }

@@ -45,6 +45,9 @@ class ORBextractor {
   /// Side of the blocks, level pixels, whose whole neighbourhood is tested
   /// against the mask once, so corners in clear blocks skip their own test.
   static constexpr int kMaskBlock = 16;
+  /// Step, level-0 pixels, of the coarse copy of the mask's integral that
+  /// answers "no masked pixel here" without touching the full-resolution one.
+  static constexpr int kCoarseMaskStep = 8;
 
   explicit ORBextractor(const ORBextractorConfig& config);
 
@@ -105,6 +108,7 @@ class ORBextractor {
 
   std::vector<cv::Mat> pyramid_;
   cv::Mat invalid_integral_;  // CV_32S integral of (mask == 0); empty without a mask.
+  cv::Mat coarse_invalid_integral_;  // invalid_integral_ at every kCoarseMaskStep-th row and column (and the last).
   std::vector<LevelScratch> scratch_;
 };
 
