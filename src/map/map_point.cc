@@ -39,6 +39,11 @@ double MapPoint::MaxDistance() const {
   return max_distance_;
 }
 
+MapPoint::Geometry MapPoint::GetGeometry() const {
+  std::lock_guard<std::mutex> lock(position_mutex_);
+  return {position_w_, normal_, min_distance_, max_distance_};
+}
+
 void MapPoint::UpdateNormalAndDepth() {
   std::vector<std::pair<KeyFrameId, Observation>> observations;
   std::shared_ptr<KeyFrame> reference;

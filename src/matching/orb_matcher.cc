@@ -77,8 +77,8 @@ ORBmatcher::ORBmatcher(const ORBmatcherOptions& options) : options_(options) { o
 std::optional<ProjectedPoint> ORBmatcher::ProjectIfVisible(const FeatureSet& features, const SE3& T_c_w,
                                                            const MapPoint& point) const {
   if (point.IsBad()) return std::nullopt;
-  const Vec3 position = point.Position();
-  const Vec3 p_c = T_c_w * position;
+  const MapPoint::Geometry geometry = point.GetGeometry();
+  const Vec3 p_c = T_c_w * geometry.position;
   if (p_c.z() <= 0) return std::nullopt;
   ProjectedPoint projected;
   projected.px = features.Intrinsics().Project(p_c);
@@ -86,11 +86,11 @@ std::optional<ProjectedPoint> ORBmatcher::ProjectIfVisible(const FeatureSet& fea
   // The ray from the camera centre, in world coordinates: R_w_c * p_c.
   const Vec3 ray = T_c_w.linear().transpose() * p_c;
   projected.distance = ray.norm();
-  if (projected.distance < options_.min_distance_margin * point.MinDistance() ||
-      projected.distance > options_.max_distance_margin * point.MaxDistance()) {
+  if (projected.distance < options_.min_distance_margin * geometry.min_distance ||
+      projected.distance > options_.max_distance_margin * geometry.max_distance) {
     return std::nullopt;
   }
-  projected.view_cos = ray.dot(point.Normal()) / projected.distance;
+  projected.view_cos = ray.dot(geometry.normal) / projected.distance;
   if (projected.view_cos < std::cos(options_.max_viewing_angle_deg * kDegToRad)) return std::nullopt;
   projected.predicted_level = point.PredictScale(projected.distance, features.Pyramid());
   return projected;

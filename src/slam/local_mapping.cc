@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "fwslam/geometry/two_view_geometry.h"
 #include "map_optimization.h"
@@ -186,7 +186,7 @@ void LocalMapping::CreateNewMapPoints(Map& map, const std::shared_ptr<KeyFrame>&
 
 void LocalMapping::SearchInNeighbors(Map& map, const std::shared_ptr<KeyFrame>& keyframe) {
   std::vector<std::shared_ptr<KeyFrame>> targets;
-  std::set<KeyFrameId> included{keyframe->Id()};
+  std::unordered_set<KeyFrameId> included{keyframe->Id()};
   for (const std::shared_ptr<KeyFrame>& neighbour : keyframe->GetBestCovisibles(options_.fuse_neighbours)) {
     if (neighbour->IsBad() || !included.insert(neighbour->Id()).second) continue;
     targets.push_back(neighbour);
@@ -205,8 +205,11 @@ void LocalMapping::SearchInNeighbors(Map& map, const std::shared_ptr<KeyFrame>& 
   for (const std::shared_ptr<KeyFrame>& target : targets) {
     matcher_.Fuse(map, target, own, options_.fuse_radius_factor);
   }
+  // Hash set: the targets hold ~20 x 1000 points at 1080p, an ordered set's
+  // node per point was a visible share of this stage.
   std::vector<std::shared_ptr<MapPoint>> candidates;
-  std::set<MapPointId> seen;
+  std::unordered_set<MapPointId> seen;
+  seen.reserve(targets.size() * keyframe->NumFeatures());  // An upper bound.
   for (const std::shared_ptr<KeyFrame>& target : targets) {
     for (const std::shared_ptr<MapPoint>& point : target->GetMapPoints()) {
       if (!point->IsBad() && seen.insert(point->Id()).second) candidates.push_back(point);

@@ -59,6 +59,15 @@ class MapPoint {
   /// camera distances that keep it within the pyramid (scale invariance).
   double MinDistance() const;
   double MaxDistance() const;
+  /// Position, normal and distance range read under one lock (projection
+  /// searches test thousands of points per frame; four locks each showed).
+  struct Geometry {
+    Vec3 position;
+    Vec3 normal;
+    double min_distance;
+    double max_distance;
+  };
+  Geometry GetGeometry() const;
   /// Recomputes normal and distance range from the observations and position.
   void UpdateNormalAndDepth();
   /// Pyramid level at which a camera `distance` metres away should detect the
