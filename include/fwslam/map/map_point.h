@@ -21,6 +21,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -58,6 +59,15 @@ class MapPoint {
   /// camera distances that keep it within the pyramid (scale invariance).
   double MinDistance() const;
   double MaxDistance() const;
+  /// Position, normal and distance range read under one lock (projection
+  /// searches test thousands of points per frame; four locks each showed).
+  struct Geometry {
+    Vec3 position;
+    Vec3 normal;
+    double min_distance;
+    double max_distance;
+  };
+  Geometry GetGeometry() const;
   /// Recomputes normal and distance range from the observations and position.
   void UpdateNormalAndDepth();
   /// Pyramid level at which a camera `distance` metres away should detect the
@@ -65,7 +75,11 @@ class MapPoint {
   int PredictScale(double distance, const ScalePyramid& pyramid) const;
 
   // ---- Observations and descriptor (features_mutex_). ----
-  std::map<KeyFrameId, Observation> Observations() const;
+  /// A snapshot of the observations in keyframe-id order. A vector, not a
+  /// copy of the map: one allocation instead of one per observation (local
+  /// BA, covisibility updates and descriptor choice take thousands of these
+  /// snapshots per keyframe).
+  std::vector<std::pair<KeyFrameId, Observation>> Observations() const;
   size_t NumObservations() const;
   bool IsObservedBy(KeyFrameId keyframe) const;
   /// Keypoint index of this point in `keyframe`, if observed there.
