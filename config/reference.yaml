@@ -111,9 +111,11 @@ System.seed: 0
 # motion prior instead of the constant-velocity model alone (0/1). Default 1.
 System.useStabilizerRotationPrior: 1
 # Run the preprocessing front-end in a thread of its own, one frame ahead of
-# tracking (0/1): the same results one frame later, with the front-end off the
-# tracking thread's critical path. Default 1; 0 runs it in the tracking thread.
-System.pipelinePreprocessing: 1
+# tracking (0/1): the same frames one frame later, with the front-end off the
+# tracking thread's critical path. Default 0: keyframes are inserted only while
+# the mapper is idle, so offline runs faster than real time get fewer of them
+# (and more drift); a live camera gains the latency.
+System.pipelinePreprocessing: 0
 
 #------------------------------------------------------------------------------
 # Stabilizer.* and Enhancer.* (the preprocessing front-end)

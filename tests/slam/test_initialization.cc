@@ -33,7 +33,9 @@ TEST(SlamInitialization, JitteredCircleAt720pStartsWithinTheFirstFrames) {
   ASSERT_GE(run.first_tracked_index, 0) << "never initialized";
   EXPECT_LE(run.first_tracked_index, kMaxInitializationFrame);
   EXPECT_EQ(run.initializations, 1);
-  EXPECT_GE(tracked, 0.95);
+  // Every frame from the initialization on is tracked (on the 534-frame bar
+  // flight a start by frame 6 and no loss after it is >= 98.9 %).
+  EXPECT_GE(static_cast<int>(run.trajectory.size()), run.frames - run.first_tracked_index);
   EXPECT_LE(ate, 0.01 * path_length);
 }
 

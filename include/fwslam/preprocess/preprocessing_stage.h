@@ -48,7 +48,7 @@ class PreprocessingStage {
  private:
   struct Job {
     double timestamp = 0.0;
-    cv::Mat image;       // Owned by the job (see OwnedCopy).
+    cv::Mat image;       // The job's own copy of the caller's frame.
     bool flush = false;  // Flush the chain instead of pushing a frame.
   };
   struct Result {
@@ -57,9 +57,6 @@ class PreprocessingStage {
     double push_ms = 0.0;
     std::exception_ptr error;
   };
-  /// The pixels the chain may keep: a colour frame without colour output
-  /// converted to grey (what the chain would do first anyway), else a copy.
-  cv::Mat OwnedCopy(const cv::Mat& image) const;
   Result Process(Job job);
   static Result Rethrown(Result result);
   void Work();

@@ -23,10 +23,13 @@ struct SystemConfig {
   /// half wing beat).
   bool use_stabilizer_rotation_prior = true;
   /// System.pipelinePreprocessing: run the preprocessing front-end in a thread
-  /// of its own, one frame ahead of tracking (same results, one frame more of
-  /// delay), so it leaves the tracking thread's critical path. Off: in the
-  /// tracking thread.
-  bool pipeline_preprocessing = true;
+  /// of its own, one frame ahead of tracking (same frames, one frame more of
+  /// delay), so it leaves the tracking thread's critical path. Off by default
+  /// while the keyframe policy depends on speed: a keyframe is only inserted
+  /// while the mapper is idle, so in an offline run faster than real time a
+  /// faster tracker leaves the mapper fewer keyframes and the map drifts more;
+  /// with a live camera it only removes latency.
+  bool pipeline_preprocessing = false;
 
   /// Throws Error naming the first inconsistent option.
   void Check() const {
