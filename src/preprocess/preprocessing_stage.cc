@@ -39,6 +39,12 @@ PreprocessingStage::Result PreprocessingStage::Rethrown(Result result) {
   return result;
 }
 
+PreprocessingStage::Result PreprocessingStage::TakeResult() {
+  std::optional<Result> result = results_.Pop();
+  if (!result) throw Error("PreprocessingStage: the stage stopped");
+  return Rethrown(std::move(*result));
+}
+
 void PreprocessingStage::Work() {
   while (std::optional<Job> job = jobs_.Pop()) {
     if (!results_.Push(Process(std::move(*job)))) return;
@@ -60,14 +66,8 @@ std::optional<PreprocessedFrame> PreprocessingStage::Push(double timestamp, cons
     // starts on this frame while the caller goes on with the previous one.
     const bool had_pending = result_pending_;
     if (!jobs_.Push(std::move(job))) throw Error("PreprocessingStage: pushed after the stage stopped");
-    result_pending_ = true;
-    if (!had_pending) {
-      if (push_ms) *push_ms = 0.0;
-      return std::nullopt;
-    }
-    std::optional<Result> previous = results_.Pop();
-    if (!previous) throw Error("PreprocessingStage: the stage stopped");
-    result = Rethrown(std::move(*previous));
+    result_pending_ = true;  // This frame's, whether or not the previous one's rethrows.
+    if (had_pending) result = TakeResult();
   }
   if (push_ms) *push_ms = result.push_ms;
   return std::move(result.frame);
@@ -77,16 +77,12 @@ std::vector<PreprocessedFrame> PreprocessingStage::Flush() {
   if (!threaded_) return Rethrown(Process(Job{0.0, cv::Mat(), true})).flushed;
   std::vector<PreprocessedFrame> out;
   if (result_pending_) {
-    std::optional<Result> last = results_.Pop();
     result_pending_ = false;
-    if (!last) throw Error("PreprocessingStage: the stage stopped");
-    Result result = Rethrown(std::move(*last));
-    if (result.frame) out.push_back(std::move(*result.frame));
+    Result last = TakeResult();
+    if (last.frame) out.push_back(std::move(*last.frame));
   }
   if (!jobs_.Push(Job{0.0, cv::Mat(), true})) throw Error("PreprocessingStage: flushed after the stage stopped");
-  std::optional<Result> flushed = results_.Pop();
-  if (!flushed) throw Error("PreprocessingStage: the stage stopped");
-  for (PreprocessedFrame& frame : Rethrown(std::move(*flushed)).flushed) out.push_back(std::move(frame));
+  for (PreprocessedFrame& frame : TakeResult().flushed) out.push_back(std::move(frame));
   return out;
 }
 

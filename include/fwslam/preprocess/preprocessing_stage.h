@@ -59,6 +59,8 @@ class PreprocessingStage {
   };
   Result Process(Job job);
   static Result Rethrown(Result result);
+  /// The oldest job's result (threaded mode), rethrowing its error.
+  Result TakeResult();
   void Work();
 
   Preprocessor preprocessor_;  ///< Inline: used by the caller; threaded: by worker_ only.
