@@ -11,7 +11,8 @@
 //   fw_synth --preset straight --seconds 10 --width 640 --height 480 --out /tmp/seq480
 //   fw_bench_slam /tmp/seq480 --features 1000
 //
-// Options: --features N (ORBextractor.nFeatures), --no-frontend, --deterministic,
+// Options: --features N (ORBextractor.nFeatures), --no-frontend, --pipeline
+// (System.pipelinePreprocessing: the front-end in its own thread), --deterministic,
 // --default-malloc, --opencv-threads T (cv::setNumThreads before the run; 1 runs
 // every cv::parallel_for_ body in the calling thread, so the "other threads"
 // line is local mapping alone), --max-frames N (the first N frames; e.g. for a
@@ -64,6 +65,7 @@ int main(int argc, char** argv) {
     int features = 0;
     bool frontend = true;
     bool deterministic = false;
+    bool pipeline = false;
     bool default_malloc = false;
     int opencv_threads = -1;  // -1: OpenCV's default.
     size_t max_frames = 0;    // 0: every frame.
@@ -73,6 +75,8 @@ int main(int argc, char** argv) {
         features = std::stoi(argv[++i]);
       else if (arg == "--no-frontend")
         frontend = false;
+      else if (arg == "--pipeline")
+        pipeline = true;
       else if (arg == "--deterministic")
         deterministic = true;
       else if (arg == "--default-malloc")
@@ -88,7 +92,7 @@ int main(int argc, char** argv) {
     }
     if (dir.empty())
       throw fwslam::Error(
-          "usage: fw_bench_slam SEQUENCE [--features N] [--no-frontend] [--deterministic] [--default-malloc] "
+          "usage: fw_bench_slam SEQUENCE [--features N] [--no-frontend] [--pipeline] [--deterministic] [--default-malloc] "
           "[--opencv-threads T] [--max-frames N]");
     if (!default_malloc) fwslam::KeepFreedHeapMemory();
     if (opencv_threads >= 0) cv::setNumThreads(opencv_threads);
@@ -97,6 +101,7 @@ int main(int argc, char** argv) {
     fwslam::SystemSettings system_settings = fwslam::ToSystemSettings(settings);
     if (features > 0) system_settings.orb.num_features = features;
     system_settings.system.deterministic = deterministic;
+    system_settings.system.pipeline_preprocessing = pipeline;
     system_settings.preprocess.stabilizer_enable = frontend;
     system_settings.preprocess.enhancer_enable = frontend;
 
