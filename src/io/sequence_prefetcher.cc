@@ -3,6 +3,7 @@
 #include <string>
 
 #include "fwslam/core/error.h"
+#include "fwslam/core/thread_name.h"
 
 namespace fwslam {
 
@@ -12,7 +13,10 @@ SequencePrefetcher::SequencePrefetcher(ImageSequence& sequence, std::size_t coun
   if (count > sequence.size())
     throw Error("SequencePrefetcher: " + std::to_string(count) + " frames asked of " + sequence.path() +
                 ", which has " + std::to_string(sequence.size()));
-  reader_ = std::thread([this, &sequence, count] { ReadAll(sequence, count); });
+  reader_ = std::thread([this, &sequence, count] {
+    NameCurrentThread("fw_reader");
+    ReadAll(sequence, count);
+  });
 }
 
 SequencePrefetcher::~SequencePrefetcher() {

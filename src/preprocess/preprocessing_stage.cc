@@ -1,6 +1,7 @@
 #include "fwslam/preprocess/preprocessing_stage.h"
 
 #include "fwslam/core/error.h"
+#include "fwslam/core/thread_name.h"
 #include "fwslam/core/timer.h"
 
 namespace fwslam {
@@ -8,7 +9,12 @@ namespace fwslam {
 PreprocessingStage::PreprocessingStage(const PreprocessorConfig& config, const CameraModel& camera, double fps,
                                        bool threaded)
     : preprocessor_(config, camera, fps), threaded_(threaded) {
-  if (threaded_) worker_ = std::thread([this] { Work(); });
+  if (threaded_) {
+    worker_ = std::thread([this] {
+      NameCurrentThread("fw_preprocess");
+      Work();
+    });
+  }
 }
 
 PreprocessingStage::~PreprocessingStage() {

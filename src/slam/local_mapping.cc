@@ -5,6 +5,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "fwslam/core/thread_name.h"
 #include "fwslam/geometry/two_view_geometry.h"
 #include "map_optimization.h"
 
@@ -18,7 +19,12 @@ LocalMapping::LocalMapping(const LocalMappingOptions& options, bool threaded, Lo
       database_(std::move(database)),
       queue_(options.queue_capacity) {
   options_.Check();
-  if (threaded_) thread_ = std::thread([this] { Run(); });
+  if (threaded_) {
+    thread_ = std::thread([this] {
+      NameCurrentThread("fw_mapping");
+      Run();
+    });
+  }
 }
 
 LocalMapping::~LocalMapping() { Shutdown(); }
