@@ -118,9 +118,12 @@ int main(int argc, char** argv) {
     fwslam::Timer wall;
     const double cpu_start_s = ProcessCpuS();
     std::vector<double> tracking_cpu_ms;
+    std::vector<double> call_wall_ms;  // What the caller waits per frame.
     for (size_t i = 0; i < images.size(); ++i) {
       const double before = ThreadCpuMs();
+      fwslam::Timer call;
       system.TrackMonocular(images[i], sequence->timestamp(i));
+      call_wall_ms.push_back(call.ElapsedMs());
       tracking_cpu_ms.push_back(ThreadCpuMs() - before);
     }
     const double tracking_s = wall.ElapsedMs() / 1000.0;
@@ -141,6 +144,10 @@ int main(int argc, char** argv) {
     std::printf("tracking %-12s median %8.2f ms  (%.1f FPS); wall %.2f s for %.2f s of video (%.1f FPS)\n",
                 "total", median_total, 1000.0 / median_total, tracking_s, images.size() / settings.fps,
                 images.size() / tracking_s);
+    // With --pipeline the sum of the stages is a frame's latency; the call,
+    // which overlaps the next frame's front-end, sets the frame rate.
+    std::printf("TrackMonocular call  median %8.2f ms  (%.1f FPS) wall per frame\n", fwslam::Median(call_wall_ms),
+                1000.0 / fwslam::Median(call_wall_ms));
     std::printf(
         "tracking thread CPU  median %8.2f ms per frame (%.1f FPS on one core); process CPU %.2f s "
         "(tracking + mapping) = %.2f ms per frame\n",
