@@ -118,6 +118,48 @@ System.useStabilizerRotationPrior: 1
 System.pipelinePreprocessing: 0
 
 #------------------------------------------------------------------------------
+# LoopClosing (FW-ORB-SLAM's own; needs the vocabulary)
+#------------------------------------------------------------------------------
+# Detect loops by bag of words and correct them (Sim(3) + pose graph) (0/1).
+# Default 1.
+LoopClosing.enable: 1
+# No loop is searched while the map has fewer keyframes (>= 3; default 10),
+# nor within this many keyframes after a correction (>= 0; default 10).
+LoopClosing.minMapKeyFrames: 10
+LoopClosing.minKeyFramesSinceLoop: 10
+# Consecutive keyframes that must find a candidate's covisibility group
+# again before it is verified (>= 1; default 3).
+LoopClosing.consistentKeyFrames: 3
+# Keyframe-keyframe BoW matching: nearest/second ratio in (0, 1] (default
+# 0.75) and matches a candidate needs (>= 3; default 20).
+LoopClosing.bowNNRatio: 0.75
+LoopClosing.minBowMatches: 20
+# Sim(3) RANSAC: samples (default 300), inlier bound on the whitened squared
+# reprojection error in each keyframe (chi-square 2 dof 99 %, default 9.21)
+# and inliers to keep a candidate (3..minBowMatches; default 20).
+LoopClosing.ransacIterations: 300
+LoopClosing.chi2Threshold: 9.21
+LoopClosing.minSim3Inliers: 20
+# Inliers the Ceres refinement of the Sim(3) must keep (>= 3; default 20).
+LoopClosing.minRefinedInliers: 20
+# Guided matching of the loop side's points under the Sim(3): radius factor
+# (x the pyramid level's scale, level-0 pixels; default 10) and matches that
+# accept the loop (>= minRefinedInliers; default 40).
+LoopClosing.searchRadiusFactor: 10
+LoopClosing.minTotalMatches: 40
+# Radius factor of the fusion of the loop side's points into the corrected
+# keyframes (default 4).
+LoopClosing.fuseRadiusFactor: 4
+# Covisibility edges of at least this weight (shared points) join the
+# essential graph (default 100); LM iterations of the pose graph (default 20).
+LoopClosing.essentialMinWeight: 100
+LoopClosing.poseGraphIterations: 20
+# Full bundle adjustment after the pose graph, with mapping paused (0/1;
+# default 0), and its LM iterations (default 10).
+LoopClosing.globalBA: 0
+LoopClosing.globalBAIterations: 10
+
+#------------------------------------------------------------------------------
 # Stabilizer.* and Enhancer.* (the preprocessing front-end)
 #------------------------------------------------------------------------------
 # Absent keys take these defaults, with both stages enabled; the stage headers

@@ -49,6 +49,9 @@ void WriteSummary(JsonWriter& json, const RunInfo& info, const RunSummary& s) {
       .Field("map_points", s.map_points);
   WritePairs(json, "median_ms", s.median_ms);
   WritePairs(json, "mapping_median_ms", s.mapping_median_ms);
+  json.Field("loops", s.loops);
+  WritePairs(json, "loop_mean_ms", s.loop_mean_ms);
+  WritePairs(json, "loop_correction_mean_ms", s.loop_correction_mean_ms);
   json.Field("wall_s", s.wall_s).Field("fps", s.fps).Field("interrupted", s.interrupted);
   json.Key("stopped_by");
   if (s.interrupted) {
@@ -121,6 +124,12 @@ RunSummary SummarizeRun(const System& system, const RunInfo& info) {
   s.median_ms = OrderedMedians(stages, {"preprocess", "extract", "track"});
   s.median_ms.emplace_back("total", Median(totals));
   s.mapping_median_ms = OrderedMedians(system.GetLocalMapping().Statistics(), {});
+  s.loops = system.GetLoopClosing().Loops().size();
+  const StageStatistics loop_stats = system.GetLoopClosing().Statistics();
+  for (const std::string& stage : loop_stats.Stages()) s.loop_mean_ms.emplace_back(stage, loop_stats.Mean(stage));
+  const StageStatistics correction_stats = system.GetLoopClosing().CorrectionStatistics();
+  for (const std::string& stage : correction_stats.Stages())
+    s.loop_correction_mean_ms.emplace_back(stage, correction_stats.Mean(stage));
 
   s.trajectory_poses = system.GetTrajectory().size();
   s.tracked_fraction = info.pushed.empty() ? 0.0
@@ -194,6 +203,19 @@ std::string FormatRunSummary(const RunSummary& s) {
   if (!s.mapping_median_ms.empty()) {
     text << "median ms   local mapping per keyframe:";
     for (const auto& [stage, ms] : s.mapping_median_ms) {
+      std::snprintf(line, sizeof(line), " %s %.1f", stage.c_str(), ms);
+      text << line;
+    }
+    text << '\n';
+  }
+  if (!s.loop_mean_ms.empty()) {
+    text << "loops       " << s.loops << " closed; mean ms per keyframe:";
+    for (const auto& [stage, ms] : s.loop_mean_ms) {
+      std::snprintf(line, sizeof(line), " %s %.1f", stage.c_str(), ms);
+      text << line;
+    }
+    if (!s.loop_correction_mean_ms.empty()) text << "; per correction:";
+    for (const auto& [stage, ms] : s.loop_correction_mean_ms) {
       std::snprintf(line, sizeof(line), " %s %.1f", stage.c_str(), ms);
       text << line;
     }

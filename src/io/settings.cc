@@ -80,6 +80,7 @@ void Settings::Check() const {
   try {
     orb.Check();
     system.Check();
+    loop_closing.Check();
     preprocess.Check();
   } catch (const Error& e) {
     ThrowInputError(where, e.what());
@@ -129,6 +130,42 @@ void ReadSystemConfig(SettingsReader& reader, SystemConfig* config) {
   reader.Read("System.pipelinePreprocessing", &config->pipeline_preprocessing);
 }
 
+void ReadLoopClosingOptions(SettingsReader& reader, LoopClosingOptions* options) {
+  constexpr int kMaxCount = 100000;
+  reader.Read("LoopClosing.enable", &options->enable);
+  reader.Read("LoopClosing.minMapKeyFrames", &options->min_map_keyframes, 3, kMaxCount);
+  reader.Read("LoopClosing.minKeyFramesSinceLoop", &options->min_keyframes_since_loop, 0, kMaxCount);
+  reader.Read("LoopClosing.consistentKeyFrames", &options->consistent_keyframes, 1, 100);
+  double ratio = options->bow_nn_ratio;
+  if (reader.Read("LoopClosing.bowNNRatio", &ratio, 0.0, 1.0)) {
+    if (ratio > 0) {
+      options->bow_nn_ratio = ratio;
+    } else {
+      reader.AddError("LoopClosing.bowNNRatio", "value 0 must be in (0, 1]");
+    }
+  }
+  reader.Read("LoopClosing.minBowMatches", &options->min_bow_matches, 3, kMaxCount);
+  reader.Read("LoopClosing.ransacIterations", &options->ransac_iterations, 1, kMaxCount);
+  reader.Read("LoopClosing.chi2Threshold", &options->chi2_threshold, 1e-6, 1e6);
+  reader.Read("LoopClosing.minSim3Inliers", &options->min_sim3_inliers, 3, kMaxCount);
+  if (options->min_sim3_inliers > options->min_bow_matches) {
+    reader.AddError("LoopClosing.minSim3Inliers", "must be <= LoopClosing.minBowMatches (" +
+                                                      std::to_string(options->min_bow_matches) + ")");
+  }
+  reader.Read("LoopClosing.minRefinedInliers", &options->min_refined_inliers, 3, kMaxCount);
+  reader.Read("LoopClosing.searchRadiusFactor", &options->search_radius_factor, 1e-3, 1e3);
+  reader.Read("LoopClosing.minTotalMatches", &options->min_total_matches, 3, kMaxCount);
+  if (options->min_total_matches < options->min_refined_inliers) {
+    reader.AddError("LoopClosing.minTotalMatches", "must be >= LoopClosing.minRefinedInliers (" +
+                                                       std::to_string(options->min_refined_inliers) + ")");
+  }
+  reader.Read("LoopClosing.fuseRadiusFactor", &options->fuse_radius_factor, 1e-3, 1e3);
+  reader.Read("LoopClosing.essentialMinWeight", &options->essential_min_weight, 1, kMaxCount);
+  reader.Read("LoopClosing.poseGraphIterations", &options->pose_graph_iterations, 1, 1000);
+  reader.Read("LoopClosing.globalBA", &options->global_ba);
+  reader.Read("LoopClosing.globalBAIterations", &options->global_ba_iterations, 1, 1000);
+}
+
 Settings LoadSettings(const std::string& path) {
   SettingsReader reader(path);
   Settings settings;
@@ -136,6 +173,7 @@ Settings LoadSettings(const std::string& path) {
   ReadCameraSettings(reader, &settings);
   ReadORBextractorConfig(reader, &settings.orb);
   ReadSystemConfig(reader, &settings.system);
+  ReadLoopClosingOptions(reader, &settings.loop_closing);
   ReadPreprocessorConfig(reader, &settings.preprocess);
 
   for (const auto& key : KnownUnusedKeys()) {
@@ -172,6 +210,17 @@ std::string DescribeSettings(const Settings& settings) {
   out << "  System: deterministic=" << system.deterministic << " seed=" << system.seed
       << " useStabilizerRotationPrior=" << system.use_stabilizer_rotation_prior
       << " pipelinePreprocessing=" << system.pipeline_preprocessing << "\n";
+  const LoopClosingOptions& loop = settings.loop_closing;
+  out << "  LoopClosing: enable=" << loop.enable << " minMapKeyFrames=" << loop.min_map_keyframes
+      << " minKeyFramesSinceLoop=" << loop.min_keyframes_since_loop
+      << " consistentKeyFrames=" << loop.consistent_keyframes << " bowNNRatio=" << loop.bow_nn_ratio
+      << " minBowMatches=" << loop.min_bow_matches << " ransacIterations=" << loop.ransac_iterations
+      << " chi2Threshold=" << loop.chi2_threshold << " minSim3Inliers=" << loop.min_sim3_inliers
+      << " minRefinedInliers=" << loop.min_refined_inliers << " searchRadiusFactor=" << loop.search_radius_factor
+      << " minTotalMatches=" << loop.min_total_matches << " fuseRadiusFactor=" << loop.fuse_radius_factor
+      << " essentialMinWeight=" << loop.essential_min_weight
+      << " poseGraphIterations=" << loop.pose_graph_iterations << " globalBA=" << loop.global_ba
+      << " globalBAIterations=" << loop.global_ba_iterations << "\n";
   out << DescribePreprocessorConfig(settings.preprocess);
   for (const auto& warning : settings.warnings) out << "  warning: " << warning << "\n";
   return out.str();

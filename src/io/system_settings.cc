@@ -9,6 +9,7 @@ SystemSettings ToSystemSettings(const Settings& settings) {
   out.orb = settings.orb;
   out.preprocess = settings.preprocess;
   out.system = settings.system;
+  out.loop_closing = settings.loop_closing;
   return out;
 }
 

@@ -203,6 +203,37 @@ int ORBmatcher::Fuse(Map& map, const std::shared_ptr<KeyFrame>& keyframe,
   return fused;
 }
 
+int ORBmatcher::SearchByProjection(const KeyFrame& keyframe, const SE3& T_c_w,
+                                   const std::vector<std::shared_ptr<MapPoint>>& points, double radius_factor,
+                                   std::vector<std::shared_ptr<MapPoint>>* matches) const {
+  const FeatureSet& features = keyframe.Features();
+  const ScalePyramid& pyramid = features.Pyramid();
+  std::unordered_set<MapPointId> taken;
+  for (const std::shared_ptr<MapPoint>& point : *matches) {
+    if (point) taken.insert(point->Id());
+  }
+  std::array<uint8_t, kDescriptorBytes> descriptor;
+  int added = 0;
+  for (const std::shared_ptr<MapPoint>& point : points) {
+    if (!point || point->IsBad() || taken.count(point->Id()) > 0) continue;
+    const std::optional<ProjectedPoint> projected = ProjectIfVisible(features, T_c_w, *point);
+    if (!projected || !point->GetDescriptor(&descriptor)) continue;
+    const int level = projected->predicted_level;
+    const double radius = radius_factor * pyramid.scale_factors[static_cast<size_t>(level)];
+    BestTwo best;
+    for (size_t i : features.GetFeaturesInArea(projected->px.x(), projected->px.y(), radius, level - 1, level + 1)) {
+      if ((*matches)[i]) continue;
+      best.Offer(DescriptorDistance(descriptor.data(), features.Descriptor(i)), features.UndistortedKeypoint(i).octave,
+                 i);
+    }
+    if (best.best > options_.low_threshold) continue;
+    (*matches)[best.best_index] = point;
+    taken.insert(point->Id());
+    ++added;
+  }
+  return added;
+}
+
 std::vector<int> ORBmatcher::RejectedByOrientation(const std::vector<float>& angle_differences) const {
   if (!options_.check_orientation) return {};
   RotationHistogram histogram;

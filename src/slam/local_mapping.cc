@@ -46,6 +46,11 @@ void LocalMapping::Run() {
   }
 }
 
+std::unique_lock<std::mutex> LocalMapping::Pause() {
+  abort_ba_.store(true);
+  return std::unique_lock<std::mutex>(pause_mutex_);
+}
+
 StageStatistics LocalMapping::Statistics() const {
   std::lock_guard<std::mutex> lock(stats_mutex_);
   return stats_;
@@ -55,6 +60,7 @@ void LocalMapping::ProcessOne(const MappedKeyFrame& input) {
   Map& map = *input.map;
   const std::shared_ptr<KeyFrame>& keyframe = input.keyframe;
   StageTimes times;
+  std::unique_lock<std::mutex> not_paused(pause_mutex_);
   Timer total;
   Timer timer;
   abort_ba_.store(false);
@@ -89,6 +95,7 @@ void LocalMapping::ProcessOne(const MappedKeyFrame& input) {
     std::lock_guard<std::mutex> lock(stats_mutex_);
     stats_.Add(times);
   }
+  not_paused.unlock();
   loop_closing_.InsertKeyFrame(input);
 }
 

@@ -73,6 +73,26 @@ void LocalMappingOptions::Check() const {
   Require(ceres_threads > 0, "LocalMappingOptions: ceres_threads must be > 0");
 }
 
+void LoopClosingOptions::Check() const {
+  Require(min_map_keyframes >= 3, "LoopClosing.min_map_keyframes must be >= 3");
+  Require(min_keyframes_since_loop >= 0, "LoopClosing.min_keyframes_since_loop must be >= 0");
+  Require(consistent_keyframes >= 1, "LoopClosing.consistent_keyframes must be >= 1");
+  Require(bow_nn_ratio > 0 && bow_nn_ratio <= 1, "LoopClosing.bow_nn_ratio must be in (0, 1]");
+  Require(min_bow_matches >= 3, "LoopClosing.min_bow_matches must be >= 3");
+  Require(ransac_iterations > 0, "LoopClosing.ransac_iterations must be > 0");
+  Require(chi2_threshold > 0, "LoopClosing.chi2_threshold must be > 0");
+  Require(min_sim3_inliers >= 3 && min_sim3_inliers <= min_bow_matches,
+          "LoopClosing.min_sim3_inliers must be in [3, LoopClosing.min_bow_matches]");
+  Require(min_refined_inliers >= 3, "LoopClosing.min_refined_inliers must be >= 3");
+  Require(search_radius_factor > 0, "LoopClosing.search_radius_factor must be > 0");
+  Require(min_total_matches >= min_refined_inliers,
+          "LoopClosing.min_total_matches must be >= LoopClosing.min_refined_inliers");
+  Require(fuse_radius_factor > 0, "LoopClosing.fuse_radius_factor must be > 0");
+  Require(essential_min_weight > 0, "LoopClosing.essential_min_weight must be > 0");
+  Require(pose_graph_iterations > 0, "LoopClosing.pose_graph_iterations must be > 0");
+  Require(global_ba_iterations > 0, "LoopClosing.global_ba_iterations must be > 0");
+}
+
 void SystemSettings::Check() const {
   if (!camera) throw Error("SystemSettings: no camera model");
   if (camera->width <= 0 || camera->height <= 0) throw Error("SystemSettings: camera size must be positive");
@@ -82,6 +102,7 @@ void SystemSettings::Check() const {
   system.Check();
   tracking.Check();
   mapping.Check();
+  loop_closing.Check();
 }
 
 }  // namespace fwslam

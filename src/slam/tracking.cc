@@ -87,6 +87,7 @@ TrackedFrame Tracking::Track(PreprocessedFrame input) {
   if (input.diagnostics.flapping.flapping) result.flapping_hz = input.diagnostics.flapping.frequency_hz;
   timer.Restart();
 
+  if (last_frame_) FollowMapCorrection(*last_frame_, last_frame_reference_, last_frame_T_c_ref_);
   bool tracked = false;
   bool initialized_now = false;
   bool relocalized = false;
@@ -131,7 +132,11 @@ TrackedFrame Tracking::Track(PreprocessedFrame input) {
   // A keyframe waits for a frame tracked from the relocalized one (ORB-SLAM
   // waits longer; the next frame's own checks suffice here).
   if (tracked && !initialized_now && !relocalized && reference_keyframe_) {
+    // In deterministic mode a loop may be closed inside CreateNewKeyFrame.
+    const std::shared_ptr<KeyFrame> reference = reference_keyframe_;
+    const SE3 T_c_ref = frame.T_c_w() * reference->T_w_c();
     if (NeedNewKeyFrame(frame)) CreateNewKeyFrame(frame);
+    FollowMapCorrection(frame, reference, T_c_ref);
   }
 
   FrameRecord record;
@@ -163,6 +168,8 @@ TrackedFrame Tracking::Track(PreprocessedFrame input) {
   if (state_ != TrackingState::kNotInitialized && state_ != TrackingState::kLost && frame.HasPose()) {
     last_frame_ = std::move(frame);
     last_frame_index_ = tracked ? input.index : -1;
+    last_frame_reference_ = record.tracked ? record.reference : nullptr;
+    last_frame_T_c_ref_ = record.T_c_ref;
     last_R_virtual_real_ = input.R_virtual_real;
   } else {
     last_frame_index_ = -1;
@@ -175,6 +182,17 @@ std::optional<Mat3> Tracking::MeasuredRotationFromLastFrame(const PreprocessedFr
   if (!settings_.system.use_stabilizer_rotation_prior || !input.diagnostics.rotation_valid) return std::nullopt;
   if (!last_frame_ || last_frame_index_ < 0 || last_frame_index_ != input.index - 1) return std::nullopt;
   return VirtualInterFrameRotation(input.R_virtual_real, input.diagnostics.R_cur_prev, last_R_virtual_real_);
+}
+
+void Tracking::FollowMapCorrection(Frame& frame, const std::shared_ptr<KeyFrame>& reference, const SE3& T_c_ref) {
+  const std::shared_ptr<Map> map = atlas_->ActiveMap();
+  const int changes = map->BigChangeCount();
+  const bool moved = map->Id() == big_change_map_ && changes != big_changes_seen_;
+  big_change_map_ = map->Id();
+  big_changes_seen_ = changes;
+  // The velocity T_cur_last is relative and kept: the correction's scale
+  // change over one frame is below the motion model's search radius.
+  if (moved && reference && frame.HasPose()) frame.SetPose(T_c_ref * reference->T_c_w());
 }
 
 void Tracking::HandleLost(double timestamp) {
@@ -196,6 +214,7 @@ void Tracking::HandleLost(double timestamp) {
   initial_frame_.reset();
   last_frame_.reset();
   last_frame_index_ = -1;
+  last_frame_reference_.reset();
   velocity_.reset();
   reference_keyframe_.reset();
   last_keyframe_.reset();

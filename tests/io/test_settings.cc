@@ -139,6 +139,47 @@ TEST(Settings, SystemSectionEveryField) {
   EXPECT_TRUE(s.warnings.empty());
 }
 
+TEST(Settings, LoopClosingSectionEveryField) {
+  const Settings s = LoadSettings(kData + "loop_closing.yaml");
+  const LoopClosingOptions& l = s.loop_closing;
+  EXPECT_FALSE(l.enable);
+  EXPECT_EQ(l.min_map_keyframes, 12);
+  EXPECT_EQ(l.min_keyframes_since_loop, 7);
+  EXPECT_EQ(l.consistent_keyframes, 4);
+  EXPECT_EQ(l.bow_nn_ratio, 0.8);
+  EXPECT_EQ(l.min_bow_matches, 25);
+  EXPECT_EQ(l.ransac_iterations, 200);
+  EXPECT_EQ(l.chi2_threshold, 7.5);
+  EXPECT_EQ(l.min_sim3_inliers, 18);
+  EXPECT_EQ(l.min_refined_inliers, 22);
+  EXPECT_EQ(l.search_radius_factor, 8.0);
+  EXPECT_EQ(l.min_total_matches, 45);
+  EXPECT_EQ(l.fuse_radius_factor, 3.0);
+  EXPECT_EQ(l.essential_min_weight, 90);
+  EXPECT_EQ(l.pose_graph_iterations, 15);
+  EXPECT_TRUE(l.global_ba);
+  EXPECT_EQ(l.global_ba_iterations, 7);
+  EXPECT_TRUE(s.warnings.empty());
+}
+
+TEST(Settings, LoopClosingBadValuesNameTheirKeys) {
+  const std::string path = WriteTemp("bad_loop.yaml", kMinimalCamera +
+                                                          "LoopClosing.bowNNRatio: 0\n"
+                                                          "LoopClosing.minBowMatches: 10\n"
+                                                          "LoopClosing.minSim3Inliers: 15\n"
+                                                          "LoopClosing.minMapKeyFrames: 1\n");
+  try {
+    LoadSettings(path);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("key 'LoopClosing.bowNNRatio'"), std::string::npos) << what;
+    EXPECT_NE(what.find("key 'LoopClosing.minSim3Inliers'"), std::string::npos) << what;
+    EXPECT_NE(what.find("key 'LoopClosing.minMapKeyFrames'"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+}
+
 TEST(Settings, OrbSlam3EuRoCLoadsUnchanged) {
   const Settings s = LoadSettings(kOrbSlam3 + "EuRoC.yaml");
   EXPECT_TRUE(s.version_1_0);

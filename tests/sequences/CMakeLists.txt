@@ -12,3 +12,8 @@ fwslam_add_sequence_fixture(sharp_flap8     --preset sharp --width 640 --height 
 # The start of the ORB-SLAM3 comparison's jittered circle (1280x720, its speed and bank).
 fwslam_add_sequence_fixture(circle_jitter_720 --preset circle --width 1280 --height 720 --seconds 1.2
                             --speed 25.8624 --max-bank 45 --seed 12)
+# A 240 m circle back to its start in 12 s (radius 38 m, bank 47 deg): loop
+# closing must find and correct the loop (the 460 m comparison circle at
+# 640x360 takes a minute per deterministic run).
+fwslam_add_sequence_fixture(circle_loop --preset circle --seconds 12 --speed 20 --max-bank 50
+                            --no-jitter --no-blur --seed 12)

@@ -32,6 +32,8 @@ struct RunOutcome {
   double median_track_ms = 0.0;    ///< Per frame, preprocess + extract + track.
   double median_mapping_ms = 0.0;  ///< Per keyframe.
   int rotation_prior_frames = 0;   ///< Tracked frames that used the stabilizer's rotation prior.
+  std::vector<LoopRecord> loops;   ///< Loops closed.
+  double median_loop_ms = 0.0;     ///< LoopClosing per keyframe.
 };
 
 inline std::string SequenceDir(const std::string& name) {
@@ -78,6 +80,8 @@ inline RunOutcome RunSequence(const std::string& dir, const SystemSettings& sett
   const StageStatistics& stats = system.GetTracking().Statistics();
   outcome.median_track_ms = stats.Median("preprocess") + stats.Median("extract") + stats.Median("track");
   outcome.median_mapping_ms = system.GetLocalMapping().Statistics().Median("total");
+  outcome.loops = system.GetLoopClosing().Loops();
+  outcome.median_loop_ms = system.GetLoopClosing().Statistics().Median("total");
   return outcome;
 }
 

@@ -63,6 +63,12 @@ struct RunSummary {
   std::vector<std::pair<std::string, double>> median_ms;
   /// Median ms per keyframe of each local-mapping stage.
   std::vector<std::pair<std::string, double>> mapping_median_ms;
+  size_t loops = 0;  ///< Loops closed (corrected).
+  /// Mean ms per keyframe of each loop-closing stage (detect, verify,
+  /// correct, total: a mean, since corrections are rare and the median hides them).
+  std::vector<std::pair<std::string, double>> loop_mean_ms;
+  /// Mean ms per correction of each of its stages (fuse, pose_graph, global_ba, total).
+  std::vector<std::pair<std::string, double>> loop_correction_mean_ms;
   double wall_s = 0.0;
   double fps = 0.0;             ///< Frames pushed / wall_s (the whole run, threads included).
   bool interrupted = false;

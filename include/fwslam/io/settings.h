@@ -10,7 +10,8 @@
 //   Camera.type.
 // Common to both: Camera.width/height, Camera.fps, Camera.RGB, ORBextractor.*,
 // and a resize by Camera.newWidth/newHeight or Camera.imageScale.
-// Our own sections: System.* (SystemConfig), Stabilizer.* and Enhancer.*
+// Our own sections: System.* (SystemConfig), LoopClosing.* (LoopClosingOptions),
+// Stabilizer.* and Enhancer.*
 // (PreprocessorConfig, read by io/preprocess_settings.h).
 //
 // Every missing required key, wrong type or out-of-range value is collected
@@ -26,6 +27,7 @@
 #include "fwslam/geometry/camera_model.h"
 #include "fwslam/io/settings_reader.h"
 #include "fwslam/preprocess/preprocessor.h"
+#include "fwslam/slam/slam_options.h"
 #include "fwslam/slam/system_config.h"
 
 namespace fwslam {
@@ -51,6 +53,7 @@ struct Settings {
   ORBextractorConfig orb;           ///< ORBextractor.*
   SystemConfig system;              ///< System.*
   PreprocessorConfig preprocess;    ///< Stabilizer.*, Enhancer.*
+  LoopClosingOptions loop_closing;  ///< LoopClosing.*
 
   /// Unknown keys and defaults worth knowing about, one line each, naming the file.
   std::vector<std::string> warnings;
@@ -85,6 +88,8 @@ void ReadCameraSettings(SettingsReader& reader, Settings* settings);
 void ReadORBextractorConfig(SettingsReader& reader, ORBextractorConfig* config);
 /// System.*
 void ReadSystemConfig(SettingsReader& reader, SystemConfig* config);
+/// LoopClosing.*
+void ReadLoopClosingOptions(SettingsReader& reader, LoopClosingOptions* options);
 
 /// ORB-SLAM3 keys read by nobody on purpose (monocular-only system, no viewer,
 /// no atlas files): exact keys and prefixes ending in '.'.

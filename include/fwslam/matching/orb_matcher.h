@@ -119,6 +119,16 @@ class ORBmatcher {
   int Fuse(Map& map, const std::shared_ptr<KeyFrame>& keyframe,
            const std::vector<std::shared_ptr<MapPoint>>& points, double radius_factor) const;
 
+  /// Loop closing: projects `points` into `keyframe` seen from an explicit
+  /// pose T_c_w (the keyframe's pose in the loop side's world, from the loop's
+  /// Sim(3)) and matches them, within radius_factor x the level's scale and
+  /// the low Hamming threshold, to keypoints whose entry in `matches` is still
+  /// null. `matches` has one entry per keypoint; points already in it are
+  /// skipped. Returns the number of entries filled.
+  int SearchByProjection(const KeyFrame& keyframe, const SE3& T_c_w,
+                         const std::vector<std::shared_ptr<MapPoint>>& points, double radius_factor,
+                         std::vector<std::shared_ptr<MapPoint>>* matches) const;
+
   /// Pairs (index in kf1, index in kf2) of keypoints without a map point in
   /// either keyframe that satisfy the epipolar constraint x1^T F12 x2 = 0
   /// (undistorted pixels), one-to-one, by increasing index in kf1. Only the

@@ -51,6 +51,12 @@ class LocalMapping {
   bool IsIdle() const { return busy_.load() == 0; }
   /// Asks a running local BA to stop early (a new keyframe is coming).
   void InterruptBA() { abort_ba_.store(true); }
+  /// LoopClosing's correction: asks a running local BA to stop, blocks until
+  /// the keyframe in processing (if any) is done and keeps the mapper from
+  /// starting another while the returned lock is held. Queued keyframes wait.
+  /// The hand-off to LoopClosing is outside the paused section, so the loop
+  /// thread (or, deterministic, the same thread) can always take it.
+  std::unique_lock<std::mutex> Pause();
   /// Stops the queue, processes what is queued, joins the thread. Idempotent.
   void Shutdown();
 
@@ -83,6 +89,7 @@ class LocalMapping {
   std::atomic<bool> abort_ba_{false};
   std::atomic<size_t> processed_{0};
   std::deque<RecentPoint> recent_points_;  ///< Only touched by the mapping thread.
+  std::mutex pause_mutex_;  ///< Held by ProcessOne's mapping steps and by Pause()'s caller.
 
   mutable std::mutex stats_mutex_;
   StageStatistics stats_;  ///< Guarded by stats_mutex_.

@@ -1,43 +1,132 @@
 #pragma once
-// LoopClosing: the third thread of the ORB-SLAM3 architecture. For now only its
-// interface: a bounded queue of keyframes from LocalMapping, a thread that
-// drains it, and ProcessOne() (a no-op until the loop-closing issue lands:
-// place recognition, Sim(3) estimation, loop fusion and pose-graph optimization).
+// LoopClosing (ORB-SLAM3's third thread), monocular: for each keyframe that
+// LocalMapping hands over
+//  1. detection (loop_closing.cc): place candidates from the KeyFrameDatabase
+//     (not covisible with the keyframe, scoring at least as well as its
+//     weakest covisible) whose covisibility group is found again by
+//     `consistent_keyframes` consecutive keyframes;
+//  2. verification: keyframe-keyframe BoW matches, a RANSAC Sim(3) of their
+//     map points (geometry/sim3_solver.h), its Ceres refinement on the
+//     reprojections, then guided matching of the candidate's neighbourhood
+//     under the Sim(3); enough matches accept the loop;
+//  3. correction (loop_correction.cc), with LocalMapping paused: the
+//     keyframe's covisible neighbourhood and its points are moved by the
+//     Sim(3), the loop side's points fused into them, the connections
+//     refreshed and a loop edge added; the essential graph (spanning tree,
+//     strong covisibility, loop edges) is optimized over Sim(3) poses with
+//     the loop keyframe fixed, every point follows its reference keyframe,
+//     and the map's BigChangeCount() tells Tracking its last pose is stale.
+// Threaded: an object owning its std::thread consuming a BlockingQueue.
+// Deterministic: InsertKeyFrame runs ProcessOne in the caller's thread.
+// Everything below except the statistics is touched only by that one thread.
 
 #include <atomic>
+#include <cstdint>
 #include <memory>
+#include <mutex>
 #include <thread>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
 
 #include "fwslam/core/blocking_queue.h"
+#include "fwslam/core/timer.h"
+#include "fwslam/geometry/sim3.h"
 #include "fwslam/map/key_frame.h"
 #include "fwslam/map/map.h"
+#include "fwslam/matching/orb_matcher.h"
+#include "fwslam/place_recognition/key_frame_database.h"
+#include "fwslam/slam/slam_options.h"
 
 namespace fwslam {
+
+class LocalMapping;
 
 struct MappedKeyFrame {
   std::shared_ptr<Map> map;  ///< The map the keyframe belongs to.
   std::shared_ptr<KeyFrame> keyframe;
 };
 
+/// One accepted and corrected loop.
+struct LoopRecord {
+  KeyFrameId current;     ///< The keyframe that closed the loop.
+  KeyFrameId loop;        ///< The old keyframe it re-observed.
+  double scale = 1.0;     ///< Scale of the loop's Sim(3) (drift of the current side).
+  int matches = 0;        ///< Keypoints of `current` matched to loop-side points.
+  double correction_ms = 0.0;  ///< Correction incl. pose graph (and global BA), ms.
+};
+
 class LoopClosing {
  public:
   /// threaded: run a thread draining the queue; otherwise InsertKeyFrame calls
-  /// ProcessOne in the caller's thread (deterministic mode).
-  LoopClosing(bool threaded, size_t queue_capacity);
+  /// ProcessOne in the caller's thread (deterministic mode). Without a
+  /// database (no vocabulary) or with options.enable off it only counts.
+  /// `covisibility_min_weight` is LocalMapping's (connections are refreshed
+  /// the same way); `seed` seeds the Sim(3) RANSAC.
+  LoopClosing(bool threaded, size_t queue_capacity, const LoopClosingOptions& options = {},
+              std::shared_ptr<KeyFrameDatabase> database = nullptr, int covisibility_min_weight = 15,
+              std::uint64_t seed = 0);
   ~LoopClosing();
   LoopClosing(const LoopClosing&) = delete;
   LoopClosing& operator=(const LoopClosing&) = delete;
 
+  /// The mapper to pause during a correction (must outlive this; may stay unset).
+  void SetLocalMapping(LocalMapping* local_mapping) { local_mapping_ = local_mapping; }
+
   void InsertKeyFrame(MappedKeyFrame keyframe);
-  /// One step on one keyframe (loop detection goes here).
+  /// Detection, verification and correction on one keyframe.
   void ProcessOne(const MappedKeyFrame& keyframe);
   /// Stops the queue, processes what is queued and joins the thread. Idempotent.
   void Shutdown();
   /// Keyframes processed so far.
   size_t NumProcessed() const { return processed_.load(); }
 
+  /// Every keyframe's stage times (detect, verify, correct, total), ms.
+  StageStatistics Statistics() const;
+  /// Per correction (fuse, pose_graph, global_ba, total), ms.
+  StageStatistics CorrectionStatistics() const;
+  std::vector<LoopRecord> Loops() const;
+
  private:
+  struct Group {
+    std::unordered_set<KeyFrameId> members;
+    int consistency = 0;  ///< Consecutive keyframes that found it again after the first.
+  };
+  struct Verified {
+    std::shared_ptr<KeyFrame> loop;
+    Sim3 S_c_w;  ///< The current keyframe in the loop side's world.
+    /// Per keypoint of the current keyframe: the loop-side point matched (or null).
+    std::vector<std::shared_ptr<MapPoint>> matches;
+    std::vector<std::shared_ptr<MapPoint>> loop_points;  ///< The loop side's neighbourhood points.
+    double scale = 1.0;
+    int num_matches = 0;
+  };
+
   void Run();
+  /// Step 1: candidates whose group is consistent enough.
+  std::vector<std::shared_ptr<KeyFrame>> DetectLoop(const Map& map, const std::shared_ptr<KeyFrame>& keyframe);
+  /// Step 2 on one candidate.
+  bool Verify(const std::shared_ptr<KeyFrame>& keyframe, const std::shared_ptr<KeyFrame>& candidate,
+              Verified* out);
+  /// Step 3 (loop_correction.cc); returns the times of its stages.
+  StageTimes CorrectLoop(Map& map, const std::shared_ptr<KeyFrame>& keyframe, const Verified& loop);
+
+  const LoopClosingOptions options_;
+  const std::shared_ptr<KeyFrameDatabase> database_;  ///< Thread-safe on its own (its mutex_).
+  const int covisibility_min_weight_;
+  const std::uint64_t seed_;
+  ORBmatcher matcher_;
+  LocalMapping* local_mapping_ = nullptr;
+
+  std::vector<Group> groups_;          ///< Consistency groups of the previous keyframe.
+  MapId groups_map_;                   ///< The map groups_ belong to.
+  int keyframes_since_loop_ = 0;
+  std::uint64_t ransac_calls_ = 0;     ///< Varies the RANSAC seed call to call, repeatably.
+
+  mutable std::mutex stats_mutex_;
+  StageStatistics stats_;             ///< Guarded by stats_mutex_.
+  StageStatistics correction_stats_;  ///< Guarded by stats_mutex_.
+  std::vector<LoopRecord> loops_;     ///< Guarded by stats_mutex_.
 
   BlockingQueue<MappedKeyFrame> queue_;
   std::atomic<size_t> processed_{0};

@@ -122,6 +122,47 @@ struct LocalMappingOptions {
   void Check() const;
 };
 
+/// LoopClosing.* (config/reference.yaml). Defaults follow ORB-SLAM's
+/// monocular loop closing unless said otherwise.
+struct LoopClosingOptions {
+  bool enable = true;  ///< Detect and correct loops (needs the vocabulary).
+  /// No loop is searched while the map has fewer keyframes, nor within this
+  /// many keyframes after the last correction (ORB-SLAM: 10 for both).
+  int min_map_keyframes = 10;
+  int min_keyframes_since_loop = 10;
+  /// A candidate's covisibility group must be found again by this many
+  /// consecutive keyframes (ORB-SLAM counts 3 after the first: 4 in all; the
+  /// 640x360 flights insert keyframes sparsely, so 3 in all by default).
+  int consistent_keyframes = 3;
+  /// Keyframe-keyframe BoW matching: ratio (ORB-SLAM: 0.75) and the matches a
+  /// candidate needs before its Sim(3) is estimated (ORB-SLAM: 20).
+  double bow_nn_ratio = 0.75;
+  int min_bow_matches = 20;
+  /// Sim(3) RANSAC: samples, inlier bound (chi-square 2 dof 99 %, per keyframe)
+  /// and inliers to keep a candidate (ORB-SLAM: 300, 9.21, 20).
+  int ransac_iterations = 300;
+  double chi2_threshold = 9.21;
+  int min_sim3_inliers = 20;
+  /// Inliers the Ceres refinement must keep (ORB-SLAM: 20).
+  int min_refined_inliers = 20;
+  /// Guided matching of the loop side's points into the keyframe under the
+  /// Sim(3): radius factor (x the level's scale, level-0 px; ORB-SLAM: 10) and
+  /// matches to accept the loop (ORB-SLAM: 40).
+  double search_radius_factor = 10.0;
+  int min_total_matches = 40;
+  /// Fusion of the loop side's points into the corrected neighbourhood, radius factor (ORB-SLAM: 4).
+  double fuse_radius_factor = 4.0;
+  /// Covisibility edges of at least this weight enter the essential graph (ORB-SLAM: 100).
+  int essential_min_weight = 100;
+  int pose_graph_iterations = 20;  ///< LM iterations of the pose graph (ORB-SLAM: 20).
+  /// Full bundle adjustment of the map after the pose graph, in the loop
+  /// thread with mapping paused, aborted when another loop is found; off by
+  /// default (see README: it did not pay on the benchmark flights).
+  bool global_ba = false;
+  int global_ba_iterations = 10;
+  void Check() const;
+};
+
 /// Everything a System needs, built by the settings loader from the YAML file.
 struct SystemSettings {
   std::shared_ptr<const CameraModel> camera;  ///< The lens at working resolution.
@@ -131,6 +172,7 @@ struct SystemSettings {
   SystemConfig system;
   TrackingOptions tracking;
   LocalMappingOptions mapping;
+  LoopClosingOptions loop_closing;
   void Check() const;
 };
 

@@ -8,7 +8,8 @@
 // vocabulary (Vocabulary/fw_orb_vocab.bin) enables place recognition: System
 // then creates one KeyFrameDatabase shared by LocalMapping (adds every
 // processed keyframe, erases culled ones), Tracking (BoW reference tracking,
-// relocalization; erases a discarded map's keyframes) and later LoopClosing.
+// relocalization; erases a discarded map's keyframes) and LoopClosing (loop
+// detection).
 // The database guards itself (its own mutex_), so no System lock is involved.
 // An empty path runs without place recognition (tests of the geometric core do that).
 
@@ -80,6 +81,7 @@ class System {
   const std::shared_ptr<KeyFrameDatabase>& GetKeyFrameDatabase() const { return database_; }
   const Tracking& GetTracking() const { return *tracking_; }
   const LocalMapping& GetLocalMapping() const { return *local_mapping_; }
+  const LoopClosing& GetLoopClosing() const { return *loop_closing_; }
   const Atlas& GetAtlas() const { return *atlas_; }
 
  private:

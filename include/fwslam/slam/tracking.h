@@ -152,6 +152,11 @@ class Tracking {
   void CreateNewKeyFrame(Frame& frame);
   void HandleLost(double timestamp);
   static void ClearAssociations(Frame& frame);
+  /// After a loop correction (the active map's BigChangeCount() moved since
+  /// the last call) a pose computed before it is stale: `frame` is re-posed
+  /// from `reference` (corrected with the map) by the relative pose it had,
+  /// T_c_ref. No-op otherwise or without a reference.
+  void FollowMapCorrection(Frame& frame, const std::shared_ptr<KeyFrame>& reference, const SE3& T_c_ref);
 
   // ---- Relocalization (tracking_relocalization.cc). ----
   /// The frame's BoW, computed once per frame (requires database_).
@@ -197,6 +202,11 @@ class Tracking {
   std::optional<Mat3> measured_R_cur_last_;
   FrameId prior_frame_id_;
   std::shared_ptr<KeyFrame> reference_keyframe_;
+  /// last_frame_'s reference keyframe and pose relative to it (null when it was not tracked).
+  std::shared_ptr<KeyFrame> last_frame_reference_;
+  SE3 last_frame_T_c_ref_ = SE3::Identity();
+  MapId big_change_map_;     ///< The map big_changes_seen_ counts for.
+  int big_changes_seen_ = 0;
   std::shared_ptr<KeyFrame> last_keyframe_;
   double last_keyframe_time_ = 0.0;
   int last_inliers_ = 0;

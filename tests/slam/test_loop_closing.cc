@@ -1,0 +1,76 @@
+// Loop closing end to end (deterministic, with the vocabulary): a circle that
+// returns to its start closes a loop and its ATE drops well below the run with
+// LoopClosing.enable off; a straight flight accepts no loop; deterministic
+// mode stays bit-identical with loop closing on.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+
+#include "slam_test_helpers.h"
+
+namespace fwslam::test {
+namespace {
+
+SystemSettings LoopSettings(const std::string& dir, bool loop_closing) {
+  SystemSettings settings = SequenceSettings(dir, /*frontend=*/true, /*deterministic=*/true);
+  settings.loop_closing.enable = loop_closing;
+  return settings;
+}
+
+void Print(const char* label, const RunOutcome& run, double ate) {
+  std::printf("%s: ATE %.3f m, %zu poses, %zu keyframes, %zu loops, loop closing %.2f ms per keyframe (median)\n",
+              label, ate, run.trajectory.size(), run.keyframes, run.loops.size(), run.median_loop_ms);
+  for (const LoopRecord& loop : run.loops) {
+    std::printf("  loop: keyframe %llu -> %llu, scale %.4f, %d matches, correction %.1f ms\n",
+                static_cast<unsigned long long>(loop.current.value()),
+                static_cast<unsigned long long>(loop.loop.value()), loop.scale, loop.matches, loop.correction_ms);
+  }
+}
+
+/// ATE bound of the circle with loop closing, metres (see the test for the run without).
+constexpr double kCircleAteBound_m = 0.2;
+
+TEST(SlamLoopClosing, CircleLoopIsClosedAndRemovesTheDrift) {
+  const std::string dir = SequenceDir("circle_loop");
+  const std::map<double, Vec3> truth = ReadGroundTruth(dir + "/groundtruth.txt");
+  const RunOutcome with = RunSequence(dir, LoopSettings(dir, true), -1, VocabularyPath());
+  const RunOutcome without = RunSequence(dir, LoopSettings(dir, false), -1, VocabularyPath());
+  const double ate_with = AbsoluteTrajectoryError(with.trajectory, truth);
+  const double ate_without = AbsoluteTrajectoryError(without.trajectory, truth);
+  Print("loop closing on ", with, ate_with);
+  Print("loop closing off", without, ate_without);
+  EXPECT_TRUE(without.loops.empty());
+  ASSERT_GE(with.loops.size(), 1u);
+  EXPECT_EQ(with.maps, 1u);
+  EXPECT_GT(with.trajectory.size(), 0.95 * with.frames);
+  EXPECT_LT(ate_with, kCircleAteBound_m);
+  EXPECT_LT(ate_with, 0.5 * ate_without);
+}
+
+TEST(SlamLoopClosing, DeterministicWithLoopsIsBitIdentical) {
+  const std::string dir = SequenceDir("circle_loop");
+  const RunOutcome first = RunSequence(dir, LoopSettings(dir, true), -1, VocabularyPath());
+  const RunOutcome second = RunSequence(dir, LoopSettings(dir, true), -1, VocabularyPath());
+  ASSERT_GE(first.loops.size(), 1u);
+  ASSERT_EQ(first.loops.size(), second.loops.size());
+  ASSERT_EQ(first.trajectory.size(), second.trajectory.size());
+  for (size_t i = 0; i < first.trajectory.size(); ++i) {
+    ASSERT_EQ(0, std::memcmp(first.trajectory[i].T_w_c.matrix().data(), second.trajectory[i].T_w_c.matrix().data(),
+                             sizeof(double) * 16))
+        << "pose " << i << " differs";
+  }
+}
+
+TEST(SlamLoopClosing, NoLoopOnAStraightFlight) {
+  const std::string dir = SequenceDir("straight_clean");
+  const RunOutcome run = RunSequence(dir, LoopSettings(dir, true), -1, VocabularyPath());
+  const double ate = AbsoluteTrajectoryError(run.trajectory, ReadGroundTruth(dir + "/groundtruth.txt"));
+  Print("straight", run, ate);
+  EXPECT_GT(run.keyframes, 10u);  // Enough keyframes for loop detection to have run.
+  EXPECT_TRUE(run.loops.empty());
+}
+
+}  // namespace
+}  // namespace fwslam::test
