@@ -145,6 +145,7 @@ void ReadLoopClosingOptions(SettingsReader& reader, LoopClosingOptions* options)
     }
   }
   reader.Read("LoopClosing.minBowMatches", &options->min_bow_matches, 3, kMaxCount);
+  reader.Read("LoopClosing.verifyCovisibles", &options->verify_covisibles, 0, 1000);
   reader.Read("LoopClosing.ransacIterations", &options->ransac_iterations, 1, kMaxCount);
   reader.Read("LoopClosing.chi2Threshold", &options->chi2_threshold, 1e-6, 1e6);
   reader.Read("LoopClosing.minSim3Inliers", &options->min_sim3_inliers, 3, kMaxCount);
@@ -214,7 +215,7 @@ std::string DescribeSettings(const Settings& settings) {
   out << "  LoopClosing: enable=" << loop.enable << " minMapKeyFrames=" << loop.min_map_keyframes
       << " minKeyFramesSinceLoop=" << loop.min_keyframes_since_loop
       << " consistentKeyFrames=" << loop.consistent_keyframes << " bowNNRatio=" << loop.bow_nn_ratio
-      << " minBowMatches=" << loop.min_bow_matches << " ransacIterations=" << loop.ransac_iterations
+      << " minBowMatches=" << loop.min_bow_matches << " verifyCovisibles=" << loop.verify_covisibles << " ransacIterations=" << loop.ransac_iterations
       << " chi2Threshold=" << loop.chi2_threshold << " minSim3Inliers=" << loop.min_sim3_inliers
       << " minRefinedInliers=" << loop.min_refined_inliers << " searchRadiusFactor=" << loop.search_radius_factor
       << " minTotalMatches=" << loop.min_total_matches << " fuseRadiusFactor=" << loop.fuse_radius_factor

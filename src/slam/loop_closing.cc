@@ -5,6 +5,7 @@
 #include "fwslam/slam/loop_closing.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "fwslam/geometry/sim3_solver.h"
 #include "fwslam/optimization/sim3_optimization.h"
@@ -27,18 +28,19 @@ std::vector<std::shared_ptr<MapPoint>> NeighbourhoodPoints(const std::shared_ptr
   return points;
 }
 
-/// The correspondence of a point pair as the Sim(3) solver sees it.
+/// The correspondence of a point pair as the Sim(3) solver sees it: point1
+/// observed by keypoint index1 of keyframe1 (pose T1), point2 seen from the
+/// loop candidate (pose T2) at pixel2 with information2.
 Sim3Correspondence MakeCorrespondence(const KeyFrame& keyframe1, const SE3& T1, size_t index1, const Vec3& p1_w,
-                                      const KeyFrame& keyframe2, const SE3& T2, size_t index2, const Vec3& p2_w) {
+                                      const SE3& T2, const Vec3& p2_w, const Vec2& pixel2, double information2) {
   Sim3Correspondence c;
   c.p1 = T1 * p1_w;
   c.p2 = T2 * p2_w;
   const cv::KeyPoint& kp1 = keyframe1.UndistortedKeypoint(index1);
-  const cv::KeyPoint& kp2 = keyframe2.UndistortedKeypoint(index2);
   c.pixel1 = Vec2(kp1.pt.x, kp1.pt.y);
-  c.pixel2 = Vec2(kp2.pt.x, kp2.pt.y);
   c.information1 = keyframe1.Pyramid().InvSigma2(kp1.octave);
-  c.information2 = keyframe2.Pyramid().InvSigma2(kp2.octave);
+  c.pixel2 = pixel2;
+  c.information2 = information2;
   return c;
 }
 
@@ -150,6 +152,11 @@ std::vector<std::shared_ptr<KeyFrame>> LoopClosing::DetectLoop(const Map& map,
     if (other) min_score = std::min(min_score, bow::Score(bow->bow, other->bow));
   }
   std::vector<PlaceCandidate> places = database_->DetectLoopCandidates(*keyframe, min_score);
+  // The database leaves out the keyframe's covisibles; a candidate connected
+  // to one of them is the recent past seen from a little further, not a loop
+  // (and correcting it would move keyframes on both sides of the "loop").
+  std::unordered_set<KeyFrameId> near{keyframe->Id()};
+  for (const std::shared_ptr<KeyFrame>& covisible : keyframe->GetCovisibles()) near.insert(covisible->Id());
 
   // Consistency: a candidate's group (it and its covisibles) must share a
   // keyframe with a group the previous keyframe kept.
@@ -164,6 +171,8 @@ std::vector<std::shared_ptr<KeyFrame>> LoopClosing::DetectLoop(const Map& map,
     Group group;
     group.members.insert(candidate->Id());
     for (const std::shared_ptr<KeyFrame>& covisible : candidate->GetCovisibles()) group.members.insert(covisible->Id());
+    if (std::any_of(group.members.begin(), group.members.end(), [&](KeyFrameId id) { return near.count(id) > 0; }))
+      continue;
     bool found_again = false;
     bool enough = false;
     for (size_t g = 0; g < groups_.size(); ++g) {
@@ -188,26 +197,56 @@ std::vector<std::shared_ptr<KeyFrame>> LoopClosing::DetectLoop(const Map& map,
 bool LoopClosing::Verify(const std::shared_ptr<KeyFrame>& keyframe, const std::shared_ptr<KeyFrame>& candidate,
                          Verified* out) {
   const std::shared_ptr<const BowFeatures> bow1 = database_->GetBow(keyframe->Id());
-  const std::shared_ptr<const BowFeatures> bow2 = database_->GetBow(candidate->Id());
-  if (!bow1 || !bow2 || candidate->IsBad()) return false;
+  if (!bow1 || candidate->IsBad()) return false;
   BowMatcherOptions matcher_options;
   matcher_options.nn_ratio = options_.bow_nn_ratio;
-  const std::vector<KeyFrameBowMatch> bow_matches =
-      BowMatcher(matcher_options).SearchByBoW(*keyframe, bow1->features, *candidate, bow2->features);
-  if (static_cast<int>(bow_matches.size()) < options_.min_bow_matches) return false;
+  const BowMatcher bow_matcher(matcher_options);
 
+  // BoW matches with the candidate and its best covisibles: near the end of a
+  // loop few keyframes see the old place, and one keyframe pair alone often
+  // shares fewer points than the Sim(3) needs. Each loop-side point is taken
+  // as the candidate sees it: at its keypoint there, or (a covisible's point)
+  // at its projection, which the candidate's map part agrees with.
+  std::vector<std::shared_ptr<KeyFrame>> loop_side = candidate->GetBestCovisibles(options_.verify_covisibles);
+  loop_side.insert(loop_side.begin(), candidate);
   const SE3 T1 = keyframe->T_c_w();
   const SE3 T2 = candidate->T_c_w();
+  const PinholeIntrinsics& K2 = candidate->Intrinsics();
   std::vector<Sim3Correspondence> correspondences;
-  std::vector<const KeyFrameBowMatch*> used;
-  for (const KeyFrameBowMatch& match : bow_matches) {
-    if (!match.point1 || !match.point2 || match.point1 == match.point2 || match.point1->IsBad() ||
-        match.point2->IsBad())
-      continue;
-    correspondences.push_back(MakeCorrespondence(*keyframe, T1, match.index1, match.point1->Position(), *candidate,
-                                                 T2, match.index2, match.point2->Position()));
-    used.push_back(&match);
+  std::vector<std::pair<size_t, std::shared_ptr<MapPoint>>> used;  ///< (keypoint in keyframe, loop point).
+  std::vector<bool> keypoint_used(keyframe->NumFeatures(), false);
+  std::unordered_set<MapPointId> point_used;
+  for (const std::shared_ptr<KeyFrame>& other : loop_side) {
+    const std::shared_ptr<const BowFeatures> bow2 = database_->GetBow(other->Id());
+    if (!bow2 || other->IsBad()) continue;
+    for (const KeyFrameBowMatch& match : bow_matcher.SearchByBoW(*keyframe, bow1->features, *other, bow2->features)) {
+      const std::shared_ptr<MapPoint>& point1 = match.point1;
+      const std::shared_ptr<MapPoint>& point2 = match.point2;
+      if (!point1 || !point2 || point1 == point2 || point1->IsBad() || point2->IsBad() ||
+          keypoint_used[match.index1] || point_used.count(point2->Id()) > 0)
+        continue;
+      const Vec3 p2_w = point2->Position();
+      const Vec3 p2_c = T2 * p2_w;
+      Vec2 pixel2;
+      const std::optional<size_t> index_in_candidate = point2->IndexIn(candidate->Id());
+      if (index_in_candidate) {
+        const cv::KeyPoint& kp = candidate->UndistortedKeypoint(*index_in_candidate);
+        pixel2 = Vec2(kp.pt.x, kp.pt.y);
+      } else if (p2_c.z() > 0) {
+        pixel2 = K2.Project(p2_c);
+      } else {
+        continue;
+      }
+      const int level = other->UndistortedKeypoint(match.index2).octave;
+      correspondences.push_back(MakeCorrespondence(*keyframe, T1, match.index1, point1->Position(), T2, p2_w,
+                                                   pixel2, other->Pyramid().InvSigma2(level)));
+      used.emplace_back(match.index1, point2);
+      keypoint_used[match.index1] = true;
+      point_used.insert(point2->Id());
+    }
   }
+  if (static_cast<int>(correspondences.size()) < options_.min_bow_matches) return false;
+
   Sim3RansacOptions ransac;
   ransac.max_iterations = options_.ransac_iterations;
   ransac.chi2_threshold = options_.chi2_threshold;
@@ -230,7 +269,7 @@ bool LoopClosing::Verify(const std::shared_ptr<KeyFrame>& keyframe, const std::s
   out->scale = refined.S_1_2.scale();
   out->matches.assign(keyframe->NumFeatures(), nullptr);
   for (size_t k = 0; k < used.size(); ++k) {
-    if (refined.inliers[k]) out->matches[used[k]->index1] = used[k]->point2;
+    if (refined.inliers[k]) out->matches[used[k].first] = used[k].second;
   }
   out->loop_points = NeighbourhoodPoints(candidate);
   matcher_.SearchByProjection(*keyframe, out->S_c_w.ToSE3(), out->loop_points, options_.search_radius_factor,

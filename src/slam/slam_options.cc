@@ -77,6 +77,7 @@ void LoopClosingOptions::Check() const {
   Require(min_map_keyframes >= 3, "LoopClosing.min_map_keyframes must be >= 3");
   Require(min_keyframes_since_loop >= 0, "LoopClosing.min_keyframes_since_loop must be >= 0");
   Require(consistent_keyframes >= 1, "LoopClosing.consistent_keyframes must be >= 1");
+  Require(verify_covisibles >= 0, "LoopClosing.verifyCovisibles must be >= 0");
   Require(bow_nn_ratio > 0 && bow_nn_ratio <= 1, "LoopClosing.bow_nn_ratio must be in (0, 1]");
   Require(min_bow_matches >= 3, "LoopClosing.min_bow_matches must be >= 3");
   Require(ransac_iterations > 0, "LoopClosing.ransac_iterations must be > 0");

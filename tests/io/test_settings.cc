@@ -146,6 +146,7 @@ TEST(Settings, LoopClosingSectionEveryField) {
   EXPECT_EQ(l.min_map_keyframes, 12);
   EXPECT_EQ(l.min_keyframes_since_loop, 7);
   EXPECT_EQ(l.consistent_keyframes, 4);
+  EXPECT_EQ(l.verify_covisibles, 3);
   EXPECT_EQ(l.bow_nn_ratio, 0.8);
   EXPECT_EQ(l.min_bow_matches, 25);
   EXPECT_EQ(l.ransac_iterations, 200);

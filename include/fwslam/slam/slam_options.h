@@ -131,11 +131,16 @@ struct LoopClosingOptions {
   int min_map_keyframes = 10;
   int min_keyframes_since_loop = 10;
   /// A candidate's covisibility group must be found again by this many
-  /// consecutive keyframes (ORB-SLAM counts 3 after the first: 4 in all; the
-  /// 640x360 flights insert keyframes sparsely, so 3 in all by default).
-  int consistent_keyframes = 3;
+  /// consecutive keyframes (ORB-SLAM counts 3 after the first: 4 in all). A
+  /// flight that ends where it started sees its start again only in its last
+  /// few keyframes, so 2 in all by default; the geometric verification below
+  /// (Sim(3) inliers, then 40 guided matches) is what rejects false loops.
+  int consistent_keyframes = 2;
   /// Keyframe-keyframe BoW matching: ratio (ORB-SLAM: 0.75) and the matches a
-  /// candidate needs before its Sim(3) is estimated (ORB-SLAM: 20).
+  /// candidate needs before its Sim(3) is estimated (ORB-SLAM: 20), counted
+  /// over the candidate and its best `verify_covisibles` covisibles
+  /// (ORB-SLAM3 matches a candidate's covisibles too).
+  int verify_covisibles = 5;
   double bow_nn_ratio = 0.75;
   int min_bow_matches = 20;
   /// Sim(3) RANSAC: samples, inlier bound (chi-square 2 dof 99 %, per keyframe)

@@ -13,6 +13,7 @@ LoopClosing.minKeyFramesSinceLoop: 7
 LoopClosing.consistentKeyFrames: 4
 LoopClosing.bowNNRatio: 0.8
 LoopClosing.minBowMatches: 25
+LoopClosing.verifyCovisibles: 3
 LoopClosing.ransacIterations: 200
 LoopClosing.chi2Threshold: 7.5
 LoopClosing.minSim3Inliers: 18
