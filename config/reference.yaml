@@ -128,14 +128,15 @@ LoopClosing.enable: 1
 LoopClosing.minMapKeyFrames: 10
 LoopClosing.minKeyFramesSinceLoop: 10
 # Consecutive keyframes that must find a candidate's covisibility group
-# again before it is verified (>= 1; default 2).
-LoopClosing.consistentKeyFrames: 2
+# again before it is verified (>= 1; default 3).
+LoopClosing.consistentKeyFrames: 3
 # Keyframe-keyframe BoW matching: nearest/second ratio in (0, 1] (default
 # 0.75) and matches a candidate needs (>= 3; default 20), counted over the
-# candidate and its best verifyCovisibles covisibles (>= 0; default 5).
+# candidate and its best verifyCovisibles covisibles (>= 0; default 0: the
+# candidate alone).
 LoopClosing.bowNNRatio: 0.75
 LoopClosing.minBowMatches: 20
-LoopClosing.verifyCovisibles: 5
+LoopClosing.verifyCovisibles: 0
 # Sim(3) RANSAC: samples (default 300), inlier bound on the whitened squared
 # reprojection error in each keyframe (chi-square 2 dof 99 %, default 9.21)
 # and inliers to keep a candidate (3..minBowMatches; default 20).

@@ -131,16 +131,17 @@ struct LoopClosingOptions {
   int min_map_keyframes = 10;
   int min_keyframes_since_loop = 10;
   /// A candidate's covisibility group must be found again by this many
-  /// consecutive keyframes (ORB-SLAM counts 3 after the first: 4 in all). A
-  /// flight that ends where it started sees its start again only in its last
-  /// few keyframes, so 2 in all by default; the geometric verification below
-  /// (Sim(3) inliers, then 40 guided matches) is what rejects false loops.
-  int consistent_keyframes = 2;
+  /// consecutive keyframes (ORB-SLAM counts 3 after the first: 4 in all; the
+  /// flights here insert keyframes sparsely, so 3 in all by default: 2 let a
+  /// threaded run of the 460 m circle accept a second, wrong loop, 35 m ATE).
+  int consistent_keyframes = 3;
   /// Keyframe-keyframe BoW matching: ratio (ORB-SLAM: 0.75) and the matches a
   /// candidate needs before its Sim(3) is estimated (ORB-SLAM: 20), counted
   /// over the candidate and its best `verify_covisibles` covisibles
-  /// (ORB-SLAM3 matches a candidate's covisibles too).
-  int verify_covisibles = 5;
+  /// (ORB-SLAM3 matches a candidate's covisibles too). Off by default: their
+  /// points enter at their projection into the candidate, a weaker check, and
+  /// with 5 the run above accepted the wrong loop.
+  int verify_covisibles = 0;
   double bow_nn_ratio = 0.75;
   int min_bow_matches = 20;
   /// Sim(3) RANSAC: samples, inlier bound (chi-square 2 dof 99 %, per keyframe)
