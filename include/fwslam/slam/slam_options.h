@@ -162,8 +162,9 @@ struct LoopClosingOptions {
   int essential_min_weight = 100;
   int pose_graph_iterations = 20;  ///< LM iterations of the pose graph (ORB-SLAM: 20).
   /// Full bundle adjustment of the map after the pose graph, in the loop
-  /// thread with mapping paused, aborted when another loop is found; off by
-  /// default (see README: it did not pay on the benchmark flights).
+  /// thread with mapping paused (not abortable: the mapper waits for it).
+  /// Off by default: on the 240 m test circle it took the ATE from 0.130 to
+  /// 0.110 m but cost 756 ms, during which no keyframe is mapped.
   bool global_ba = false;
   int global_ba_iterations = 10;
   void Check() const;
