@@ -25,14 +25,15 @@ fwslam_add_gtest(test_slam_initialization SOURCES test_initialization.cc LIBS fw
                  LABELS e2e TIMEOUT 600)
 set_tests_properties(test_slam_initialization PROPERTIES FIXTURES_REQUIRED seq_circle_jitter_720)
 
-# Loop closing: three runs of a few hundred frames each; one CTest entry per
+# Loop closing: four runs of a few hundred frames each; one CTest entry per
 # test so that ctest -j2 runs them side by side and each stays near a minute.
 add_executable(test_slam_loop_closing test_loop_closing.cc)
 target_link_libraries(test_slam_loop_closing PRIVATE fwslam_slam fwslam_io fwslam_test_main)
 target_compile_definitions(test_slam_loop_closing PRIVATE FWSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            FWSLAM_TEST_DATA_DIR="${CMAKE_BINARY_DIR}/test_data")
 math(EXPR loop_timeout "600 * ${FWSLAM_TEST_TIMEOUT_SCALE}")
-foreach(case CircleLoopIsClosedAndRemovesTheDrift DeterministicWithLoopsIsBitIdentical NoLoopOnAStraightFlight)
+foreach(case CircleLoopIsClosedAndRemovesTheDrift ThreadedRunKeepsOneConsistentMap DeterministicWithLoopsIsBitIdentical
+             NoLoopOnAStraightFlight)
   add_test(NAME test_slam_loop_closing_${case} COMMAND test_slam_loop_closing --gtest_filter=SlamLoopClosing.${case})
   set_tests_properties(test_slam_loop_closing_${case} PROPERTIES TIMEOUT ${loop_timeout} LABELS e2e
                        FIXTURES_REQUIRED "seq_circle_loop;seq_straight_clean")

@@ -1,7 +1,9 @@
 // Loop closing end to end (deterministic, with the vocabulary): a circle that
 // returns to its start closes a loop and its ATE drops well below the run with
 // LoopClosing.enable off; a straight flight accepts no loop; deterministic
-// mode stays bit-identical with loop closing on.
+// mode stays bit-identical with loop closing on; a threaded run (the loop
+// thread correcting while Tracking and LocalMapping run; the ThreadSanitizer
+// case) keeps one map and, loop or not, no wrong correction.
 
 #include <gtest/gtest.h>
 
@@ -47,6 +49,22 @@ TEST(SlamLoopClosing, CircleLoopIsClosedAndRemovesTheDrift) {
   EXPECT_GT(with.trajectory.size(), 0.95 * with.frames);
   EXPECT_LT(ate_with, kCircleAteBound_m);
   EXPECT_LT(ate_with, 0.5 * ate_without);
+}
+
+TEST(SlamLoopClosing, ThreadedRunKeepsOneConsistentMap) {
+  const std::string dir = SequenceDir("circle_loop");
+  SystemSettings settings = SequenceSettings(dir, /*frontend=*/true, /*deterministic=*/false);
+  settings.loop_closing.enable = true;
+  const RunOutcome run = RunSequence(dir, settings, -1, VocabularyPath());
+  const double ate = AbsoluteTrajectoryError(run.trajectory, ReadGroundTruth(dir + "/groundtruth.txt"));
+  Print("threaded", run, ate);
+  // Whether the last keyframes find the loop in time depends on the threads'
+  // timing; a closed loop must remove the drift, and a wrong one (11.9 m
+  // when the recent past was taken for a loop) must not happen either way.
+  constexpr double kOnePercentOfPath_m = 2.4;  // The 240 m circle.
+  EXPECT_EQ(run.maps, 1u);
+  EXPECT_GT(run.trajectory.size(), 0.95 * run.frames);
+  EXPECT_LT(ate, run.loops.empty() ? kOnePercentOfPath_m : kCircleAteBound_m);
 }
 
 TEST(SlamLoopClosing, DeterministicWithLoopsIsBitIdentical) {
