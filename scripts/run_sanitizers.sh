@@ -56,7 +56,11 @@ run_one() {
   shift 4
   local build="$prefix$name"
   local opencv_threads=""  # OpenCV's default: its thread pool
-  [[ "$sanitizers" == thread ]] && opencv_threads=0
+  local serial_env=()
+  # Under TSan the thread pools of uninstrumented libraries run serially:
+  # OpenCV's oneTBB back-end and CHOLMOD's OpenMP team (libgomp), whose
+  # barriers TSan cannot see (the loop thread's pose graph reported one).
+  [[ "$sanitizers" == thread ]] && opencv_threads=0 && serial_env=(OMP_NUM_THREADS=1)
   local log="$build/sanitizer_ctest.log" reports="$build/sanitizer_reports"
   echo "== $name: configuring $build (FWSLAM_SANITIZE=$sanitizers)"
   if ! cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -81,7 +85,7 @@ run_one() {
    UBSAN_OPTIONS="$ubsan_options:log_path=$reports/ubsan" \
    TSAN_OPTIONS="$tsan_options:log_path=$reports/tsan" \
    FWSLAM_TEST_OPENCV_THREADS="$opencv_threads" \
-   ctest --output-on-failure -j"$jobs" "${select[@]}" "$@") 2>&1 | tee "$log"
+   env "${serial_env[@]}" ctest --output-on-failure -j"$jobs" "${select[@]}" "$@") 2>&1 | tee "$log"
   local failed total
   read -r failed total < <(sed -nE 's/.* ([0-9]+) tests? failed out of ([0-9]+).*/\1 \2/p' "$log" | tail -n 1)
   local asan lsan ubsan tsan
