@@ -127,29 +127,42 @@ LoopClosing.enable: 1
 # nor within this many keyframes after a correction (>= 0; default 10).
 LoopClosing.minMapKeyFrames: 10
 LoopClosing.minKeyFramesSinceLoop: 10
-# Consecutive keyframes that must find a candidate's covisibility group
-# again before it is verified (>= 1; default 3).
+# A candidate passes when its geometry is verified and consistentKeyFrames - 1
+# confirmations (>= 1; default 3) come from earlier keyframes that found its
+# covisibility group, or from the best covisibleChecks covisibles of the
+# keyframe (>= 0; default 3) that, placed by the loop's Sim(3), match at least
+# covisibleMinMatches of its points (>= 1; default 30).
 LoopClosing.consistentKeyFrames: 3
-# Keyframe-keyframe BoW matching: nearest/second ratio in (0, 1] (default
-# 0.75) and matches a candidate needs (>= 3; default 20), counted over the
-# candidate and its best verifyCovisibles covisibles (>= 0; default 0: the
-# candidate alone).
+LoopClosing.covisibleChecks: 3
+LoopClosing.covisibleMinMatches: 30
+# Keyframe-to-map BoW matching: every keypoint of the keyframe against the
+# points of the candidate and its best verifyCovisibles covisibles (>= 0;
+# default 5), nearest/second ratio in (0, 1] (default 0.75), and the 2D-3D
+# matches a candidate needs (>= 3; default 30).
 LoopClosing.bowNNRatio: 0.75
-LoopClosing.minBowMatches: 20
-LoopClosing.verifyCovisibles: 0
-# Sim(3) RANSAC: samples (default 300), inlier bound on the whitened squared
-# reprojection error in each keyframe (chi-square 2 dof 99 %, default 9.21)
-# and inliers to keep a candidate (3..minBowMatches; default 20).
-LoopClosing.ransacIterations: 300
+LoopClosing.minBowMatches: 30
+LoopClosing.verifyCovisibles: 5
+# The loop pose by EPnP in RANSAC: samples (default 100), inlier bound on the
+# whitened squared reprojection error (chi-square 2 dof 99 %, default 9.21;
+# its square root is the level-0 pixel bound) and PnP inliers to keep a
+# candidate (4..minBowMatches; default 15).
+LoopClosing.ransacIterations: 100
 LoopClosing.chi2Threshold: 9.21
-LoopClosing.minSim3Inliers: 20
-# Inliers the Ceres refinement of the Sim(3) must keep (>= 3; default 20).
-LoopClosing.minRefinedInliers: 20
-# Guided matching of the loop side's points under the Sim(3): radius factor
-# (x the pyramid level's scale, level-0 pixels; default 10) and matches that
-# accept the loop (>= minRefinedInliers; default 40).
+LoopClosing.minPnPInliers: 15
+# Guided matching of the candidate's neighbourhood under that pose: radius
+# factor (x the pyramid level's scale, level-0 pixels; default 10) and the
+# inliers of the refined pose that accept the loop (>= minPnPInliers;
+# default 40).
 LoopClosing.searchRadiusFactor: 10
 LoopClosing.minTotalMatches: 40
+# The loop's scale is the median depth ratio (current map over loop side) of
+# the verified matches whose keypoint has a point of its own: at least this
+# many (>= 1; default 20).
+LoopClosing.minScalePairs: 20
+# The loop may move the keyframe's camera centre by at most this fraction of
+# the path travelled since the loop keyframe (> 0; default 0.2): repeated
+# textures make wrong places match too, and they jump by far more than drift.
+LoopClosing.maxDriftRatio: 0.2
 # Radius factor of the fusion of the loop side's points into the corrected
 # keyframes (default 4).
 LoopClosing.fuseRadiusFactor: 4

@@ -148,18 +148,21 @@ void ReadLoopClosingOptions(SettingsReader& reader, LoopClosingOptions* options)
   reader.Read("LoopClosing.verifyCovisibles", &options->verify_covisibles, 0, 1000);
   reader.Read("LoopClosing.ransacIterations", &options->ransac_iterations, 1, kMaxCount);
   reader.Read("LoopClosing.chi2Threshold", &options->chi2_threshold, 1e-6, 1e6);
-  reader.Read("LoopClosing.minSim3Inliers", &options->min_sim3_inliers, 3, kMaxCount);
-  if (options->min_sim3_inliers > options->min_bow_matches) {
-    reader.AddError("LoopClosing.minSim3Inliers", "must be <= LoopClosing.minBowMatches (" +
-                                                      std::to_string(options->min_bow_matches) + ")");
+  reader.Read("LoopClosing.minPnPInliers", &options->min_pnp_inliers, 4, kMaxCount);
+  if (options->min_pnp_inliers > options->min_bow_matches) {
+    reader.AddError("LoopClosing.minPnPInliers", "must be <= LoopClosing.minBowMatches (" +
+                                                     std::to_string(options->min_bow_matches) + ")");
   }
-  reader.Read("LoopClosing.minRefinedInliers", &options->min_refined_inliers, 3, kMaxCount);
+  reader.Read("LoopClosing.minScalePairs", &options->min_scale_pairs, 1, kMaxCount);
   reader.Read("LoopClosing.searchRadiusFactor", &options->search_radius_factor, 1e-3, 1e3);
   reader.Read("LoopClosing.minTotalMatches", &options->min_total_matches, 3, kMaxCount);
-  if (options->min_total_matches < options->min_refined_inliers) {
-    reader.AddError("LoopClosing.minTotalMatches", "must be >= LoopClosing.minRefinedInliers (" +
-                                                       std::to_string(options->min_refined_inliers) + ")");
+  if (options->min_total_matches < options->min_pnp_inliers) {
+    reader.AddError("LoopClosing.minTotalMatches", "must be >= LoopClosing.minPnPInliers (" +
+                                                       std::to_string(options->min_pnp_inliers) + ")");
   }
+  reader.Read("LoopClosing.covisibleChecks", &options->covisible_checks, 0, 1000);
+  reader.Read("LoopClosing.covisibleMinMatches", &options->covisible_min_matches, 1, kMaxCount);
+  reader.Read("LoopClosing.maxDriftRatio", &options->max_drift_ratio, 1e-6, 1e6);
   reader.Read("LoopClosing.fuseRadiusFactor", &options->fuse_radius_factor, 1e-3, 1e3);
   reader.Read("LoopClosing.essentialMinWeight", &options->essential_min_weight, 1, kMaxCount);
   reader.Read("LoopClosing.poseGraphIterations", &options->pose_graph_iterations, 1, 1000);
@@ -215,10 +218,13 @@ std::string DescribeSettings(const Settings& settings) {
   out << "  LoopClosing: enable=" << loop.enable << " minMapKeyFrames=" << loop.min_map_keyframes
       << " minKeyFramesSinceLoop=" << loop.min_keyframes_since_loop
       << " consistentKeyFrames=" << loop.consistent_keyframes << " bowNNRatio=" << loop.bow_nn_ratio
-      << " minBowMatches=" << loop.min_bow_matches << " verifyCovisibles=" << loop.verify_covisibles << " ransacIterations=" << loop.ransac_iterations
-      << " chi2Threshold=" << loop.chi2_threshold << " minSim3Inliers=" << loop.min_sim3_inliers
-      << " minRefinedInliers=" << loop.min_refined_inliers << " searchRadiusFactor=" << loop.search_radius_factor
-      << " minTotalMatches=" << loop.min_total_matches << " fuseRadiusFactor=" << loop.fuse_radius_factor
+      << " minBowMatches=" << loop.min_bow_matches << " verifyCovisibles=" << loop.verify_covisibles
+      << " ransacIterations=" << loop.ransac_iterations << " chi2Threshold=" << loop.chi2_threshold
+      << " minPnPInliers=" << loop.min_pnp_inliers << " minScalePairs=" << loop.min_scale_pairs
+      << " searchRadiusFactor=" << loop.search_radius_factor
+      << " minTotalMatches=" << loop.min_total_matches << " covisibleChecks=" << loop.covisible_checks
+      << " covisibleMinMatches=" << loop.covisible_min_matches << " maxDriftRatio=" << loop.max_drift_ratio
+      << " fuseRadiusFactor=" << loop.fuse_radius_factor
       << " essentialMinWeight=" << loop.essential_min_weight
       << " poseGraphIterations=" << loop.pose_graph_iterations << " globalBA=" << loop.global_ba
       << " globalBAIterations=" << loop.global_ba_iterations << "\n";

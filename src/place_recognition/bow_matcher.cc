@@ -86,17 +86,16 @@ std::vector<BowMatcher::RawMatch> BowMatcher::Match(const FeatureSet& set1, cons
 }
 
 std::vector<BowMatch> BowMatcher::SearchByBoW(const KeyFrame& keyframe, const bow::FeatureVector& keyframe_features,
-                                              const Frame& frame, const bow::FeatureVector& frame_features) const {
+                                              const FeatureSet& features, const bow::FeatureVector& feature_index) const {
   CheckIndexSize(keyframe_features, keyframe.NumFeatures(), "keyframe");
-  CheckIndexSize(frame_features, frame.NumFeatures(), "frame");
+  CheckIndexSize(feature_index, features.NumFeatures(), "image");
   const std::vector<std::shared_ptr<MapPoint>> points = keyframe.GetMapPointMatches();
   std::vector<uint8_t> usable1(points.size(), 0);
   for (size_t i = 0; i < points.size(); ++i) usable1[i] = points[i] && !points[i]->IsBad();
-  const std::vector<uint8_t> usable2(frame.NumFeatures(), 1);
+  const std::vector<uint8_t> usable2(features.NumFeatures(), 1);
 
   std::vector<BowMatch> out;
-  for (const RawMatch& m :
-       Match(keyframe.Features(), keyframe_features, usable1, frame.Features(), frame_features, usable2)) {
+  for (const RawMatch& m : Match(keyframe.Features(), keyframe_features, usable1, features, feature_index, usable2)) {
     out.push_back({m.index1, m.index2, points[m.index1], m.distance});
   }
   return out;

@@ -33,7 +33,14 @@ void LocalMapping::InsertKeyFrame(MappedKeyFrame keyframe) {
   busy_.fetch_add(1);
   if (threaded_) {
     abort_ba_.store(true);
-    if (!queue_.Push(std::move(keyframe))) busy_.fetch_sub(1);
+    {
+      std::lock_guard<std::mutex> lock(pending_mutex_);
+      pending_.push_back(keyframe);
+    }
+    if (!queue_.Push(keyframe)) {
+      busy_.fetch_sub(1);
+      ForgetPending(keyframe.keyframe);
+    }
     return;
   }
   ProcessOne(keyframe);
@@ -52,9 +59,22 @@ void LocalMapping::Run() {
   }
 }
 
-std::unique_lock<std::mutex> LocalMapping::Pause() {
+LocalMapping::PauseGuard LocalMapping::Pause() {
   abort_ba_.store(true);
-  return std::unique_lock<std::mutex>(pause_mutex_);
+  paused_.store(true);
+  return PauseGuard(std::unique_lock<std::mutex>(pause_mutex_), &paused_);
+}
+
+void LocalMapping::ForgetPending(const std::shared_ptr<KeyFrame>& keyframe) {
+  std::lock_guard<std::mutex> lock(pending_mutex_);
+  pending_.erase(std::remove_if(pending_.begin(), pending_.end(),
+                                [&](const MappedKeyFrame& p) { return p.keyframe == keyframe; }),
+                 pending_.end());
+}
+
+std::vector<MappedKeyFrame> LocalMapping::PendingKeyFrames() const {
+  std::lock_guard<std::mutex> lock(pending_mutex_);
+  return pending_;
 }
 
 StageStatistics LocalMapping::Statistics() const {
@@ -67,6 +87,8 @@ void LocalMapping::ProcessOne(const MappedKeyFrame& input) {
   const std::shared_ptr<KeyFrame>& keyframe = input.keyframe;
   StageTimes times;
   std::unique_lock<std::mutex> not_paused(pause_mutex_);
+  // Started: from here on a correction finds it mapped, not pending.
+  if (threaded_) ForgetPending(keyframe);
   Timer total;
   Timer timer;
   abort_ba_.store(false);

@@ -103,8 +103,15 @@ StageTimes LoopClosing::CorrectLoop(Map& map, const std::shared_ptr<KeyFrame>& k
   Timer total;
   Timer timer;
   // The mapper finishes its keyframe and waits; queued keyframes stay queued.
-  std::unique_lock<std::mutex> paused;
-  if (local_mapping_) paused = local_mapping_->Pause();
+  LocalMapping::PauseGuard paused;
+  std::vector<std::shared_ptr<KeyFrame>> pending;  ///< Keyframes Tracking made that the mapper has not started.
+  if (local_mapping_) {
+    paused = local_mapping_->Pause();
+    for (const MappedKeyFrame& entry : local_mapping_->PendingKeyFrames()) {
+      if (entry.keyframe != keyframe && !entry.keyframe->IsBad() && map.HasKeyFrame(entry.keyframe->Id()))
+        pending.push_back(entry.keyframe);
+    }
+  }
 
   keyframe->UpdateConnections(covisibility_min_weight_);
   std::vector<std::shared_ptr<KeyFrame>> neighbourhood = keyframe->GetCovisibles();
@@ -115,19 +122,25 @@ StageTimes LoopClosing::CorrectLoop(Map& map, const std::shared_ptr<KeyFrame>& k
     for (const std::shared_ptr<KeyFrame>& other : member->GetCovisibles()) before.insert(other->Id());
   }
 
-  // Propagate the loop's Sim(3) over the neighbourhood through the relative
-  // poses the map has there, and move the points with their observer.
+  // Propagate the loop's Sim(3) over the neighbourhood (and the pending
+  // keyframes, newer than the keyframe) through the relative poses the map
+  // has there, and move the points with their observer. Tracking sees the
+  // move as one step (it tracks under UpdateMutex) and follows it.
+  std::vector<std::shared_ptr<KeyFrame>> moved = neighbourhood;
+  for (const std::shared_ptr<KeyFrame>& newer : pending) {
+    if (std::find(moved.begin(), moved.end(), newer) == moved.end()) moved.push_back(newer);
+  }
   std::unordered_map<KeyFrameId, Corrected> corrected;
   std::unordered_map<MapPointId, KeyFrameId> moved_by;
   {
     std::lock_guard<std::mutex> lock(map.UpdateMutex());
     const SE3 T_w_c = keyframe->T_w_c();
-    for (const std::shared_ptr<KeyFrame>& member : neighbourhood) {
+    for (const std::shared_ptr<KeyFrame>& member : moved) {
       const SE3 T_i_w = member->T_c_w();
       const Sim3 after = member == keyframe ? loop.S_c_w : Sim3(T_i_w * T_w_c) * loop.S_c_w;
       corrected[member->Id()] = {Sim3(T_i_w), after};
     }
-    for (const std::shared_ptr<KeyFrame>& member : neighbourhood) {
+    for (const std::shared_ptr<KeyFrame>& member : moved) {
       const Corrected& c = corrected[member->Id()];
       const Sim3 S_new_old = c.after.inverse() * c.before;
       for (const std::shared_ptr<MapPoint>& point : member->GetMapPoints()) {
@@ -136,6 +149,7 @@ StageTimes LoopClosing::CorrectLoop(Map& map, const std::shared_ptr<KeyFrame>& k
       }
       member->SetPose(c.after.ToSE3());
     }
+    map.InformBigChange();
   }
 
   // Loop fusion: the current keyframe takes the loop side's points it
@@ -175,10 +189,18 @@ StageTimes LoopClosing::CorrectLoop(Map& map, const std::shared_ptr<KeyFrame>& k
   const EssentialGraph graph = BuildEssentialGraph(map, loop.loop, corrected, loop_links, options_.essential_min_weight);
   PoseGraphOptions graph_options;
   graph_options.max_iterations = options_.pose_graph_iterations;
-  const PoseGraphResult result = OptimizePoseGraph(graph.nodes, graph.edges, graph_options);
+  PoseGraphResult result = OptimizePoseGraph(graph.nodes, graph.edges, graph_options);
   {
     std::unordered_map<KeyFrameId, size_t> index;
     for (size_t k = 0; k < graph.keyframes.size(); ++k) index.emplace(graph.keyframes[k]->Id(), k);
+    // Pending keyframes have no edges yet: they keep their pose relative to the keyframe.
+    const auto current = index.find(keyframe->Id());
+    for (const std::shared_ptr<KeyFrame>& newer : pending) {
+      const auto it = index.find(newer->Id());
+      if (it == index.end() || current == index.end()) continue;
+      result.S_c_w[it->second] = graph.nodes[it->second].S_c_w * graph.nodes[current->second].S_c_w.inverse() *
+                                 result.S_c_w[current->second];
+    }
     std::lock_guard<std::mutex> lock(map.UpdateMutex());
     for (const std::shared_ptr<MapPoint>& point : map.GetAllMapPoints()) {
       if (point->IsBad()) continue;

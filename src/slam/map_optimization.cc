@@ -106,36 +106,61 @@ MapBAStats BundleAdjustMap(Map& map, const std::vector<std::shared_ptr<KeyFrame>
   return stats;
 }
 
-int OptimizeFramePose(Frame& frame, const PoseOptimizationOptions& options, const RotationPrior& prior) {
+namespace {
+
+/// Motion-only BA of `image` (a Frame or KeyFrame: keypoints, pyramid,
+/// intrinsics) from *T_c_w on the points point_of(i) gives; clear(i) drops a
+/// bad, behind-camera or outlier match. Returns the inliers (0: too few to try).
+template <typename Image, typename PointOf, typename Clear>
+int OptimizePoseOnMatches(const Image& image, SE3* T_c_w, PointOf point_of, Clear clear,
+                          const PoseOptimizationOptions& options, const RotationPrior& prior) {
   PoseOptimizationProblem problem;
-  problem.intrinsics = frame.Intrinsics();
-  problem.T_c_w = frame.T_c_w();
+  problem.intrinsics = image.Intrinsics();
+  problem.T_c_w = *T_c_w;
   problem.rotation_prior = prior;
   std::vector<size_t> indices;
-  for (size_t i = 0; i < frame.NumFeatures(); ++i) {
-    const std::shared_ptr<MapPoint>& point = frame.GetMapPoint(i);
+  for (size_t i = 0; i < image.NumFeatures(); ++i) {
+    const std::shared_ptr<MapPoint> point = point_of(i);
     if (!point) continue;
     if (point->IsBad()) {
-      frame.ClearMapPoint(i);
+      clear(i);
       continue;
     }
     const Vec3 p_w = point->Position();
     if (!((problem.T_c_w * p_w).z() > options.min_depth)) {
-      frame.ClearMapPoint(i);
+      clear(i);
       continue;
     }
-    const cv::KeyPoint& kp = frame.UndistortedKeypoint(i);
-    problem.observations.push_back({Vec2(kp.pt.x, kp.pt.y), frame.Pyramid().InvSigma2(kp.octave), p_w});
+    const cv::KeyPoint& kp = image.UndistortedKeypoint(i);
+    problem.observations.push_back({Vec2(kp.pt.x, kp.pt.y), image.Pyramid().InvSigma2(kp.octave), p_w});
     indices.push_back(i);
   }
   if (static_cast<int>(indices.size()) < options.min_inliers) return 0;
   const PoseOptimizationResult result = PoseOptimization(problem, options);
   if (!result.success) return result.num_inliers;
-  frame.SetPose(result.T_c_w);
+  *T_c_w = result.T_c_w;
   for (size_t k = 0; k < indices.size(); ++k) {
-    if (!result.inliers[k]) frame.ClearMapPoint(indices[k]);
+    if (!result.inliers[k]) clear(indices[k]);
   }
   return result.num_inliers;
+}
+
+}  // namespace
+
+int OptimizeFramePose(Frame& frame, const PoseOptimizationOptions& options, const RotationPrior& prior) {
+  SE3 T_c_w = frame.T_c_w();
+  const int inliers = OptimizePoseOnMatches(
+      frame, &T_c_w, [&](size_t i) { return frame.GetMapPoint(i); }, [&](size_t i) { frame.ClearMapPoint(i); },
+      options, prior);
+  if (inliers >= options.min_inliers) frame.SetPose(T_c_w);
+  return inliers;
+}
+
+int OptimizeKeyFramePose(const KeyFrame& keyframe, SE3* T_c_w, std::vector<std::shared_ptr<MapPoint>>* matches,
+                         const PoseOptimizationOptions& options) {
+  return OptimizePoseOnMatches(
+      keyframe, T_c_w, [&](size_t i) { return (*matches)[i]; }, [&](size_t i) { (*matches)[i] = nullptr; }, options,
+      RotationPrior{});
 }
 
 }  // namespace fwslam

@@ -37,4 +37,10 @@ MapBAStats BundleAdjustMap(Map& map, const std::vector<std::shared_ptr<KeyFrame>
 /// few matches to try).
 int OptimizeFramePose(Frame& frame, const PoseOptimizationOptions& options, const RotationPrior& prior = {});
 
+/// The same for a keyframe seen from *T_c_w (e.g. placed in a loop's old
+/// world), on `matches` (one entry per keypoint, null = none) instead of its
+/// own points: outliers are set to null and *T_c_w is updated on success.
+int OptimizeKeyFramePose(const KeyFrame& keyframe, SE3* T_c_w, std::vector<std::shared_ptr<MapPoint>>* matches,
+                         const PoseOptimizationOptions& options);
+
 }  // namespace fwslam

@@ -82,12 +82,15 @@ void LoopClosingOptions::Check() const {
   Require(min_bow_matches >= 3, "LoopClosing.min_bow_matches must be >= 3");
   Require(ransac_iterations > 0, "LoopClosing.ransac_iterations must be > 0");
   Require(chi2_threshold > 0, "LoopClosing.chi2_threshold must be > 0");
-  Require(min_sim3_inliers >= 3 && min_sim3_inliers <= min_bow_matches,
-          "LoopClosing.min_sim3_inliers must be in [3, LoopClosing.min_bow_matches]");
-  Require(min_refined_inliers >= 3, "LoopClosing.min_refined_inliers must be >= 3");
+  Require(min_pnp_inliers >= 4 && min_pnp_inliers <= min_bow_matches,
+          "LoopClosing.min_pnp_inliers must be in [4, LoopClosing.min_bow_matches]");
+  Require(min_scale_pairs >= 1, "LoopClosing.min_scale_pairs must be >= 1");
+  Require(covisible_checks >= 0, "LoopClosing.covisible_checks must be >= 0");
+  Require(covisible_min_matches >= 1, "LoopClosing.covisible_min_matches must be >= 1");
+  Require(max_drift_ratio > 0, "LoopClosing.max_drift_ratio must be > 0");
   Require(search_radius_factor > 0, "LoopClosing.search_radius_factor must be > 0");
-  Require(min_total_matches >= min_refined_inliers,
-          "LoopClosing.min_total_matches must be >= LoopClosing.min_refined_inliers");
+  Require(min_total_matches >= min_pnp_inliers,
+          "LoopClosing.min_total_matches must be >= LoopClosing.min_pnp_inliers");
   Require(fuse_radius_factor > 0, "LoopClosing.fuse_radius_factor must be > 0");
   Require(essential_min_weight > 0, "LoopClosing.essential_min_weight must be > 0");
   Require(pose_graph_iterations > 0, "LoopClosing.pose_graph_iterations must be > 0");

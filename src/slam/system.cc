@@ -41,8 +41,7 @@ System::System(const std::string& vocabulary_path, const SystemSettings& setting
   const bool threaded = !settings_.system.deterministic;
   atlas_ = std::make_shared<Atlas>();
   loop_closing_ = std::make_unique<LoopClosing>(threaded, settings_.mapping.queue_capacity, settings_.loop_closing,
-                                                database_, settings_.mapping.covisibility_min_weight,
-                                                static_cast<std::uint64_t>(settings_.system.seed));
+                                                database_, settings_.mapping.covisibility_min_weight);
   LocalMappingOptions mapping = settings_.mapping;
   if (settings_.system.deterministic) mapping.ceres_threads = 1;
   local_mapping_ = std::make_unique<LocalMapping>(mapping, threaded, *loop_closing_, database_);

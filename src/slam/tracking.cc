@@ -87,6 +87,14 @@ TrackedFrame Tracking::Track(PreprocessedFrame input) {
   if (input.diagnostics.flapping.flapping) result.flapping_hz = input.diagnostics.flapping.frequency_hz;
   timer.Restart();
 
+  // Threaded: a loop correction or a BA write-back never lands in the middle
+  // of a tracked frame, whose pose would then mix moved and unmoved points
+  // (and whose offset to its reference keyframe would be wrong). Deterministic
+  // mode maps inside CreateNewKeyFrame in this thread, and initialization
+  // takes the lock itself: no lock there.
+  std::unique_lock<std::mutex> snapshot;
+  if (!settings_.system.deterministic && state_ != TrackingState::kNotInitialized && state_ != TrackingState::kLost)
+    snapshot = std::unique_lock<std::mutex>(atlas_->ActiveMap()->UpdateMutex());
   if (last_frame_) FollowMapCorrection(*last_frame_, last_frame_reference_, last_frame_T_c_ref_);
   bool tracked = false;
   bool initialized_now = false;

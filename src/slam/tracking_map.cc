@@ -172,6 +172,9 @@ bool Tracking::NeedNewKeyFrame(const Frame& frame) const {
   const std::shared_ptr<Map> map = atlas_->ActiveMap();
   const int min_observations = map->NumKeyFrames() <= 2 ? 2 : 3;
   const int reference_points = reference_keyframe_->TrackedMapPoints(min_observations);
+  // A keyframe made during a loop correction would be mapped with its
+  // pre-correction pose among corrected neighbours.
+  if (local_mapping_.IsPaused()) return false;
   const bool idle = local_mapping_.IsIdle();
   const bool interval_elapsed = frame.Timestamp() - last_keyframe_time_ >= options.max_keyframe_interval_s;
   const bool weak =

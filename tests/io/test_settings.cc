@@ -151,10 +151,13 @@ TEST(Settings, LoopClosingSectionEveryField) {
   EXPECT_EQ(l.min_bow_matches, 25);
   EXPECT_EQ(l.ransac_iterations, 200);
   EXPECT_EQ(l.chi2_threshold, 7.5);
-  EXPECT_EQ(l.min_sim3_inliers, 18);
-  EXPECT_EQ(l.min_refined_inliers, 22);
+  EXPECT_EQ(l.min_pnp_inliers, 12);
+  EXPECT_EQ(l.min_scale_pairs, 18);
   EXPECT_EQ(l.search_radius_factor, 8.0);
   EXPECT_EQ(l.min_total_matches, 45);
+  EXPECT_EQ(l.covisible_checks, 4);
+  EXPECT_EQ(l.covisible_min_matches, 25);
+  EXPECT_EQ(l.max_drift_ratio, 0.15);
   EXPECT_EQ(l.fuse_radius_factor, 3.0);
   EXPECT_EQ(l.essential_min_weight, 90);
   EXPECT_EQ(l.pose_graph_iterations, 15);
@@ -167,7 +170,8 @@ TEST(Settings, LoopClosingBadValuesNameTheirKeys) {
   const std::string path = WriteTemp("bad_loop.yaml", kMinimalCamera +
                                                           "LoopClosing.bowNNRatio: 0\n"
                                                           "LoopClosing.minBowMatches: 10\n"
-                                                          "LoopClosing.minSim3Inliers: 15\n"
+                                                          "LoopClosing.minPnPInliers: 15\n"
+                                                          "LoopClosing.maxDriftRatio: 0\n"
                                                           "LoopClosing.minMapKeyFrames: 1\n");
   try {
     LoadSettings(path);
@@ -175,7 +179,8 @@ TEST(Settings, LoopClosingBadValuesNameTheirKeys) {
   } catch (const Error& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("key 'LoopClosing.bowNNRatio'"), std::string::npos) << what;
-    EXPECT_NE(what.find("key 'LoopClosing.minSim3Inliers'"), std::string::npos) << what;
+    EXPECT_NE(what.find("key 'LoopClosing.minPnPInliers'"), std::string::npos) << what;
+    EXPECT_NE(what.find("key 'LoopClosing.maxDriftRatio'"), std::string::npos) << what;
     EXPECT_NE(what.find("key 'LoopClosing.minMapKeyFrames'"), std::string::npos) << what;
     EXPECT_EQ(what.find('\n'), std::string::npos) << what;
   }

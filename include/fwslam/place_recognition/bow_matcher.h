@@ -69,7 +69,13 @@ class BowMatcher {
   /// Keypoints the frame already associates are candidates too: the caller
   /// decides what to overwrite. Sorted by frame_index.
   std::vector<BowMatch> SearchByBoW(const KeyFrame& keyframe, const bow::FeatureVector& keyframe_features,
-                                    const Frame& frame, const bow::FeatureVector& frame_features) const;
+                                    const Frame& frame, const bow::FeatureVector& frame_features) const {
+    return SearchByBoW(keyframe, keyframe_features, frame.Features(), frame_features);
+  }
+  /// The same against any image's features (every keypoint a candidate), e.g.
+  /// another keyframe's in loop closing, where keypoints without a point count.
+  std::vector<BowMatch> SearchByBoW(const KeyFrame& keyframe, const bow::FeatureVector& keyframe_features,
+                                    const FeatureSet& features, const bow::FeatureVector& feature_index) const;
 
   /// Loop closing: map points of keyframe 1 to map points of keyframe 2
   /// (keypoints without a point, or a bad one, are skipped on both sides).

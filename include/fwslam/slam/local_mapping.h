@@ -51,12 +51,46 @@ class LocalMapping {
   bool IsIdle() const { return busy_.load() == 0; }
   /// Asks a running local BA to stop early (a new keyframe is coming).
   void InterruptBA() { abort_ba_.store(true); }
+  /// Keeps the mapper paused while it lives (move-only).
+  class PauseGuard {
+   public:
+    PauseGuard() = default;
+    PauseGuard(std::unique_lock<std::mutex> lock, std::atomic<bool>* paused)
+        : lock_(std::move(lock)), paused_(paused) {}
+    PauseGuard(PauseGuard&& other) noexcept : lock_(std::move(other.lock_)), paused_(other.paused_) {
+      other.paused_ = nullptr;
+    }
+    PauseGuard& operator=(PauseGuard&& other) noexcept {
+      Release();
+      lock_ = std::move(other.lock_);
+      paused_ = other.paused_;
+      other.paused_ = nullptr;
+      return *this;
+    }
+    ~PauseGuard() { Release(); }
+
+   private:
+    void Release() {
+      if (paused_) paused_->store(false);
+      paused_ = nullptr;
+      if (lock_.owns_lock()) lock_.unlock();
+    }
+    std::unique_lock<std::mutex> lock_;
+    std::atomic<bool>* paused_ = nullptr;
+  };
   /// LoopClosing's correction: asks a running local BA to stop, blocks until
   /// the keyframe in processing (if any) is done and keeps the mapper from
-  /// starting another while the returned lock is held. Queued keyframes wait.
-  /// The hand-off to LoopClosing is outside the paused section, so the loop
-  /// thread (or, deterministic, the same thread) can always take it.
-  std::unique_lock<std::mutex> Pause();
+  /// starting another while the guard lives. Queued keyframes wait (see
+  /// PendingKeyFrames). The hand-off to LoopClosing is outside the paused
+  /// section, so the loop thread (or, deterministic, the same thread) can
+  /// always take it.
+  PauseGuard Pause();
+  /// True from Pause() until its guard is released: Tracking inserts no
+  /// keyframe then (it would be mapped with a pose from before the correction).
+  bool IsPaused() const { return paused_.load(); }
+  /// Keyframes inserted but not yet started: while paused, the ones a
+  /// correction must carry along with the keyframes it moves.
+  std::vector<MappedKeyFrame> PendingKeyFrames() const;
   /// Stops the queue, processes what is queued, joins the thread. Idempotent.
   void Shutdown();
 
@@ -71,6 +105,7 @@ class LocalMapping {
   };
 
   void Run();
+  void ForgetPending(const std::shared_ptr<KeyFrame>& keyframe);
   void ProcessNewKeyFrame(Map& map, const std::shared_ptr<KeyFrame>& keyframe);
   void MapPointCulling(Map& map);
   void CreateNewMapPoints(Map& map, const std::shared_ptr<KeyFrame>& keyframe);
@@ -89,7 +124,10 @@ class LocalMapping {
   std::atomic<bool> abort_ba_{false};
   std::atomic<size_t> processed_{0};
   std::deque<RecentPoint> recent_points_;  ///< Only touched by the mapping thread.
-  std::mutex pause_mutex_;  ///< Held by ProcessOne's mapping steps and by Pause()'s caller.
+  std::mutex pause_mutex_;  ///< Held by ProcessOne's mapping steps and by a PauseGuard.
+  std::atomic<bool> paused_{false};
+  mutable std::mutex pending_mutex_;
+  std::vector<MappedKeyFrame> pending_;  ///< Guarded by pending_mutex_ (threaded mode only).
 
   mutable std::mutex stats_mutex_;
   StageStatistics stats_;  ///< Guarded by stats_mutex_.

@@ -3,15 +3,18 @@
 // LocalMapping hands over
 //  1. detection (loop_closing.cc): place candidates from the KeyFrameDatabase
 //     (not covisible with the keyframe, scoring at least as well as its
-//     weakest covisible) whose covisibility group is found again by
-//     `consistent_keyframes` consecutive keyframes;
-//  2. verification: keyframe-keyframe BoW matches, a RANSAC Sim(3) of their
-//     map points (geometry/sim3_solver.h), its Ceres refinement on the
-//     reprojections, then guided matching of the candidate's neighbourhood
-//     under the Sim(3); enough matches accept the loop;
+//     weakest covisible), each with the number of consecutive earlier
+//     keyframes that found its covisibility group;
+//  2. verification (loop_verification.cc): the keyframe's keypoints matched
+//     by BoW to the loop side's points, a PnP pose, guided matching, then a
+//     RANSAC Sim(3) of the points both maps have and its Ceres refinement;
+//     the loop must move the keyframe by no more than drift can explain
+//     (max_drift_ratio) and be confirmed consistent_keyframes - 1 times, by
+//     earlier keyframes or by the keyframe's covisibles seeing it too;
 //  3. correction (loop_correction.cc), with LocalMapping paused: the
 //     keyframe's covisible neighbourhood and its points are moved by the
-//     Sim(3), the loop side's points fused into them, the connections
+//     Sim(3) (keyframes Tracking made that the mapper has not started move
+//     with them), the loop side's points fused into them, the connections
 //     refreshed and a loop edge added; the essential graph (spanning tree,
 //     strong covisibility, loop edges) is optimized over Sim(3) poses with
 //     the loop keyframe fixed, every point follows its reference keyframe,
@@ -62,10 +65,9 @@ class LoopClosing {
   /// ProcessOne in the caller's thread (deterministic mode). Without a
   /// database (no vocabulary) or with options.enable off it only counts.
   /// `covisibility_min_weight` is LocalMapping's (connections are refreshed
-  /// the same way); `seed` seeds the Sim(3) RANSAC.
+  /// the same way). Its only RANSAC (cv::solvePnPRansac) is deterministic.
   LoopClosing(bool threaded, size_t queue_capacity, const LoopClosingOptions& options = {},
-              std::shared_ptr<KeyFrameDatabase> database = nullptr, int covisibility_min_weight = 15,
-              std::uint64_t seed = 0);
+              std::shared_ptr<KeyFrameDatabase> database = nullptr, int covisibility_min_weight = 15);
   ~LoopClosing();
   LoopClosing(const LoopClosing&) = delete;
   LoopClosing& operator=(const LoopClosing&) = delete;
@@ -92,6 +94,11 @@ class LoopClosing {
     std::unordered_set<KeyFrameId> members;
     int consistency = 0;  ///< Consecutive keyframes that found it again after the first.
   };
+  /// A place candidate and the consecutive earlier keyframes that found its group.
+  struct Candidate {
+    std::shared_ptr<KeyFrame> keyframe;
+    int consistency = 0;
+  };
   struct Verified {
     std::shared_ptr<KeyFrame> loop;
     Sim3 S_c_w;  ///< The current keyframe in the loop side's world.
@@ -103,25 +110,28 @@ class LoopClosing {
   };
 
   void Run();
-  /// Step 1: candidates whose group is consistent enough.
-  std::vector<std::shared_ptr<KeyFrame>> DetectLoop(const Map& map, const std::shared_ptr<KeyFrame>& keyframe);
-  /// Step 2 on one candidate.
+  /// Step 1: the place candidates, most consistent first.
+  std::vector<Candidate> DetectLoop(const Map& map, const std::shared_ptr<KeyFrame>& keyframe);
+  /// Step 2 on one candidate (loop_verification.cc): the geometry.
   bool Verify(const std::shared_ptr<KeyFrame>& keyframe, const std::shared_ptr<KeyFrame>& candidate,
               Verified* out);
+  /// Whether the correction's jump of the keyframe's camera centre fits the
+  /// drift the path since the loop keyframe can have (max_drift_ratio).
+  bool IsPlausibleDrift(const Map& map, const KeyFrame& keyframe, const Verified& loop) const;
+  /// Covisibles of `keyframe` that see the loop side where the Sim(3) puts it.
+  int CountCovisibleSupport(const KeyFrame& keyframe, const Verified& loop) const;
   /// Step 3 (loop_correction.cc); returns the times of its stages.
   StageTimes CorrectLoop(Map& map, const std::shared_ptr<KeyFrame>& keyframe, const Verified& loop);
 
   const LoopClosingOptions options_;
   const std::shared_ptr<KeyFrameDatabase> database_;  ///< Thread-safe on its own (its mutex_).
   const int covisibility_min_weight_;
-  const std::uint64_t seed_;
   ORBmatcher matcher_;
   LocalMapping* local_mapping_ = nullptr;
 
   std::vector<Group> groups_;          ///< Consistency groups of the previous keyframe.
   MapId groups_map_;                   ///< The map groups_ belong to.
   int keyframes_since_loop_ = 0;
-  std::uint64_t ransac_calls_ = 0;     ///< Varies the RANSAC seed call to call, repeatably.
 
   mutable std::mutex stats_mutex_;
   StageStatistics stats_;             ///< Guarded by stats_mutex_.

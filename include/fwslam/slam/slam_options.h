@@ -135,27 +135,53 @@ struct LoopClosingOptions {
   /// flights here insert keyframes sparsely, so 3 in all by default: 2 let a
   /// threaded run of the 460 m circle accept a second, wrong loop, 35 m ATE).
   int consistent_keyframes = 3;
-  /// Keyframe-keyframe BoW matching: ratio (ORB-SLAM: 0.75) and the matches a
-  /// candidate needs before its Sim(3) is estimated (ORB-SLAM: 20), counted
-  /// over the candidate and its best `verify_covisibles` covisibles
-  /// (ORB-SLAM3 matches a candidate's covisibles too). Off by default: their
-  /// points enter at their projection into the candidate, a weaker check, and
-  /// with 5 the run above accepted the wrong loop.
-  int verify_covisibles = 0;
+  /// Keyframe-to-map BoW matching: every keypoint of the keyframe against the
+  /// points of the candidate and of its best `verify_covisibles` covisibles
+  /// (ORB-SLAM3 matches a candidate's covisibles too), with this ratio
+  /// (ORB-SLAM: 0.75); a candidate needs `min_bow_matches` such 2D-3D matches
+  /// before a pose is estimated from them (ORB-SLAM: 20 point-to-point; true
+  /// loops on the rendered circles give 50-150 of these, failing candidates
+  /// 20-35, each costing a full PnP RANSAC).
+  int verify_covisibles = 5;
   double bow_nn_ratio = 0.75;
-  int min_bow_matches = 20;
-  /// Sim(3) RANSAC: samples, inlier bound (chi-square 2 dof 99 %, per keyframe)
-  /// and inliers to keep a candidate (ORB-SLAM: 300, 9.21, 20).
-  int ransac_iterations = 300;
+  int min_bow_matches = 30;
+  /// The loop pose by EPnP in RANSAC: samples, the inlier bound (its square
+  /// root is the level-0 pixel bound; chi-square 2 dof 99 %: 9.21) and the
+  /// inliers to keep a candidate. FW-ORB-SLAM's: the pose comes first because
+  /// most keypoints of a loop keyframe have no point yet, so 2D-3D matches are
+  /// several times more than the point-to-point ones a Sim(3) RANSAC needs.
+  /// 100 samples find a 4-point all-inlier sample at 45 % inliers with 98 %
+  /// probability (true loops have 55-65 %); a failing candidate runs all of
+  /// them (~0.1 ms each).
+  int ransac_iterations = 100;
   double chi2_threshold = 9.21;
-  int min_sim3_inliers = 20;
-  /// Inliers the Ceres refinement must keep (ORB-SLAM: 20).
-  int min_refined_inliers = 20;
-  /// Guided matching of the loop side's points into the keyframe under the
-  /// Sim(3): radius factor (x the level's scale, level-0 px; ORB-SLAM: 10) and
-  /// matches to accept the loop (ORB-SLAM: 40).
+  int min_pnp_inliers = 15;
+  /// Guided matching of the candidate's neighbourhood under that pose: radius
+  /// factor (x the level's scale, level-0 px; ORB-SLAM: 10) and the inliers
+  /// the motion-only BA must keep to accept the loop (ORB-SLAM: 40 matches).
   double search_radius_factor = 10.0;
   int min_total_matches = 40;
+  /// The scale (the loop's drift) is the median ratio of a point's depth in
+  /// the keyframe's camera, current map over loop side, over the verified
+  /// matches whose keypoint has a point of its own; at least this many.
+  /// (Refining a Sim(3) on those pairs instead weighs the current side's young
+  /// points as much as the old map: 0.151 vs 0.118 m ATE on the test circle,
+  /// 0.12 vs 0.07 m on the 460 m circle.)
+  int min_scale_pairs = 20;
+  /// Consistency from the keyframe's own neighbourhood (ORB-SLAM3 checks the
+  /// current keyframe's covisibles too): when fewer than consistent_keyframes
+  /// - 1 earlier keyframes found the candidate, each of the keyframe's best
+  /// `covisible_checks` covisibles that, placed by the Sim(3), matches at
+  /// least `covisible_min_matches` loop-side points counts as one more.
+  int covisible_checks = 3;
+  int covisible_min_matches = 30;
+  /// Plausibility (FW-ORB-SLAM's; rendered and real outdoor scenes repeat
+  /// their textures, so a wrong place can match as well as the right one): the
+  /// loop may move the keyframe's camera centre by at most this fraction of
+  /// the path the keyframes travelled since the loop keyframe. Drift over a
+  /// loop is a few percent of it; wrong loops seen on the 460 m circle jumped
+  /// by 50-90 % (a loop 4 s back placed the keyframe where it was 4 s ago).
+  double max_drift_ratio = 0.2;
   /// Fusion of the loop side's points into the corrected neighbourhood, radius factor (ORB-SLAM: 4).
   double fuse_radius_factor = 4.0;
   /// Covisibility edges of at least this weight enter the essential graph (ORB-SLAM: 100).

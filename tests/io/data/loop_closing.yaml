@@ -16,10 +16,13 @@ LoopClosing.minBowMatches: 25
 LoopClosing.verifyCovisibles: 3
 LoopClosing.ransacIterations: 200
 LoopClosing.chi2Threshold: 7.5
-LoopClosing.minSim3Inliers: 18
-LoopClosing.minRefinedInliers: 22
+LoopClosing.minPnPInliers: 12
+LoopClosing.minScalePairs: 18
 LoopClosing.searchRadiusFactor: 8
 LoopClosing.minTotalMatches: 45
+LoopClosing.covisibleChecks: 4
+LoopClosing.covisibleMinMatches: 25
+LoopClosing.maxDriftRatio: 0.15
 LoopClosing.fuseRadiusFactor: 3
 LoopClosing.essentialMinWeight: 90
 LoopClosing.poseGraphIterations: 15
