@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <optional>
 
+#include "fwslam/core/thread_name.h"
 
 namespace fwslam {
 
@@ -36,6 +37,7 @@ void LoopClosing::Shutdown() {
 }
 
 void LoopClosing::Run() {
+  NameCurrentThread("fw_loop");
   while (std::optional<MappedKeyFrame> keyframe = queue_.Pop()) ProcessOne(*keyframe);
 }
 
