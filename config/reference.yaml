@@ -170,8 +170,8 @@ LoopClosing.fuseRadiusFactor: 4
 # essential graph (default 100); LM iterations of the pose graph (default 20).
 LoopClosing.essentialMinWeight: 100
 LoopClosing.poseGraphIterations: 20
-# Full bundle adjustment after the pose graph, with mapping paused (0/1;
-# default 0), and its LM iterations (default 10).
+# Full bundle adjustment after the pose graph, in the loop thread while
+# mapping goes on (0/1; default 0), and its LM iterations (default 10).
 LoopClosing.globalBA: 0
 LoopClosing.globalBAIterations: 10
 

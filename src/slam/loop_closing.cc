@@ -96,7 +96,8 @@ void LoopClosing::ProcessOne(const MappedKeyFrame& input) {
   times.Add("verify", timer.ElapsedMs());
   if (found) {
     timer.Restart();
-    const StageTimes correction = CorrectLoop(*input.map, keyframe, verified);
+    StageTimes correction = CorrectLoop(*input.map, keyframe, verified);
+    if (options_.global_ba) correction.Add("global_ba", GlobalBundleAdjustment(*input.map));
     verified.loop->SetProtected(false);
     times.Add("correct", timer.ElapsedMs());
     groups_.clear();  // The map moved: old groups are no evidence for the next keyframes.

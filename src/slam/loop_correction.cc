@@ -225,17 +225,65 @@ StageTimes LoopClosing::CorrectLoop(Map& map, const std::shared_ptr<KeyFrame>& k
   }
   times.Add("pose_graph", timer.ElapsedMs());
 
-  if (options_.global_ba) {
-    timer.Restart();
-    BundleAdjustmentOptions ba;
-    ba.max_iterations = options_.global_ba_iterations;
-    ba.refine_iterations = 0;
-    BundleAdjustMap(map, map.GetAllKeyFrames(), ba);
-    times.Add("global_ba", timer.ElapsedMs());
-  }
   map.InformBigChange();
   times.Add("total", total.ElapsedMs());
   return times;
+}
+
+double LoopClosing::GlobalBundleAdjustment(Map& map) {
+  Timer timer;
+  // What the BA starts from; the mapper keeps mapping (and Tracking making
+  // keyframes) while it solves.
+  const std::vector<std::shared_ptr<KeyFrame>> keyframes = map.GetAllKeyFrames();
+  std::unordered_map<KeyFrameId, SE3> before;
+  std::shared_ptr<KeyFrame> newest;
+  for (const std::shared_ptr<KeyFrame>& keyframe : keyframes) {
+    if (keyframe->IsBad()) continue;
+    before.emplace(keyframe->Id(), keyframe->T_c_w());
+    if (!newest || keyframe->Id() > newest->Id()) newest = keyframe;
+  }
+  if (!newest) return 0.0;
+  std::unordered_set<MapPointId> adjusted;
+  for (const std::shared_ptr<MapPoint>& point : map.GetAllMapPoints()) adjusted.insert(point->Id());
+  BundleAdjustmentOptions ba;
+  ba.max_iterations = options_.global_ba_iterations;
+  ba.refine_iterations = 0;
+  BundleAdjustMap(map, keyframes, ba);
+
+  // Keyframes made meanwhile keep their pose relative to their nearest
+  // adjusted ancestor in the spanning tree (not yet mapped: to the newest
+  // adjusted keyframe); points made meanwhile follow their reference keyframe.
+  LocalMapping::PauseGuard paused;
+  if (local_mapping_) paused = local_mapping_->Pause();
+  std::vector<std::shared_ptr<MapPoint>> moved_points;
+  {
+    std::lock_guard<std::mutex> lock(map.UpdateMutex());
+    std::unordered_map<KeyFrameId, Corrected> corrected;
+    for (const std::shared_ptr<KeyFrame>& keyframe : map.GetAllKeyFrames()) {
+      if (keyframe->IsBad() || before.count(keyframe->Id()) > 0) continue;
+      std::shared_ptr<KeyFrame> anchor = keyframe->GetParent();
+      while (anchor && before.count(anchor->Id()) == 0) anchor = anchor->GetParent();
+      if (!anchor) anchor = newest;
+      const SE3 T_old = keyframe->T_c_w();
+      const SE3 T_new = T_old * before.at(anchor->Id()).inverse() * anchor->T_c_w();
+      corrected[keyframe->Id()] = {Sim3(T_old), Sim3(T_new)};
+    }
+    for (const std::shared_ptr<MapPoint>& point : map.GetAllMapPoints()) {
+      if (point->IsBad() || adjusted.count(point->Id()) > 0) continue;
+      const std::shared_ptr<KeyFrame> reference = point->ReferenceKeyFrame();
+      const auto it = reference ? corrected.find(reference->Id()) : corrected.end();
+      if (it == corrected.end()) continue;
+      point->SetPosition(it->second.after.inverse() * (it->second.before * point->Position()));
+      moved_points.push_back(point);
+    }
+    for (const std::shared_ptr<KeyFrame>& keyframe : map.GetAllKeyFrames()) {
+      const auto it = corrected.find(keyframe->Id());
+      if (it != corrected.end()) keyframe->SetPose(it->second.after.ToSE3());
+    }
+    map.InformBigChange();
+  }
+  for (const std::shared_ptr<MapPoint>& point : moved_points) point->UpdateNormalAndDepth();
+  return timer.ElapsedMs();
 }
 
 }  // namespace fwslam

@@ -122,6 +122,10 @@ class LoopClosing {
   int CountCovisibleSupport(const KeyFrame& keyframe, const Verified& loop) const;
   /// Step 3 (loop_correction.cc); returns the times of its stages.
   StageTimes CorrectLoop(Map& map, const std::shared_ptr<KeyFrame>& keyframe, const Verified& loop);
+  /// Optional step 4 (loop_correction.cc): a full BA of the corrected map
+  /// while mapping goes on, then, with mapping paused, the keyframes and
+  /// points made meanwhile follow their anchors. Returns its time, ms.
+  double GlobalBundleAdjustment(Map& map);
 
   const LoopClosingOptions options_;
   const std::shared_ptr<KeyFrameDatabase> database_;  ///< Thread-safe on its own (its mutex_).

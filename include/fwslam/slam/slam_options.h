@@ -188,9 +188,10 @@ struct LoopClosingOptions {
   int essential_min_weight = 100;
   int pose_graph_iterations = 20;  ///< LM iterations of the pose graph (ORB-SLAM: 20).
   /// Full bundle adjustment of the map after the pose graph, in the loop
-  /// thread with mapping paused (not abortable: the mapper waits for it).
-  /// Off by default: on the 240 m test circle it took the ATE from 0.130 to
-  /// 0.110 m but cost 756 ms, during which no keyframe is mapped.
+  /// thread while mapping goes on (what was made meanwhile then follows it).
+  /// Off by default: ~1 s of a second core for no clear gain so far (test
+  /// circle 0.118 -> 0.113 m; 460 m circle 0.037 / 0.078 / 0.097 m against
+  /// 0.070-0.110 m without).
   bool global_ba = false;
   int global_ba_iterations = 10;
   void Check() const;
