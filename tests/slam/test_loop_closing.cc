@@ -51,20 +51,30 @@ TEST(SlamLoopClosing, CircleLoopIsClosedAndRemovesTheDrift) {
   EXPECT_LT(ate_with, 0.5 * ate_without);
 }
 
-TEST(SlamLoopClosing, ThreadedRunKeepsOneConsistentMap) {
+/// A threaded run of the test circle: one map, nearly every frame tracked,
+/// and the drift removed if a loop was closed. Whether the last keyframes
+/// find the loop in time depends on the threads' timing; a wrong loop (11.9 m
+/// when the recent past was taken for a loop) must not happen either way.
+void ExpectThreadedRunConsistent(bool global_ba, const char* label) {
   const std::string dir = SequenceDir("circle_loop");
   SystemSettings settings = SequenceSettings(dir, /*frontend=*/true, /*deterministic=*/false);
   settings.loop_closing.enable = true;
+  settings.loop_closing.global_ba = global_ba;
   const RunOutcome run = RunSequence(dir, settings, -1, VocabularyPath());
   const double ate = AbsoluteTrajectoryError(run.trajectory, ReadGroundTruth(dir + "/groundtruth.txt"));
-  Print("threaded", run, ate);
-  // Whether the last keyframes find the loop in time depends on the threads'
-  // timing; a closed loop must remove the drift, and a wrong one (11.9 m
-  // when the recent past was taken for a loop) must not happen either way.
+  Print(label, run, ate);
   constexpr double kOnePercentOfPath_m = 2.4;  // The 240 m circle.
   EXPECT_EQ(run.maps, 1u);
   EXPECT_GT(run.trajectory.size(), 0.95 * run.frames);
   EXPECT_LT(ate, run.loops.empty() ? kOnePercentOfPath_m : kCircleAteBound_m);
+}
+
+TEST(SlamLoopClosing, ThreadedRunKeepsOneConsistentMap) { ExpectThreadedRunConsistent(false, "threaded"); }
+
+// The global BA runs in the loop thread while mapping and tracking go on;
+// what they make meanwhile must end up in the same, corrected map.
+TEST(SlamLoopClosing, ThreadedGlobalBundleAdjustmentKeepsTheMapConsistent) {
+  ExpectThreadedRunConsistent(true, "threaded, global BA");
 }
 
 TEST(SlamLoopClosing, DeterministicWithLoopsIsBitIdentical) {
