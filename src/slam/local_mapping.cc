@@ -267,6 +267,7 @@ void LocalMapping::LocalBundleAdjustment(Map& map, const std::shared_ptr<KeyFram
   }
   BundleAdjustmentOptions options;
   options.max_iterations = options_.local_ba_iterations;
+  options.function_tolerance = options_.local_ba_function_tolerance;
   options.refine_iterations = options_.local_ba_refine_iterations;
   options.refine_min_outlier_fraction = options_.local_ba_refine_min_outlier_fraction;
   options.num_threads = options_.ceres_threads;

@@ -63,6 +63,7 @@ void LocalMappingOptions::Check() const {
   Require(fuse_radius_factor > 0, "LocalMappingOptions: fuse_radius_factor must be > 0");
   Require(local_ba_max_keyframes > 0, "LocalMappingOptions: local_ba_max_keyframes must be > 0");
   Require(local_ba_iterations > 0, "LocalMappingOptions: local_ba_iterations must be > 0");
+  Require(local_ba_function_tolerance >= 0, "LocalMappingOptions: local_ba_function_tolerance must be >= 0");
   Require(local_ba_refine_iterations >= 0, "LocalMappingOptions: local_ba_refine_iterations must be >= 0");
   Require(local_ba_refine_min_outlier_fraction >= 0 && local_ba_refine_min_outlier_fraction < 1,
           "LocalMappingOptions: local_ba_refine_min_outlier_fraction must be in [0, 1)");

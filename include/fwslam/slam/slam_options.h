@@ -110,6 +110,12 @@ struct LocalMappingOptions {
   /// (1.3 %, 0.35 m).
   size_t local_ba_max_keyframes = 30;
   int local_ba_iterations = 5;          ///< LM iterations of local BA.
+  /// Local BA stops once an iteration lowers the cost by less than this
+  /// fraction (Ceres' function_tolerance, whose default is 1e-6). On 1080p
+  /// windows the first LM step takes 3-4 % off the cost, the second ~0.05 %,
+  /// later ones 1e-5 or less: 1e-4 ends most solves after 3 iterations
+  /// instead of 4-5 and keeps iterating where the cost still falls.
+  double local_ba_function_tolerance = 1e-4;
   int local_ba_refine_iterations = 10;  ///< LM iterations after removing outliers.
   /// ... run only when more than this fraction of the observations are
   /// outliers (local BA flags ~2 of ~30 000 on the circle; the second solve
