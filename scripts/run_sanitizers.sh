@@ -60,7 +60,7 @@ run_one() {
   # Under TSan the thread pools of uninstrumented libraries run serially:
   # OpenCV's oneTBB back-end and CHOLMOD's OpenMP team (libgomp), whose
   # barriers TSan cannot see (the loop thread's pose graph reported one).
-  [[ "$sanitizers" == thread ]] && opencv_threads=0 && serial_env=(OMP_NUM_THREADS=1)
+  [[ "$sanitizers" == thread ]] && opencv_threads=0 && serial_env=(OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1)
   local log="$build/sanitizer_ctest.log" reports="$build/sanitizer_reports"
   echo "== $name: configuring $build (FWSLAM_SANITIZE=$sanitizers)"
   if ! cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
