@@ -22,12 +22,10 @@
 #include <optional>
 #include <unordered_set>
 
+#include "fwslam/geometry/pnp.h"
 #include "fwslam/place_recognition/bow_matcher.h"
 #include "fwslam/slam/loop_closing.h"
 #include "map_optimization.h"
-// OpenCV's Eigen helpers need Eigen first (types.h, via loop_closing.h).
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core/eigen.hpp>
 
 namespace fwslam {
 namespace {
@@ -86,25 +84,15 @@ bool EstimatePosePnP(const KeyFrame& keyframe, const LoopClosingOptions& options
     image_points.emplace_back(kp.pt.x, kp.pt.y);
     indices.push_back(i);
   }
-  cv::Mat rvec;
-  cv::Mat tvec;
-  std::vector<int> inliers;
-  // Level-0 bound: the whitened chi-square bound at sigma = 1 px. OpenCV seeds
-  // its RANSAC identically on every call, so this is deterministic.
-  const float reprojection_px = static_cast<float>(std::sqrt(options.chi2_threshold));
-  const bool found = cv::solvePnPRansac(object_points, image_points, keyframe.Intrinsics().CvK(), cv::noArray(),
-                                        rvec, tvec, false, options.ransac_iterations, reprojection_px, 0.99, inliers,
-                                        cv::SOLVEPNP_EPNP);
-  if (!found || static_cast<int>(inliers.size()) < options.min_pnp_inliers) return false;
-  cv::Mat R_cv;
-  cv::Rodrigues(rvec, R_cv);
-  Mat3 R;
-  Vec3 t;
-  cv::cv2eigen(R_cv, R);
-  cv::cv2eigen(tvec, t);
-  *T_c_w = MakeSE3(Quat(R), t);
+  // Level-0 bound: the whitened chi-square bound at sigma = 1 px.
+  PnPRansacOptions pnp;
+  pnp.iterations = options.ransac_iterations;
+  pnp.reprojection_px = static_cast<float>(std::sqrt(options.chi2_threshold));
+  const PnPRansacResult result = SolvePnPRansac(object_points, image_points, keyframe.Intrinsics(), pnp);
+  if (!result.found || static_cast<int>(result.inliers.size()) < options.min_pnp_inliers) return false;
+  *T_c_w = result.T_c_w;
   std::vector<std::shared_ptr<MapPoint>> kept(matches->size());
-  for (const int k : inliers) kept[indices[static_cast<size_t>(k)]] = (*matches)[indices[static_cast<size_t>(k)]];
+  for (const int k : result.inliers) kept[indices[static_cast<size_t>(k)]] = (*matches)[indices[static_cast<size_t>(k)]];
   *matches = std::move(kept);
   return true;
 }

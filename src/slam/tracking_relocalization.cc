@@ -10,11 +10,9 @@
 
 #include <set>
 
+#include "fwslam/geometry/pnp.h"
 #include "fwslam/place_recognition/relocalization_query.h"
 #include "fwslam/slam/tracking.h"
-// OpenCV's Eigen helpers need Eigen first (types.h, via tracking.h).
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core/eigen.hpp>
 
 namespace fwslam {
 namespace {
@@ -110,28 +108,18 @@ int Tracking::RelocalizeAgainst(Frame& frame, const KeyFrame& candidate, const s
   if (static_cast<int>(used.size()) < options.reloc_pnp_min_inliers) return 0;
 
   Timer timer;
-  cv::Mat rvec;
-  cv::Mat tvec;
-  std::vector<int> inliers;
-  // OpenCV's RANSAC seeds its own generator identically on every call, so the
-  // result is deterministic for the same input.
-  const bool found = cv::solvePnPRansac(object_points, image_points, frame.Intrinsics().CvK(), cv::noArray(),
-                                        rvec, tvec, false, options.reloc_pnp_iterations,
-                                        static_cast<float>(options.reloc_pnp_reprojection_px),
-                                        options.reloc_pnp_confidence, inliers, cv::SOLVEPNP_EPNP);
+  PnPRansacOptions pnp;
+  pnp.iterations = options.reloc_pnp_iterations;
+  pnp.reprojection_px = static_cast<float>(options.reloc_pnp_reprojection_px);
+  pnp.confidence = options.reloc_pnp_confidence;
+  const PnPRansacResult result = SolvePnPRansac(object_points, image_points, frame.Intrinsics(), pnp);
   *pnp_ms += timer.ElapsedMs();
-  if (!found || static_cast<int>(inliers.size()) < options.reloc_pnp_min_inliers) return 0;
+  if (!result.found || static_cast<int>(result.inliers.size()) < options.reloc_pnp_min_inliers) return 0;
 
   timer.Restart();
-  cv::Mat R_cv;
-  cv::Rodrigues(rvec, R_cv);
-  Mat3 R;
-  Vec3 t;
-  cv::cv2eigen(R_cv, R);
-  cv::cv2eigen(tvec, t);
-  frame.SetPose(MakeSE3(Quat(R), t));
+  frame.SetPose(result.T_c_w);
   ClearAssociations(frame);
-  for (const int i : inliers) {
+  for (const int i : result.inliers) {
     const BowMatch& match = *used[static_cast<size_t>(i)];
     frame.SetMapPoint(match.frame_index, match.point);
   }
