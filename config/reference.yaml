@@ -171,8 +171,8 @@ LoopClosing.fuseRadiusFactor: 4
 LoopClosing.essentialMinWeight: 100
 LoopClosing.poseGraphIterations: 20
 # Full bundle adjustment after the pose graph, in the loop thread while
-# mapping goes on (0/1; default 0), and its LM iterations (default 10).
-LoopClosing.globalBA: 0
+# mapping goes on (0/1; default 1), and its LM iterations (default 10).
+LoopClosing.globalBA: 1
 LoopClosing.globalBAIterations: 10
 
 #------------------------------------------------------------------------------

@@ -30,7 +30,7 @@ prefix="${FWSLAM_SANITIZE_BUILD_PREFIX:-$root/build-}"
 # mono_fw's SequencePrefetcher (test_io). The deterministic-mode end-to-end tests
 # (test_slam_deterministic, test_slam_jitter) start no thread of ours beyond
 # those and are left to the ASan build.
-tsan_tests='^(test_core|test_io|test_preprocess_enhance|test_map_concurrency|test_place_recognition_concurrency|test_slam_system|test_slam_straight_clean|test_slam_relocalization|test_slam_loop_closing_ThreadedRunKeepsOneConsistentMap|test_slam_loop_closing_ThreadedGlobalBundleAdjustmentKeepsTheMapConsistent)$'
+tsan_tests='^(test_core|test_io|test_preprocess_enhance|test_map_concurrency|test_place_recognition_concurrency|test_slam_system|test_slam_straight_clean|test_slam_relocalization|test_slam_loop_closing_ThreadedRunKeepsOneConsistentMap)$'
 tsan_targets=(fw_synth test_core test_io test_preprocess_enhance test_map_concurrency test_place_recognition_concurrency
               test_slam_system test_slam_straight_clean test_slam_relocalization test_slam_loop_closing)
 

@@ -161,7 +161,7 @@ TEST(Settings, LoopClosingSectionEveryField) {
   EXPECT_EQ(l.fuse_radius_factor, 3.0);
   EXPECT_EQ(l.essential_min_weight, 90);
   EXPECT_EQ(l.pose_graph_iterations, 15);
-  EXPECT_TRUE(l.global_ba);
+  EXPECT_FALSE(l.global_ba);
   EXPECT_EQ(l.global_ba_iterations, 7);
   EXPECT_TRUE(s.warnings.empty());
 }

@@ -32,8 +32,7 @@ target_link_libraries(test_slam_loop_closing PRIVATE fwslam_slam fwslam_io fwsla
 target_compile_definitions(test_slam_loop_closing PRIVATE FWSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            FWSLAM_TEST_DATA_DIR="${CMAKE_BINARY_DIR}/test_data")
 math(EXPR loop_timeout "600 * ${FWSLAM_TEST_TIMEOUT_SCALE}")
-foreach(case CircleLoopIsClosedAndRemovesTheDrift ThreadedRunKeepsOneConsistentMap
-             ThreadedGlobalBundleAdjustmentKeepsTheMapConsistent DeterministicWithLoopsIsBitIdentical
+foreach(case CircleLoopIsClosedAndRemovesTheDrift ThreadedRunKeepsOneConsistentMap DeterministicWithLoopsIsBitIdentical
              NoLoopOnAStraightFlight)
   add_test(NAME test_slam_loop_closing_${case} COMMAND test_slam_loop_closing --gtest_filter=SlamLoopClosing.${case})
   set_tests_properties(test_slam_loop_closing_${case} PROPERTIES TIMEOUT ${loop_timeout} LABELS e2e

@@ -55,11 +55,10 @@ TEST(SlamLoopClosing, CircleLoopIsClosedAndRemovesTheDrift) {
 /// and the drift removed if a loop was closed. Whether the last keyframes
 /// find the loop in time depends on the threads' timing; a wrong loop (11.9 m
 /// when the recent past was taken for a loop) must not happen either way.
-void ExpectThreadedRunConsistent(bool global_ba, const char* label) {
+void ExpectThreadedRunConsistent(const char* label) {
   const std::string dir = SequenceDir("circle_loop");
   SystemSettings settings = SequenceSettings(dir, /*frontend=*/true, /*deterministic=*/false);
   settings.loop_closing.enable = true;
-  settings.loop_closing.global_ba = global_ba;
   const RunOutcome run = RunSequence(dir, settings, -1, VocabularyPath());
   const double ate = AbsoluteTrajectoryError(run.trajectory, ReadGroundTruth(dir + "/groundtruth.txt"));
   Print(label, run, ate);
@@ -69,13 +68,9 @@ void ExpectThreadedRunConsistent(bool global_ba, const char* label) {
   EXPECT_LT(ate, run.loops.empty() ? kOnePercentOfPath_m : kCircleAteBound_m);
 }
 
-TEST(SlamLoopClosing, ThreadedRunKeepsOneConsistentMap) { ExpectThreadedRunConsistent(false, "threaded"); }
-
-// The global BA runs in the loop thread while mapping and tracking go on;
-// what they make meanwhile must end up in the same, corrected map.
-TEST(SlamLoopClosing, ThreadedGlobalBundleAdjustmentKeepsTheMapConsistent) {
-  ExpectThreadedRunConsistent(true, "threaded, global BA");
-}
+// With the default global BA after the loop, which runs while mapping and
+// tracking go on: what they make meanwhile must end up in the corrected map.
+TEST(SlamLoopClosing, ThreadedRunKeepsOneConsistentMap) { ExpectThreadedRunConsistent("threaded"); }
 
 TEST(SlamLoopClosing, DeterministicWithLoopsIsBitIdentical) {
   const std::string dir = SequenceDir("circle_loop");

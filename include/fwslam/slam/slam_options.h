@@ -194,11 +194,11 @@ struct LoopClosingOptions {
   int essential_min_weight = 100;
   int pose_graph_iterations = 20;  ///< LM iterations of the pose graph (ORB-SLAM: 20).
   /// Full bundle adjustment of the map after the pose graph, in the loop
-  /// thread while mapping goes on (what was made meanwhile then follows it).
-  /// Off by default: ~1 s of a second core for no clear gain so far (test
-  /// circle 0.118 -> 0.113 m; 460 m circle 0.037 / 0.078 / 0.097 m against
-  /// 0.070-0.110 m without).
-  bool global_ba = false;
+  /// thread while mapping goes on (what was made meanwhile then follows it),
+  /// as ORB-SLAM3 does. ~1 s of a second core per loop; threaded test circle
+  /// 0.079-0.143 m with it against 0.107-0.205 m without, 460 m circle
+  /// 0.037 / 0.078 / 0.097 m against 0.049-0.110 m.
+  bool global_ba = true;
   int global_ba_iterations = 10;
   void Check() const;
 };

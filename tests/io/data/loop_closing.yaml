@@ -26,5 +26,5 @@ LoopClosing.maxDriftRatio: 0.15
 LoopClosing.fuseRadiusFactor: 3
 LoopClosing.essentialMinWeight: 90
 LoopClosing.poseGraphIterations: 15
-LoopClosing.globalBA: 1
+LoopClosing.globalBA: 0
 LoopClosing.globalBAIterations: 7
