@@ -51,26 +51,24 @@ TEST(SlamLoopClosing, CircleLoopIsClosedAndRemovesTheDrift) {
   EXPECT_LT(ate_with, 0.5 * ate_without);
 }
 
-/// A threaded run of the test circle: one map, nearly every frame tracked,
-/// and the drift removed if a loop was closed. Whether the last keyframes
-/// find the loop in time depends on the threads' timing; a wrong loop (11.9 m
-/// when the recent past was taken for a loop) must not happen either way.
-void ExpectThreadedRunConsistent(const char* label) {
+// A threaded run of the test circle with the defaults (global BA after the
+// loop, running while mapping and tracking go on): one map, nearly every
+// frame tracked, and the drift removed if a loop was closed. Whether the last
+// keyframes find the loop in time depends on the threads' timing; a wrong
+// loop (11.9 m when the recent past was taken for a loop) must not happen
+// either way.
+TEST(SlamLoopClosing, ThreadedRunKeepsOneConsistentMap) {
   const std::string dir = SequenceDir("circle_loop");
   SystemSettings settings = SequenceSettings(dir, /*frontend=*/true, /*deterministic=*/false);
   settings.loop_closing.enable = true;
   const RunOutcome run = RunSequence(dir, settings, -1, VocabularyPath());
   const double ate = AbsoluteTrajectoryError(run.trajectory, ReadGroundTruth(dir + "/groundtruth.txt"));
-  Print(label, run, ate);
+  Print("threaded", run, ate);
   constexpr double kOnePercentOfPath_m = 2.4;  // The 240 m circle.
   EXPECT_EQ(run.maps, 1u);
   EXPECT_GT(run.trajectory.size(), 0.95 * run.frames);
   EXPECT_LT(ate, run.loops.empty() ? kOnePercentOfPath_m : kCircleAteBound_m);
 }
-
-// With the default global BA after the loop, which runs while mapping and
-// tracking go on: what they make meanwhile must end up in the corrected map.
-TEST(SlamLoopClosing, ThreadedRunKeepsOneConsistentMap) { ExpectThreadedRunConsistent("threaded"); }
 
 TEST(SlamLoopClosing, DeterministicWithLoopsIsBitIdentical) {
   const std::string dir = SequenceDir("circle_loop");
