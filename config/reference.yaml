@@ -116,6 +116,16 @@ System.useStabilizerRotationPrior: 1
 # the mapper is idle, so offline runs faster than real time get fewer of them
 # (and more drift); a live camera gains the latency.
 System.pipelinePreprocessing: 0
+# Run ORB extraction in a thread of its own, one frame ahead of tracking (0/1):
+# the same features one frame later; with pipelinePreprocessing the tracking
+# thread only tracks. Default 0, for the same reason.
+System.pipelineExtraction: 0
+# Nice increment (0-19) of the local mapping and loop closing threads. With a
+# live camera, 10 lets tracking and the front-end keep the camera's rate and the
+# mapper take the CPU left (it then maps fewer keyframes instead of falling
+# behind). Default 0: offline, or beside other processes, a niced mapper gets
+# too little CPU.
+System.backgroundThreadNice: 0
 
 #------------------------------------------------------------------------------
 # LoopClosing (FW-ORB-SLAM's own; needs the vocabulary)

@@ -1,3 +1,3 @@
 fwslam_add_module(core
-  SOURCES heap.cc thread_name.cc timer.cc
+  SOURCES heap.cc thread_name.cc thread_priority.cc timer.cc
   PUBLIC_LIBS Eigen3::Eigen)

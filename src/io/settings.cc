@@ -128,6 +128,8 @@ void ReadSystemConfig(SettingsReader& reader, SystemConfig* config) {
   reader.Read("System.seed", &config->seed, 0, std::numeric_limits<int>::max());
   reader.Read("System.useStabilizerRotationPrior", &config->use_stabilizer_rotation_prior);
   reader.Read("System.pipelinePreprocessing", &config->pipeline_preprocessing);
+  reader.Read("System.backgroundThreadNice", &config->background_thread_nice, 0, 19);
+  reader.Read("System.pipelineExtraction", &config->pipeline_extraction);
 }
 
 void ReadLoopClosingOptions(SettingsReader& reader, LoopClosingOptions* options) {
@@ -213,7 +215,9 @@ std::string DescribeSettings(const Settings& settings) {
   const auto& system = settings.system;
   out << "  System: deterministic=" << system.deterministic << " seed=" << system.seed
       << " useStabilizerRotationPrior=" << system.use_stabilizer_rotation_prior
-      << " pipelinePreprocessing=" << system.pipeline_preprocessing << "\n";
+      << " pipelinePreprocessing=" << system.pipeline_preprocessing
+      << " pipelineExtraction=" << system.pipeline_extraction
+      << " backgroundThreadNice=" << system.background_thread_nice << "\n";
   const LoopClosingOptions& loop = settings.loop_closing;
   out << "  LoopClosing: enable=" << loop.enable << " minMapKeyFrames=" << loop.min_map_keyframes
       << " minKeyFramesSinceLoop=" << loop.min_keyframes_since_loop

@@ -6,6 +6,7 @@
 #include <unordered_set>
 
 #include "fwslam/core/thread_name.h"
+#include "fwslam/core/thread_priority.h"
 #include "fwslam/geometry/two_view_geometry.h"
 #include "map_optimization.h"
 
@@ -22,6 +23,7 @@ LocalMapping::LocalMapping(const LocalMappingOptions& options, bool threaded, Lo
   if (threaded_) {
     thread_ = std::thread([this] {
       NameCurrentThread("fw_mapping");
+      LowerCurrentThreadPriority(options_.thread_nice);
       Run();
     });
   }

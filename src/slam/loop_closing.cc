@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "fwslam/core/thread_name.h"
+#include "fwslam/core/thread_priority.h"
 
 namespace fwslam {
 
@@ -38,6 +39,7 @@ void LoopClosing::Shutdown() {
 
 void LoopClosing::Run() {
   NameCurrentThread("fw_loop");
+  LowerCurrentThreadPriority(options_.thread_nice);
   while (std::optional<MappedKeyFrame> keyframe = queue_.Pop()) ProcessOne(*keyframe);
 }
 

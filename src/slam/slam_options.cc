@@ -11,6 +11,9 @@ void Require(bool condition, const char* what) {
   if (!condition) throw Error(std::string(what));
 }
 
+// Linux nice values go up to 19.
+constexpr int kMaxThreadNice = 19;
+
 }  // namespace
 
 void TrackingOptions::Check() const {
@@ -72,6 +75,7 @@ void LocalMappingOptions::Check() const {
   Require(redundant_observers > 0, "LocalMappingOptions: redundant_observers must be > 0");
   Require(queue_capacity > 0, "LocalMappingOptions: queue_capacity must be > 0");
   Require(ceres_threads > 0, "LocalMappingOptions: ceres_threads must be > 0");
+  Require(thread_nice >= 0 && thread_nice <= kMaxThreadNice, "LocalMappingOptions: thread_nice must be in [0, 19]");
 }
 
 void LoopClosingOptions::Check() const {
@@ -96,6 +100,7 @@ void LoopClosingOptions::Check() const {
   Require(essential_min_weight > 0, "LoopClosing.essential_min_weight must be > 0");
   Require(pose_graph_iterations > 0, "LoopClosing.pose_graph_iterations must be > 0");
   Require(global_ba_iterations > 0, "LoopClosing.global_ba_iterations must be > 0");
+  Require(thread_nice >= 0 && thread_nice <= kMaxThreadNice, "LoopClosingOptions: thread_nice must be in [0, 19]");
 }
 
 void SystemSettings::Check() const {

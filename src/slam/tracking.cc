@@ -30,7 +30,9 @@ Tracking::Tracking(const SystemSettings& settings, std::shared_ptr<Atlas> atlas,
       local_mapping_(local_mapping),
       database_(std::move(database)),
       preprocessor_(settings.preprocess, *settings.camera, settings.fps, settings.system.pipeline_preprocessing),
-      extractor_(settings.orb) {
+      extractor_(settings.orb),
+      extraction_([this](ExtractedFrame frame) { return Extract(std::move(frame)); },
+                  settings.system.pipeline_extraction, "fw_extract") {
   settings_.Check();
   if (!atlas_) throw Error("Tracking: null Atlas");
 }
@@ -38,29 +40,47 @@ Tracking::Tracking(const SystemSettings& settings, std::shared_ptr<Atlas> atlas,
 std::vector<TrackedFrame> Tracking::GrabImageMonocular(const cv::Mat& image, double timestamp) {
   double preprocess_ms = 0.0;
   std::optional<PreprocessedFrame> ready = preprocessor_.Push(timestamp, image, &preprocess_ms);
+  std::vector<PreprocessedFrame> released;
+  if (ready) released.push_back(std::move(*ready));
   std::vector<TrackedFrame> out;
-  if (ready) {
-    out.push_back(Track(std::move(*ready)));
-    // The push's cost is charged to the frame it released.
-    out.back().times.Add("preprocess", preprocess_ms);
-  }
-  for (TrackedFrame& frame : out) stats_.Add(frame.times);
+  ExtractAndTrack(std::move(released), preprocess_ms, &out);
   return out;
 }
 
 std::vector<TrackedFrame> Tracking::Flush() {
   std::vector<TrackedFrame> out;
-  for (PreprocessedFrame& frame : preprocessor_.Flush()) {
-    out.push_back(Track(std::move(frame)));
+  ExtractAndTrack(preprocessor_.Flush(), std::nullopt, &out);
+  if (std::optional<ExtractedFrame> last = extraction_.Flush()) {
+    out.push_back(Track(std::move(*last)));
     stats_.Add(out.back().times);
   }
   return out;
 }
 
-Frame Tracking::MakeFrame(const PreprocessedFrame& input) {
-  FrameFeatures features;
-  extractor_.Extract(input.grey, input.mask, &features.keypoints, &features.descriptors);
-  features.pyramid = ScalePyramid::Make(settings_.orb.num_levels, settings_.orb.scale_factor);
+void Tracking::ExtractAndTrack(std::vector<PreprocessedFrame> ready, std::optional<double> preprocess_ms,
+                               std::vector<TrackedFrame>* out) {
+  for (PreprocessedFrame& frame : ready) {
+    ExtractedFrame item;
+    item.input = std::move(frame);
+    // The push's cost is charged to the frame it released (a flush's to none).
+    item.preprocess_ms = preprocess_ms;
+    preprocess_ms.reset();
+    if (std::optional<ExtractedFrame> extracted = extraction_.Push(std::move(item))) {
+      out->push_back(Track(std::move(*extracted)));
+      stats_.Add(out->back().times);
+    }
+  }
+}
+
+Tracking::ExtractedFrame Tracking::Extract(ExtractedFrame frame) {
+  Timer timer;
+  extractor_.Extract(frame.input.grey, frame.input.mask, &frame.features.keypoints, &frame.features.descriptors);
+  frame.features.pyramid = ScalePyramid::Make(settings_.orb.num_levels, settings_.orb.scale_factor);
+  frame.extract_ms = timer.ElapsedMs();
+  return frame;
+}
+
+Frame Tracking::MakeFrame(const PreprocessedFrame& input, FrameFeatures features) {
   const FrameId id(next_frame_id_++);
   if (input.undistorted) {
     return Frame(id, input.timestamp, std::move(features), settings_.camera->Intrinsics(), input.grey.cols,
@@ -69,7 +89,8 @@ Frame Tracking::MakeFrame(const PreprocessedFrame& input) {
   return Frame(id, input.timestamp, std::move(features), *settings_.camera);
 }
 
-TrackedFrame Tracking::Track(PreprocessedFrame input) {
+TrackedFrame Tracking::Track(ExtractedFrame extracted) {
+  const PreprocessedFrame& input = extracted.input;
   if (observer_) observer_(input);
   TrackedFrame result;
   result.index = input.index;
@@ -78,8 +99,10 @@ TrackedFrame Tracking::Track(PreprocessedFrame input) {
   current_R_virtual_real_ = input.R_virtual_real;
 
   Timer timer;
-  Frame frame = MakeFrame(input);
-  result.times.Add("extract", timer.ElapsedMs());
+  Frame frame = MakeFrame(input, std::move(extracted.features));
+  // Extraction proper (in its stage's thread when pipelined) and the frame's
+  // construction here (keypoint undistortion, grid).
+  result.times.Add("extract", extracted.extract_ms + timer.ElapsedMs());
   measured_R_cur_last_ = MeasuredRotationFromLastFrame(input);
   prior_frame_id_ = frame.Id();
   result.rotation_prior_used = measured_R_cur_last_.has_value();
@@ -172,6 +195,7 @@ TrackedFrame Tracking::Track(PreprocessedFrame input) {
   result.map_keyframes = map->NumKeyFrames();
   result.map_points = map->NumMapPoints();
   result.times.Add("track", timer.ElapsedMs());
+  if (extracted.preprocess_ms) result.times.Add("preprocess", *extracted.preprocess_ms);
 
   if (state_ != TrackingState::kNotInitialized && state_ != TrackingState::kLost && frame.HasPose()) {
     last_frame_ = std::move(frame);

@@ -136,6 +136,9 @@ TEST(Settings, SystemSectionEveryField) {
   EXPECT_TRUE(s.system.deterministic);
   EXPECT_EQ(s.system.seed, 4242);
   EXPECT_FALSE(s.system.use_stabilizer_rotation_prior);
+  EXPECT_TRUE(s.system.pipeline_preprocessing);
+  EXPECT_TRUE(s.system.pipeline_extraction);
+  EXPECT_EQ(s.system.background_thread_nice, 7);
   EXPECT_TRUE(s.warnings.empty());
 }
 
@@ -291,7 +294,8 @@ TEST(Settings, EveryProblemReportedInOneError) {
                                      "ORBextractor.iniThFAST: 10\n"
                                      "ORBextractor.minThFAST: 12\n"
                                      "System.seed: -1\n"
-                                     "System.deterministic: \"yes\"\n");
+                                     "System.deterministic: \"yes\"\n"
+                                     "System.backgroundThreadNice: 20\n");
   EXPECT_EQ(LoadError(path),
             path +
                 ": key 'Camera.type': value 'Rectified' is not one of: KannalaBrandt8, PinHole; "
@@ -310,7 +314,8 @@ TEST(Settings, EveryProblemReportedInOneError) {
                 "key 'ORBextractor.nLevels': expected an integer; "
                 "key 'ORBextractor.minThFAST': value 12 must be <= ORBextractor.iniThFAST (10); "
                 "key 'System.deterministic': expected a boolean (0/1 or true/false); "
-                "key 'System.seed': value -1 must be in [0, 2.14748e+09]");
+                "key 'System.seed': value -1 must be in [0, 2.14748e+09]; "
+                "key 'System.backgroundThreadNice': value 20 must be in [0, 19]");
 }
 
 TEST(Settings, WrongKeyStyleGetsAHint) {

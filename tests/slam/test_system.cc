@@ -103,11 +103,13 @@ TEST(SlamSystem, FeaturelessFramesNeverInitializeAndShutdownJoins) {
 }
 
 // A frame of the wrong size throws in its own TrackMonocular call, with the
-// front-end inline or in its thread, and the System goes on with good frames.
+// front-end and extraction inline or in their threads, and the System goes on
+// with good frames.
 TEST(SlamSystem, WrongSizeFrameThrowsInItsOwnCallAndTheRunGoesOn) {
   for (const bool pipelined : {false, true}) {
     SystemSettings settings = TestSettings(false);
     settings.system.pipeline_preprocessing = pipelined;
+    settings.system.pipeline_extraction = pipelined;
     System system("", settings);
     const cv::Mat blank(180, 320, CV_8UC1, cv::Scalar(128));
     system.TrackMonocular(blank, 0.0);

@@ -12,11 +12,17 @@
 //   fw_bench_slam /tmp/seq480 --features 1000
 //
 // Options: --features N (ORBextractor.nFeatures), --no-frontend, --pipeline
-// (System.pipelinePreprocessing: the front-end in its own thread), --deterministic,
+// (System.pipelinePreprocessing and System.pipelineExtraction: the front-end
+// and ORB extraction each in a thread of its own), --deterministic,
 // --default-malloc, --opencv-threads T (cv::setNumThreads before the run; 1 runs
 // every cv::parallel_for_ body in the calling thread, so the "other threads"
 // line is local mapping alone), --max-frames N (the first N frames; e.g. for a
-// run under valgrind --tool=callgrind).
+// run under valgrind --tool=callgrind), --realtime (frames handed at the
+// camera's rate, as a live camera would: prints how late the frames were
+// taken, so whether tracking and mapping keep up with the camera; without it
+// every frame is handed as soon as the previous call returns),
+// --background-nice N (System.backgroundThreadNice), --trajectory
+// FILE (the TUM trajectory, for scripts/evaluate_ate.py --gt).
 //
 // By default the bench keeps freed heap memory in the process
 // (fwslam::KeepFreedHeapMemory, as mono_fw does); --default-malloc measures
@@ -25,10 +31,12 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <opencv2/core/utility.hpp>
@@ -69,6 +77,9 @@ int main(int argc, char** argv) {
     bool default_malloc = false;
     int opencv_threads = -1;  // -1: OpenCV's default.
     size_t max_frames = 0;    // 0: every frame.
+    bool realtime = false;
+    int background_nice = 0;
+    std::string trajectory_path;
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
       if (arg == "--features" && i + 1 < argc)
@@ -85,6 +96,12 @@ int main(int argc, char** argv) {
         opencv_threads = std::stoi(argv[++i]);
       else if (arg == "--max-frames" && i + 1 < argc)
         max_frames = static_cast<size_t>(std::stoul(argv[++i]));
+      else if (arg == "--realtime")
+        realtime = true;
+      else if (arg == "--background-nice" && i + 1 < argc)
+        background_nice = std::stoi(argv[++i]);
+      else if (arg == "--trajectory" && i + 1 < argc)
+        trajectory_path = argv[++i];
       else if (!arg.empty() && arg[0] != '-')
         dir = arg;
       else
@@ -93,7 +110,7 @@ int main(int argc, char** argv) {
     if (dir.empty())
       throw fwslam::Error(
           "usage: fw_bench_slam SEQUENCE [--features N] [--no-frontend] [--pipeline] [--deterministic] [--default-malloc] "
-          "[--opencv-threads T] [--max-frames N]");
+          "[--opencv-threads T] [--max-frames N] [--realtime] [--background-nice N] [--trajectory FILE]");
     if (!default_malloc) fwslam::KeepFreedHeapMemory();
     if (opencv_threads >= 0) cv::setNumThreads(opencv_threads);
 
@@ -102,6 +119,8 @@ int main(int argc, char** argv) {
     if (features > 0) system_settings.orb.num_features = features;
     system_settings.system.deterministic = deterministic;
     system_settings.system.pipeline_preprocessing = pipeline;
+    system_settings.system.pipeline_extraction = pipeline;
+    system_settings.system.background_thread_nice = background_nice;
     system_settings.preprocess.stabilizer_enable = frontend;
     system_settings.preprocess.enhancer_enable = frontend;
 
@@ -119,7 +138,14 @@ int main(int argc, char** argv) {
     const double cpu_start_s = ProcessCpuS();
     std::vector<double> tracking_cpu_ms;
     std::vector<double> call_wall_ms;  // What the caller waits per frame.
+    std::vector<double> lateness_ms;   // --realtime: frame handed after its time by this much.
     for (size_t i = 0; i < images.size(); ++i) {
+      if (realtime) {
+        const double due_ms = 1000.0 * (sequence->timestamp(i) - sequence->timestamp(0));
+        const double now_ms = wall.ElapsedMs();
+        if (now_ms < due_ms) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(due_ms - now_ms));
+        lateness_ms.push_back(std::max(0.0, now_ms - due_ms));
+      }
       const double before = ThreadCpuMs();
       fwslam::Timer call;
       system.TrackMonocular(images[i], sequence->timestamp(i));
@@ -131,10 +157,13 @@ int main(int argc, char** argv) {
     const double total_s = wall.ElapsedMs() / 1000.0;
     const double process_cpu_s = ProcessCpuS() - cpu_start_s;
 
-    std::printf("sequence %s: %zu frames %dx%d, %d features, front-end %s, %s mode, %s malloc, %d OpenCV threads\n",
-                dir.c_str(), images.size(), settings.width, settings.height, system_settings.orb.num_features,
-                frontend ? "on" : "off", deterministic ? "deterministic" : "threaded",
-                default_malloc ? "default" : "keep-freed", cv::getNumThreads());
+    std::printf(
+        "sequence %s: %zu frames %dx%d, %d features, front-end %s%s, %s mode, background nice %d, %s, %s malloc, "
+        "%d OpenCV threads\n",
+        dir.c_str(), images.size(), settings.width, settings.height, system_settings.orb.num_features,
+        frontend ? "on" : "off", pipeline ? " (pipelined)" : "", deterministic ? "deterministic" : "threaded",
+        background_nice, realtime ? "frames at the camera's rate" : "frames as fast as taken",
+        default_malloc ? "default" : "keep-freed", cv::getNumThreads());
     const fwslam::StageStatistics& stats = system.GetTracking().Statistics();
     for (const char* stage : {"preprocess", "extract", "track"}) {
       std::printf("tracking %-12s median %8.2f ms  mean %8.2f ms per frame\n", stage, stats.Median(stage),
@@ -153,6 +182,18 @@ int main(int argc, char** argv) {
         "(tracking + mapping) = %.2f ms per frame\n",
         fwslam::Median(tracking_cpu_ms), 1000.0 / fwslam::Median(tracking_cpu_ms), process_cpu_s,
         1000.0 * process_cpu_s / images.size());
+    if (!lateness_ms.empty()) {
+      // A live camera would have dropped (or queued) the frames handed more
+      // than a frame period late.
+      const double period_ms = 1000.0 / settings.fps;
+      const auto late = std::count_if(lateness_ms.begin(), lateness_ms.end(),
+                                      [&](double ms) { return ms > period_ms; });
+      std::printf(
+          "realtime at %.1f FPS: frames handed late median %.2f ms, max %.2f ms; %ld of %zu more than a frame "
+          "period (%.1f ms) late; last frame %.2f ms late\n",
+          settings.fps, fwslam::Median(lateness_ms), *std::max_element(lateness_ms.begin(), lateness_ms.end()),
+          static_cast<long>(late), lateness_ms.size(), period_ms, lateness_ms.back());
+    }
     // Everything but the tracking thread: local mapping, and the OpenCV workers
     // of extraction and preprocessing.
     double tracking_cpu_s = 0.0;
@@ -177,6 +218,7 @@ int main(int argc, char** argv) {
         "keyframes mapped %zu, in map %zu; tracked %zu of %zu frames (%.1f %%); shutdown wait %.2f s\n",
         system.GetLocalMapping().NumProcessed(), system.GetAtlas().ActiveMap()->NumKeyFrames(), tracked,
         images.size(), 100.0 * tracked / images.size(), total_s - tracking_s);
+    if (!trajectory_path.empty()) system.SaveTrajectoryTUM(trajectory_path);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << e.what() << '\n';

@@ -14,14 +14,12 @@
 // stabilizer's look-ahead), so the caller may reuse its buffer, as
 // cv::VideoCapture does. One caller thread uses a stage.
 
-#include <exception>
 #include <optional>
-#include <thread>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
-#include "fwslam/core/blocking_queue.h"
+#include "fwslam/core/one_ahead_stage.h"
 #include "fwslam/preprocess/preprocessor.h"
 
 namespace fwslam {
@@ -29,8 +27,6 @@ namespace fwslam {
 class PreprocessingStage {
  public:
   PreprocessingStage(const PreprocessorConfig& config, const CameraModel& camera, double fps, bool threaded);
-  /// Stops and joins the thread (frames still inside are dropped).
-  ~PreprocessingStage();
   PreprocessingStage(const PreprocessingStage&) = delete;
   PreprocessingStage& operator=(const PreprocessingStage&) = delete;
 
@@ -43,7 +39,7 @@ class PreprocessingStage {
   std::vector<PreprocessedFrame> Flush();
 
   const PreprocessorConfig& Config() const { return preprocessor_.Config(); }
-  bool Threaded() const { return threaded_; }
+  bool Threaded() const { return stage_.Threaded(); }
 
  private:
   struct Job {
@@ -55,21 +51,13 @@ class PreprocessingStage {
     std::optional<PreprocessedFrame> frame;
     std::vector<PreprocessedFrame> flushed;
     double push_ms = 0.0;
-    std::exception_ptr error;
   };
   Result Process(Job job);
-  static Result Rethrown(Result result);
-  /// The oldest job's result (threaded mode), rethrowing its error.
-  Result TakeResult();
-  void Work();
 
-  Preprocessor preprocessor_;  ///< Inline: used by the caller; threaded: by worker_ only.
-  const bool threaded_;
-  BlockingQueue<Job> jobs_{1};        ///< Caller -> worker_ (threaded mode); thread-safe itself.
-  BlockingQueue<Result> results_{1};  ///< worker_ -> caller, one per job.
-  bool result_pending_ = false;       ///< A job's result not yet taken; caller thread only.
-  int pushed_ = 0;                    ///< Frames pushed; caller thread only.
-  std::thread worker_;
+  Preprocessor preprocessor_;  ///< Used by stage_'s function only (CheckFrame, Config: read-only).
+  int pushed_ = 0;             ///< Frames pushed; caller thread only.
+  /// Declared after preprocessor_, which its worker uses, so it is joined first.
+  OneAheadStage<Job, Result> stage_;
 };
 
 }  // namespace fwslam

@@ -125,6 +125,7 @@ struct LocalMappingOptions {
   int redundant_observers = 3;          ///< ... is seen by this many other keyframes at similar scale.
   size_t queue_capacity = 8;            ///< Keyframes waiting for mapping (threaded mode).
   int ceres_threads = 1;                ///< Threads of local BA (1 in deterministic mode).
+  int thread_nice = 0;  ///< Nice increment of the mapping thread (System sets it: System.backgroundThreadNice).
   void Check() const;
 };
 
@@ -200,6 +201,7 @@ struct LoopClosingOptions {
   /// 0.037 / 0.078 / 0.097 m against 0.049-0.110 m.
   bool global_ba = true;
   int global_ba_iterations = 10;
+  int thread_nice = 0;  ///< Nice increment of the loop thread (System sets it: System.backgroundThreadNice).
   void Check() const;
 };
 

@@ -30,10 +30,25 @@ struct SystemConfig {
   /// faster tracker leaves the mapper fewer keyframes and the map drifts more;
   /// with a live camera it only removes latency.
   bool pipeline_preprocessing = false;
+  /// System.backgroundThreadNice: nice increment (0-19) of the local mapping
+  /// and loop closing threads, so that with a live camera the threads running
+  /// at its frame rate (tracking, the front-end) get the cores first and the
+  /// mapper takes what is left (a keyframe is inserted only while it is idle,
+  /// so it then maps fewer keyframes rather than falling behind). 0 by
+  /// default: in an offline run the tracker would never leave the mapper a
+  /// core to itself, nor would a neighbouring process.
+  int background_thread_nice = 0;
+  /// System.pipelineExtraction: run ORB extraction in a thread of its own,
+  /// one frame ahead of tracking (the same features, one frame more of
+  /// delay); with pipelinePreprocessing the tracking thread only tracks. Off by
+  /// default for the reason pipelinePreprocessing is.
+  bool pipeline_extraction = false;
 
   /// Throws Error naming the first inconsistent option.
   void Check() const {
     if (seed < 0) throw Error("System.seed must be >= 0");
+    if (background_thread_nice < 0 || background_thread_nice > 19)
+      throw Error("System.backgroundThreadNice must be in [0, 19]");
   }
 };
 

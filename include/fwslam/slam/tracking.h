@@ -3,7 +3,9 @@
 // GrabImageMonocular pushes the image through the preprocessing chain
 // (stabilizer -> enhancer; the stabilizer has a look-ahead, so frames come out
 // delayed and Flush() drains them), extracts ORB features on the stabilized
-// virtual-camera image within its valid mask, and tracks the frame:
+// virtual-camera image within its valid mask (System.pipelinePreprocessing and
+// System.pipelineExtraction: each stage in a thread of its own, one frame
+// ahead), and tracks the frame:
 //  - NOT_INITIALIZED: two-view monocular initialization (TwoViewReconstruction,
 //    median depth 1, full BA);
 //  - OK: constant-velocity motion model with a projection search (else the
@@ -32,6 +34,7 @@
 #include <random>
 #include <vector>
 
+#include "fwslam/core/one_ahead_stage.h"
 #include "fwslam/core/timer.h"
 #include "fwslam/features/orb_extractor.h"
 #include "fwslam/geometry/two_view_reconstruction.h"
@@ -117,8 +120,21 @@ class Tracking {
   const StageStatistics& RelocalizationStatistics() const { return reloc_success_stats_; }
 
  private:
-  TrackedFrame Track(PreprocessedFrame input);
-  Frame MakeFrame(const PreprocessedFrame& input);
+  /// A frame out of the front-end with its ORB features (the extraction
+  /// stage's item: it fills features and extract_ms).
+  struct ExtractedFrame {
+    PreprocessedFrame input;
+    FrameFeatures features;
+    std::optional<double> preprocess_ms;  ///< The front-end push that released it (none: a flush).
+    double extract_ms = 0.0;
+  };
+  ExtractedFrame Extract(ExtractedFrame frame);
+  /// Extraction of the frames the front-end released, then tracking of the
+  /// frames the extraction stage released, appended to `out`.
+  void ExtractAndTrack(std::vector<PreprocessedFrame> ready, std::optional<double> preprocess_ms,
+                       std::vector<TrackedFrame>* out);
+  TrackedFrame Track(ExtractedFrame extracted);
+  Frame MakeFrame(const PreprocessedFrame& input, FrameFeatures features);
 
   // ---- Monocular initialization (tracking_initialization.cc). ----
   void MonocularInitialization(Frame& frame);
@@ -174,7 +190,10 @@ class Tracking {
   LocalMapping& local_mapping_;
   std::shared_ptr<KeyFrameDatabase> database_;  ///< Null without vocabulary; guarded by its own mutex.
   PreprocessingStage preprocessor_;  ///< Its own thread with System.pipelinePreprocessing.
-  ORBextractor extractor_;
+  ORBextractor extractor_;           ///< Used by extraction_'s function only.
+  /// Its own thread with System.pipelineExtraction. Declared after
+  /// extractor_, which its worker uses, so it is joined before that goes.
+  OneAheadStage<ExtractedFrame, ExtractedFrame> extraction_;
   ORBmatcher matcher_;
   TrackingState state_ = TrackingState::kNotInitialized;
   uint64_t next_frame_id_ = 0;
