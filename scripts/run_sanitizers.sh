@@ -26,13 +26,14 @@ prefix="${FWSLAM_SANITIZE_BUILD_PREFIX:-$root/build-}"
 # LoopClosing threads (System life cycle, threaded end-to-end runs with and
 # without relocalization; the PreprocessingStage thread in every System run),
 # the two-view std::async, BlockingQueue, the Map / KeyFrameDatabase
-# concurrency tests, PreprocessingStage alone (test_preprocess_enhance) and
-# mono_fw's SequencePrefetcher (test_io). The deterministic-mode end-to-end tests
-# (test_slam_deterministic, test_slam_jitter) start no thread of ours beyond
-# those and are left to the ASan build.
-tsan_tests='^(test_core|test_io|test_preprocess_enhance|test_map_concurrency|test_place_recognition_concurrency|test_slam_system|test_slam_straight_clean|test_slam_relocalization|test_slam_loop_closing_ThreadedRunKeepsOneConsistentMap)$'
+# concurrency tests, PreprocessingStage alone (test_preprocess_enhance),
+# OneAheadStage alone (test_core), both pipeline stages on a real sequence
+# (test_slam_deterministic's pipelined run) and mono_fw's SequencePrefetcher
+# (test_io). test_slam_jitter starts no thread of ours and is left to the ASan
+# build.
+tsan_tests='^(test_core|test_io|test_preprocess_enhance|test_map_concurrency|test_place_recognition_concurrency|test_slam_system|test_slam_deterministic|test_slam_straight_clean|test_slam_relocalization|test_slam_loop_closing_ThreadedRunKeepsOneConsistentMap)$'
 tsan_targets=(fw_synth test_core test_io test_preprocess_enhance test_map_concurrency test_place_recognition_concurrency
-              test_slam_system test_slam_straight_clean test_slam_relocalization test_slam_loop_closing)
+              test_slam_system test_slam_deterministic test_slam_straight_clean test_slam_relocalization test_slam_loop_closing)
 
 # Runtime options. Every process (a test or a tool a test starts) writes its
 # reports to <build>/sanitizer_reports/<tool>.<pid> (log_path, set per build),

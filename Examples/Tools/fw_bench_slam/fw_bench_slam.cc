@@ -32,6 +32,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
@@ -183,16 +184,18 @@ int main(int argc, char** argv) {
         fwslam::Median(tracking_cpu_ms), 1000.0 / fwslam::Median(tracking_cpu_ms), process_cpu_s,
         1000.0 * process_cpu_s / images.size());
     if (!lateness_ms.empty()) {
-      // A live camera would have dropped (or queued) the frames handed more
-      // than a frame period late.
+      // A frame taken late waited in the camera's buffer: a driver buffering
+      // that many frames drops none. Lateness that grows to the end means the
+      // system does not keep up; bounded lateness means it does.
       const double period_ms = 1000.0 / settings.fps;
+      const double max_late_ms = *std::max_element(lateness_ms.begin(), lateness_ms.end());
       const auto late = std::count_if(lateness_ms.begin(), lateness_ms.end(),
                                       [&](double ms) { return ms > period_ms; });
       std::printf(
-          "realtime at %.1f FPS: frames handed late median %.2f ms, max %.2f ms; %ld of %zu more than a frame "
-          "period (%.1f ms) late; last frame %.2f ms late\n",
-          settings.fps, fwslam::Median(lateness_ms), *std::max_element(lateness_ms.begin(), lateness_ms.end()),
-          static_cast<long>(late), lateness_ms.size(), period_ms, lateness_ms.back());
+          "realtime at %.1f FPS: frames taken late by median %.2f ms, max %.2f ms (a camera buffer of %d frames "
+          "drops none); %ld of %zu more than a frame period late; last frame %.2f ms late\n",
+          settings.fps, fwslam::Median(lateness_ms), max_late_ms, static_cast<int>(std::ceil(max_late_ms / period_ms)),
+          static_cast<long>(late), lateness_ms.size(), lateness_ms.back());
     }
     // Everything but the tracking thread: local mapping, and the OpenCV workers
     // of extraction and preprocessing.
