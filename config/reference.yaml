@@ -121,10 +121,10 @@ System.pipelinePreprocessing: 0
 # thread only tracks. Default 0, for the same reason.
 System.pipelineExtraction: 0
 # Nice increment (0-19) of the local mapping and loop closing threads. With a
-# live camera, 10 lets tracking and the front-end keep the camera's rate and the
-# mapper take the CPU left (it then maps fewer keyframes instead of falling
-# behind). Default 0: offline, or beside other processes, a niced mapper gets
-# too little CPU.
+# live camera, 10 gives tracking and the front-end the cores first and the mapper
+# the CPU left (it then maps fewer keyframes instead of holding frames back; at
+# 1080p the worst lag went from 1.0-1.2 s to 0.24-0.78 s). Default 0: offline,
+# or beside other processes, a niced mapper gets too little CPU.
 System.backgroundThreadNice: 0
 
 #------------------------------------------------------------------------------

@@ -22,12 +22,16 @@
 #
 # Usage: scripts/run_benchmark.sh [--full | --orbslam3-bar] [--out DIR]
 #                                 [--seconds S] [--flights A,B,...]
+#                                 [--set KEY=VALUE ...]
 #   --out DIR   keeps everything there (sequences, trajectories, JSON);
 #               without it a temporary folder is used and only results.json
 #               (results_bar.json) is copied to the current folder.
 #   --seconds S flight duration in paper mode (default 15; --full: Table II).
 #   --flights   a subset, e.g. FW-01,FW-04 (bar: straight,circle,
 #               straight-jitter,circle-jitter).
+#   --set       a settings key for every SLAM run (repeatable), e.g.
+#               --set System.pipelinePreprocessing=1; each run's settings
+#               are then written to its folder (settings.yaml).
 # Builds mono_fw, fw_synth, fw_stabilize and fw_geodetic in
 # ${FWSLAM_BUILD_DIR:-build} if needed; mono_fw loads Vocabulary/fw_orb_vocab.bin.
 # Python: /usr/bin/python3.
@@ -37,13 +41,14 @@ build="${FWSLAM_BUILD_DIR:-$root/build}"
 bin="$build/bin"
 vocabulary="$root/Vocabulary/fw_orb_vocab.bin"
 python=/usr/bin/python3
-usage="usage: scripts/run_benchmark.sh [--full | --orbslam3-bar] [--out DIR] [--seconds S] [--flights A,B,...]"
+usage="usage: scripts/run_benchmark.sh [--full | --orbslam3-bar] [--out DIR] [--seconds S] [--flights A,B,...] [--set KEY=VALUE ...]"
 
 kind=paper
 full=0
 out=""
 seconds=""
 flights=""
+overrides=()
 while (($#)); do
   case "$1" in
     --full) full=1 ;;
@@ -51,6 +56,9 @@ while (($#)); do
     --out) out="${2:?--out needs a folder}"; shift ;;
     --seconds) seconds="${2:?--seconds needs a value}"; shift ;;
     --flights) flights="${2:?--flights needs a list}"; shift ;;
+    --set)
+      [[ "${2:-}" =~ ^[A-Za-z0-9_.]+=.+$ ]] || { echo "run_benchmark.sh: --set needs KEY=VALUE, got '${2:-}'" >&2; exit 2; }
+      overrides+=("$2"); shift ;;
     -h|--help) echo "$usage"; exit 0 ;;
     *) echo "run_benchmark.sh: unknown argument '$1'; $usage" >&2; exit 2 ;;
   esac
@@ -97,6 +105,12 @@ run_slam() {
     stab) flags=(--no-enhancer) ;;
     full) ;;
   esac
+  if ((${#overrides[@]})); then
+    cp "$settings" "$dir/settings.yaml"
+    settings="$dir/settings.yaml"
+    local override
+    for override in "${overrides[@]}"; do set_key "$settings" "${override%%=*}" "${override#*=}"; done
+  fi
   # DIR/time.txt: wall, user and system seconds of the whole process (its CPU
   # time does not depend on what else runs on the machine).
   local TIMEFORMAT="%R %U %S" status=0
