@@ -26,6 +26,7 @@
 
 #include "fwslam/core/error.h"
 #include "fwslam/core/heap.h"
+#include "fwslam/core/realtime_pacer.h"
 #include "fwslam/core/timer.h"
 #include "fwslam/io/image_sequence.h"
 #include "fwslam/io/ply_writer.h"
@@ -41,7 +42,7 @@ namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
     "usage: mono_fw VOCABULARY SETTINGS SEQUENCE [--out DIR] [--no-stabilizer] [--no-enhancer]\n"
-    "               [--max-frames N] [--save-frames] [--quiet]\n"
+    "               [--max-frames N] [--realtime] [--save-frames] [--quiet]\n"
     "\n"
     "  VOCABULARY  bag-of-words vocabulary (Vocabulary/fw_orb_vocab.bin)\n"
     "  SETTINGS    ORB-SLAM3 monocular settings file (+ Stabilizer.*, Enhancer.*, System.*;\n"
@@ -53,6 +54,8 @@ constexpr const char* kUsage =
     "  --no-stabilizer  turn the FFT video stabilizer off (the settings' Stabilizer.enable)\n"
     "  --no-enhancer    turn the contrast enhancer off (the settings' Enhancer.enable)\n"
     "  --max-frames N   process only the first N frames\n"
+    "  --realtime       hand the frames at the camera's pace (their timestamps), as a live\n"
+    "                   camera would, and report how late they were taken\n"
     "  --save-frames    write the stabilized+enhanced frames into DIR/frames/NNNNNN.png\n"
     "                   (colour when the input is; NNNNNN is the sequence's frame number)\n"
     "  --quiet          no progress line (it is shown only when stderr is a terminal)\n"
@@ -127,6 +130,7 @@ struct Arguments {
   bool enhancer = true;
   long max_frames = -1;
   bool save_frames = false;
+  bool realtime = false;
   bool quiet = false;
   bool help = false;
 };
@@ -164,6 +168,8 @@ Arguments Parse(int argc, char** argv) {
       args.enhancer = false;
     } else if (arg == "--max-frames") {
       args.max_frames = ParseFrameCount(value());
+    } else if (arg == "--realtime") {
+      args.realtime = true;
     } else if (arg == "--save-frames") {
       args.save_frames = true;
     } else if (arg == "--quiet") {
@@ -307,6 +313,9 @@ int Run(const Arguments& args) {
   // An error in the middle of the run (a frame of another size, a video that
   // fails) ends it like a signal does: what was computed is still written.
   std::string run_error;
+  fwslam::RealtimePacer pacer;  // --realtime only.
+  info.realtime = args.realtime;
+  info.camera_fps = settings.fps;
   while (stop_signal == 0) {
     try {
       std::optional<fwslam::SequencePrefetcher::Item> next = prefetcher.Next();
@@ -325,6 +334,7 @@ int Run(const Arguments& args) {
       } catch (const fwslam::Error& e) {
         throw fwslam::Error(sequence->FrameName(i) + ": " + e.what());
       }
+      if (args.realtime) info.lateness_ms.push_back(pacer.WaitFor(sequence->timestamp(i)));
       info.pushed.push_back(i);  // Before the push: the frame saver looks its number up.
       system.TrackMonocular(image, sequence->timestamp(i));
       progress.Update(i + 1, n, system, wall.ElapsedMs() / kMsPerSecond, i + 1 == n);

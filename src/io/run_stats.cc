@@ -1,6 +1,7 @@
 #include "fwslam/io/run_stats.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -52,7 +53,13 @@ void WriteSummary(JsonWriter& json, const RunInfo& info, const RunSummary& s) {
   json.Field("loops", s.loops);
   WritePairs(json, "loop_mean_ms", s.loop_mean_ms);
   WritePairs(json, "loop_correction_mean_ms", s.loop_correction_mean_ms);
-  json.Field("wall_s", s.wall_s).Field("fps", s.fps).Field("interrupted", s.interrupted);
+  json.Field("wall_s", s.wall_s).Field("fps", s.fps);
+  json.Field("realtime", s.realtime)
+      .Field("late_median_ms", s.late_median_ms)
+      .Field("late_max_ms", s.late_max_ms)
+      .Field("late_last_ms", s.late_last_ms)
+      .Field("camera_buffer_frames", s.camera_buffer_frames);
+  json.Field("interrupted", s.interrupted);
   json.Key("stopped_by");
   if (s.interrupted) {
     json.Value(s.stopped_by);
@@ -143,6 +150,14 @@ RunSummary SummarizeRun(const System& system, const RunInfo& info) {
   s.map_points = ActiveMapPoints(system).size();
   s.wall_s = info.wall_s;
   s.fps = info.wall_s > 0 ? static_cast<double>(info.pushed.size()) / info.wall_s : 0.0;
+  s.realtime = info.realtime;
+  if (info.realtime && !info.lateness_ms.empty()) {
+    s.late_median_ms = Median(info.lateness_ms);
+    s.late_max_ms = *std::max_element(info.lateness_ms.begin(), info.lateness_ms.end());
+    s.late_last_ms = info.lateness_ms.back();
+    // A frame taken L ms late waited while ceil(L / period) newer ones arrived.
+    s.camera_buffer_frames = static_cast<int>(std::ceil(s.late_max_ms * info.camera_fps / 1000.0));
+  }
   s.interrupted = !info.stopped_by.empty();
   s.stopped_by = info.stopped_by;
   return s;
@@ -223,6 +238,13 @@ std::string FormatRunSummary(const RunSummary& s) {
   }
   std::snprintf(line, sizeof(line), "speed       %.1f FPS (%.1f s wall)\n", s.fps, s.wall_s);
   text << line;
+  if (s.realtime) {
+    std::snprintf(line, sizeof(line),
+                  "realtime    frames taken late by median %.1f ms, max %.1f ms (a camera buffer of %d frames "
+                  "drops none), last %.1f ms\n",
+                  s.late_median_ms, s.late_max_ms, s.camera_buffer_frames, s.late_last_ms);
+    text << line;
+  }
   return text.str();
 }
 

@@ -8,7 +8,9 @@
 //  - SIGINT half-way: exit 130, every output written, a valid TUM trajectory
 //    with fewer poses; SIGTERM early: exit 143, outputs written;
 //  - a corrupt image in the middle: one warning naming it, skipped, counted,
-//    the run succeeds; --save-frames writes the other frames as preprocessed.
+//    the run succeeds; --save-frames writes the other frames as preprocessed;
+//  - --realtime: the frames are handed at the camera's pace (the run lasts at
+//    least the video's duration) and the lateness is reported.
 
 #include <gtest/gtest.h>
 
@@ -193,6 +195,33 @@ TEST_F(MonoFwRun, SigintMidRunWritesEverythingComputedSoFar) {
   EXPECT_EQ(v[0], "true");
   EXPECT_EQ(v[1], "\"SIGINT\"");
   EXPECT_LT(std::stol(v[2]), kSequenceFrames);
+}
+
+TEST_F(MonoFwRun, RealtimeHandsTheFramesAtTheCamerasPaceAndReportsLateness) {
+  ASSERT_EQ(full_->result.exit_code, 0);
+  EXPECT_EQ(JsonQuery(full_->out + "/stats.json", {"summary.realtime"}, full_->scratch)[0], "false");
+  constexpr int kFrames = 60;  // 2 s of video at 30 fps.
+  const std::string dir = FreshDir("realtime");
+  const std::string out = dir + "/out";
+  const CommandResult result = RunCommand(
+      MonoFwCommand({VocabularyPath(), settings_, FixtureDir(), "--out", out, "--max-frames", std::to_string(kFrames),
+                     "--realtime", "--quiet"}),
+      dir);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.out.find("realtime    frames taken late by median "), std::string::npos) << result.out;
+  const std::vector<std::string> v =
+      JsonQuery(out + "/stats.json",
+                {"summary.realtime", "summary.wall_s", "summary.late_median_ms", "summary.late_max_ms",
+                 "summary.camera_buffer_frames", "frames.0.timestamp", "frames.59.timestamp"},
+                dir);
+  EXPECT_EQ(v[0], "true");
+  // The last frame is handed no earlier than its time after the first.
+  const double video_s = std::stod(v[6]) - std::stod(v[5]);
+  EXPECT_NEAR(video_s, (kFrames - 1) / 30.0, 1e-6);
+  EXPECT_GE(std::stod(v[1]), video_s);
+  EXPECT_GE(std::stod(v[2]), 0.0);
+  EXPECT_GE(std::stod(v[3]), std::stod(v[2]));
+  EXPECT_EQ(std::stoi(v[4]), static_cast<int>(std::ceil(std::stod(v[3]) * 30.0 / 1000.0)));
 }
 
 TEST_F(MonoFwRun, SigtermEarlyStillWritesTheOutputs) {

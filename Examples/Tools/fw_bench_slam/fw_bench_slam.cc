@@ -31,19 +31,18 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <opencv2/core/utility.hpp>
 
 #include "fwslam/core/error.h"
 #include "fwslam/core/heap.h"
+#include "fwslam/core/realtime_pacer.h"
 #include "fwslam/io/image_sequence.h"
 #include "fwslam/io/settings.h"
 #include "fwslam/io/system_settings.h"
@@ -140,13 +139,9 @@ int main(int argc, char** argv) {
     std::vector<double> tracking_cpu_ms;
     std::vector<double> call_wall_ms;  // What the caller waits per frame.
     std::vector<double> lateness_ms;   // --realtime: frame handed after its time by this much.
+    fwslam::RealtimePacer pacer;
     for (size_t i = 0; i < images.size(); ++i) {
-      if (realtime) {
-        const double due_ms = 1000.0 * (sequence->timestamp(i) - sequence->timestamp(0));
-        const double now_ms = wall.ElapsedMs();
-        if (now_ms < due_ms) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(due_ms - now_ms));
-        lateness_ms.push_back(std::max(0.0, now_ms - due_ms));
-      }
+      if (realtime) lateness_ms.push_back(pacer.WaitFor(sequence->timestamp(i)));
       const double before = ThreadCpuMs();
       fwslam::Timer call;
       system.TrackMonocular(images[i], sequence->timestamp(i));

@@ -43,6 +43,9 @@ struct RunInfo {
   std::vector<SkippedFrame> skipped;
   double wall_s = 0.0;        ///< From the first frame read to the end of Shutdown, s.
   std::string stopped_by;     ///< "SIGINT" / "SIGTERM" when interrupted, "error" when a frame failed, else empty.
+  bool realtime = false;      ///< Frames handed at the camera's pace (mono_fw --realtime).
+  double camera_fps = 30.0;   ///< The settings' Camera.fps (the camera buffer's frame period).
+  std::vector<double> lateness_ms;  ///< With realtime: how late each pushed frame was handed, ms.
 };
 
 /// The figures of a run, as stats.json's "summary" names them.
@@ -71,6 +74,13 @@ struct RunSummary {
   std::vector<std::pair<std::string, double>> loop_correction_mean_ms;
   double wall_s = 0.0;
   double fps = 0.0;             ///< Frames pushed / wall_s (the whole run, threads included).
+  /// Realtime runs: how late the frames were handed (median, max, last, ms)
+  /// and the camera buffer (frames) the maximum takes; all 0 otherwise.
+  bool realtime = false;
+  double late_median_ms = 0.0;
+  double late_max_ms = 0.0;
+  double late_last_ms = 0.0;
+  int camera_buffer_frames = 0;
   bool interrupted = false;
   std::string stopped_by;
 };

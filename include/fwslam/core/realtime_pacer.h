@@ -1,0 +1,42 @@
+#pragma once
+// Replays a recorded sequence at its camera's pace: each frame is handed when
+// its timestamp comes due on a steady clock started at the first frame, as a
+// live camera would deliver it (ORB-SLAM3's examples sleep the same way). A
+// frame that comes due while the system is still busy is handed at once and
+// counted late by how long it waited: bounded lateness means the system keeps
+// up with the camera, lateness that grows means it does not.
+
+#include <chrono>
+#include <thread>
+
+#include "fwslam/core/timer.h"
+
+namespace fwslam {
+
+class RealtimePacer {
+ public:
+  /// Sleeps until the frame stamped `timestamp_s` is due; returns how late it
+  /// is handed, ms (0 when on time; the first frame is always on time).
+  double WaitFor(double timestamp_s) {
+    if (!started_) {
+      started_ = true;
+      first_timestamp_s_ = timestamp_s;
+      clock_.Restart();
+      return 0.0;
+    }
+    const double due_ms = 1000.0 * (timestamp_s - first_timestamp_s_);
+    const double now_ms = clock_.ElapsedMs();
+    if (now_ms < due_ms) {
+      std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(due_ms - now_ms));
+      return 0.0;
+    }
+    return now_ms - due_ms;
+  }
+
+ private:
+  bool started_ = false;
+  double first_timestamp_s_ = 0.0;  ///< The first frame's stamp; its due time is the clock's start.
+  Timer clock_;
+};
+
+}  // namespace fwslam
