@@ -112,14 +112,14 @@ System.seed: 0
 System.useStabilizerRotationPrior: 1
 # Run the preprocessing front-end in a thread of its own, one frame ahead of
 # tracking (0/1): the same frames one frame later, with the front-end off the
-# tracking thread's critical path. Default 0: keyframes are inserted only while
-# the mapper is idle, so offline runs faster than real time get fewer of them
-# (and more drift); a live camera gains the latency.
-System.pipelinePreprocessing: 0
+# tracking thread's critical path. Default 1: at a live camera's pace it keeps
+# 1280x720 at 30 FPS where one thread falls behind; offline (both cores busy
+# either way) it changes neither speed nor accuracy measurably.
+System.pipelinePreprocessing: 1
 # Run ORB extraction in a thread of its own, one frame ahead of tracking (0/1):
 # the same features one frame later; with pipelinePreprocessing the tracking
-# thread only tracks. Default 0, for the same reason.
-System.pipelineExtraction: 0
+# thread only tracks. Default 1, for the same reason.
+System.pipelineExtraction: 1
 # Nice increment (0-19) of the local mapping and loop closing threads. With a
 # live camera, 10 gives tracking and the front-end the cores first and the mapper
 # the CPU left (it then maps fewer keyframes instead of holding frames back; at

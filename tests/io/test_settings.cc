@@ -136,8 +136,8 @@ TEST(Settings, SystemSectionEveryField) {
   EXPECT_TRUE(s.system.deterministic);
   EXPECT_EQ(s.system.seed, 4242);
   EXPECT_FALSE(s.system.use_stabilizer_rotation_prior);
-  EXPECT_TRUE(s.system.pipeline_preprocessing);
-  EXPECT_TRUE(s.system.pipeline_extraction);
+  EXPECT_FALSE(s.system.pipeline_preprocessing);
+  EXPECT_FALSE(s.system.pipeline_extraction);
   EXPECT_EQ(s.system.background_thread_nice, 7);
   EXPECT_TRUE(s.warnings.empty());
 }

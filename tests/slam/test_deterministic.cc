@@ -15,7 +15,9 @@ namespace {
 
 TEST(SlamDeterministic, TwoRunsAreBitIdentical) {
   const std::string dir = SequenceDir("straight_clean");
-  const SystemSettings settings = SequenceSettings(dir, /*frontend=*/true, /*deterministic=*/true);
+  SystemSettings settings = SequenceSettings(dir, /*frontend=*/true, /*deterministic=*/true);
+  settings.system.pipeline_preprocessing = false;
+  settings.system.pipeline_extraction = false;
   constexpr int kFrames = 150;  // Half the sequence keeps the test short; several keyframes and BAs.
   const RunOutcome first = RunSequence(dir, settings, kFrames);
   ASSERT_GT(first.trajectory.size(), 100u);

@@ -11,9 +11,10 @@
 //   fw_synth --preset straight --seconds 10 --width 640 --height 480 --out /tmp/seq480
 //   fw_bench_slam /tmp/seq480 --features 1000
 //
-// Options: --features N (ORBextractor.nFeatures), --no-frontend, --pipeline
-// (System.pipelinePreprocessing and System.pipelineExtraction: the front-end
-// and ORB extraction each in a thread of its own), --deterministic,
+// Options: --features N (ORBextractor.nFeatures), --no-frontend, --pipeline /
+// --no-pipeline (System.pipelinePreprocessing and System.pipelineExtraction on
+// or off, default the sequence's settings: on unless they say otherwise; the
+// front-end and ORB extraction each in a thread of its own), --deterministic,
 // --default-malloc, --opencv-threads T (cv::setNumThreads before the run; 1 runs
 // every cv::parallel_for_ body in the calling thread, so the "other threads"
 // line is local mapping alone), --max-frames N (the first N frames; e.g. for a
@@ -35,6 +36,7 @@
 #include <cstdio>
 #include <ctime>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,7 +75,7 @@ int main(int argc, char** argv) {
     int features = 0;
     bool frontend = true;
     bool deterministic = false;
-    bool pipeline = false;
+    std::optional<bool> pipeline;  // Unset: the settings' (default on).
     bool default_malloc = false;
     int opencv_threads = -1;  // -1: OpenCV's default.
     size_t max_frames = 0;    // 0: every frame.
@@ -88,6 +90,8 @@ int main(int argc, char** argv) {
         frontend = false;
       else if (arg == "--pipeline")
         pipeline = true;
+      else if (arg == "--no-pipeline")
+        pipeline = false;
       else if (arg == "--deterministic")
         deterministic = true;
       else if (arg == "--default-malloc")
@@ -109,7 +113,7 @@ int main(int argc, char** argv) {
     }
     if (dir.empty())
       throw fwslam::Error(
-          "usage: fw_bench_slam SEQUENCE [--features N] [--no-frontend] [--pipeline] [--deterministic] [--default-malloc] "
+          "usage: fw_bench_slam SEQUENCE [--features N] [--no-frontend] [--pipeline | --no-pipeline] [--deterministic] [--default-malloc] "
           "[--opencv-threads T] [--max-frames N] [--realtime] [--background-nice N] [--trajectory FILE]");
     if (!default_malloc) fwslam::KeepFreedHeapMemory();
     if (opencv_threads >= 0) cv::setNumThreads(opencv_threads);
@@ -118,8 +122,11 @@ int main(int argc, char** argv) {
     fwslam::SystemSettings system_settings = fwslam::ToSystemSettings(settings);
     if (features > 0) system_settings.orb.num_features = features;
     system_settings.system.deterministic = deterministic;
-    system_settings.system.pipeline_preprocessing = pipeline;
-    system_settings.system.pipeline_extraction = pipeline;
+    if (pipeline) {
+      system_settings.system.pipeline_preprocessing = *pipeline;
+      system_settings.system.pipeline_extraction = *pipeline;
+    }
+    const bool pipelined = system_settings.system.pipeline_preprocessing || system_settings.system.pipeline_extraction;
     system_settings.system.background_thread_nice = background_nice;
     system_settings.preprocess.stabilizer_enable = frontend;
     system_settings.preprocess.enhancer_enable = frontend;
@@ -157,7 +164,7 @@ int main(int argc, char** argv) {
         "sequence %s: %zu frames %dx%d, %d features, front-end %s%s, %s mode, background nice %d, %s, %s malloc, "
         "%d OpenCV threads\n",
         dir.c_str(), images.size(), settings.width, settings.height, system_settings.orb.num_features,
-        frontend ? "on" : "off", pipeline ? " (pipelined)" : "", deterministic ? "deterministic" : "threaded",
+        frontend ? "on" : "off", pipelined ? " (pipelined)" : "", deterministic ? "deterministic" : "threaded",
         background_nice, realtime ? "frames at the camera's rate" : "frames as fast as taken",
         default_malloc ? "default" : "keep-freed", cv::getNumThreads());
     const fwslam::StageStatistics& stats = system.GetTracking().Statistics();

@@ -24,12 +24,13 @@ struct SystemConfig {
   bool use_stabilizer_rotation_prior = true;
   /// System.pipelinePreprocessing: run the preprocessing front-end in a thread
   /// of its own, one frame ahead of tracking (same frames, one frame more of
-  /// delay), so it leaves the tracking thread's critical path. Off by default
-  /// while the keyframe policy depends on speed: a keyframe is only inserted
-  /// while the mapper is idle, so in an offline run faster than real time a
-  /// faster tracker leaves the mapper fewer keyframes and the map drifts more;
-  /// with a live camera it only removes latency.
-  bool pipeline_preprocessing = false;
+  /// delay), so it leaves the tracking thread's critical path. On by default,
+  /// with pipelineExtraction: at a live camera's pace (mono_fw --realtime) the
+  /// ORB-SLAM3 bar circles at 1280x720 then keep 30 FPS (at most 20-290 ms
+  /// late) where the whole frame in one thread falls 0.8-1.2 s behind; offline
+  /// the two cores are busy either way, so a run is neither faster nor
+  /// measurably less accurate. Off: one thread, one frame less of delay each.
+  bool pipeline_preprocessing = true;
   /// System.backgroundThreadNice: nice increment (0-19) of the local mapping
   /// and loop closing threads, so that with a live camera the threads running
   /// at its frame rate (tracking, the front-end) get the cores first and the
@@ -40,9 +41,9 @@ struct SystemConfig {
   int background_thread_nice = 0;
   /// System.pipelineExtraction: run ORB extraction in a thread of its own,
   /// one frame ahead of tracking (the same features, one frame more of
-  /// delay); with pipelinePreprocessing the tracking thread only tracks. Off by
-  /// default for the reason pipelinePreprocessing is.
-  bool pipeline_extraction = false;
+  /// delay); with pipelinePreprocessing the tracking thread only tracks. On by
+  /// default, see pipelinePreprocessing.
+  bool pipeline_extraction = true;
 
   /// Throws Error naming the first inconsistent option.
   void Check() const {

@@ -10,6 +10,6 @@ Camera.fps: 30
 System.deterministic: 1
 System.seed: 4242
 System.useStabilizerRotationPrior: false
-System.pipelinePreprocessing: 1
-System.pipelineExtraction: 1
+System.pipelinePreprocessing: 0
+System.pipelineExtraction: 0
 System.backgroundThreadNice: 7
