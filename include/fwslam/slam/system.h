@@ -1,8 +1,11 @@
 #pragma once
 // System: the public entry of FW-ORB-SLAM (ORB-SLAM3's System for the
 // monocular case). Owns the Atlas and the three threads: Tracking (in the
-// caller's thread), LocalMapping and LoopClosing (own threads, or run
-// synchronously in deterministic mode, System.deterministic).
+// caller's thread, its front-end and ORB extraction each one frame ahead in a
+// thread of its own, fw_preprocess and fw_extract, unless
+// System.pipelinePreprocessing / pipelineExtraction are off), LocalMapping and
+// LoopClosing (own threads, fw_mapping and fw_loop, or run synchronously in
+// deterministic mode, System.deterministic).
 //
 // The settings come from the io module's loader (SystemSettings). The
 // vocabulary (Vocabulary/fw_orb_vocab.bin) enables place recognition: System
