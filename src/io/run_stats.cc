@@ -1,12 +1,12 @@
 #include "fwslam/io/run_stats.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include "fwslam/core/error.h"
+#include "fwslam/core/realtime_pacer.h"
 #include "fwslam/core/timer.h"
 #include "fwslam/io/json_writer.h"
 
@@ -55,10 +55,10 @@ void WriteSummary(JsonWriter& json, const RunInfo& info, const RunSummary& s) {
   WritePairs(json, "loop_correction_mean_ms", s.loop_correction_mean_ms);
   json.Field("wall_s", s.wall_s).Field("fps", s.fps);
   json.Field("realtime", s.realtime)
-      .Field("late_median_ms", s.late_median_ms)
-      .Field("late_max_ms", s.late_max_ms)
-      .Field("late_last_ms", s.late_last_ms)
-      .Field("camera_buffer_frames", s.camera_buffer_frames);
+      .Field("late_median_ms", s.lateness.median_ms)
+      .Field("late_max_ms", s.lateness.max_ms)
+      .Field("late_last_ms", s.lateness.last_ms)
+      .Field("camera_buffer_frames", s.lateness.camera_buffer_frames);
   json.Field("interrupted", s.interrupted);
   json.Key("stopped_by");
   if (s.interrupted) {
@@ -151,13 +151,7 @@ RunSummary SummarizeRun(const System& system, const RunInfo& info) {
   s.wall_s = info.wall_s;
   s.fps = info.wall_s > 0 ? static_cast<double>(info.pushed.size()) / info.wall_s : 0.0;
   s.realtime = info.realtime;
-  if (info.realtime && !info.lateness_ms.empty()) {
-    s.late_median_ms = Median(info.lateness_ms);
-    s.late_max_ms = *std::max_element(info.lateness_ms.begin(), info.lateness_ms.end());
-    s.late_last_ms = info.lateness_ms.back();
-    // A frame taken L ms late waited while ceil(L / period) newer ones arrived.
-    s.camera_buffer_frames = static_cast<int>(std::ceil(s.late_max_ms * info.camera_fps / 1000.0));
-  }
+  if (info.realtime) s.lateness = SummarizeLateness(info.lateness_ms, info.camera_fps);
   s.interrupted = !info.stopped_by.empty();
   s.stopped_by = info.stopped_by;
   return s;
@@ -242,7 +236,7 @@ std::string FormatRunSummary(const RunSummary& s) {
     std::snprintf(line, sizeof(line),
                   "realtime    frames taken late by median %.1f ms, max %.1f ms (a camera buffer of %d frames "
                   "drops none), last %.1f ms\n",
-                  s.late_median_ms, s.late_max_ms, s.camera_buffer_frames, s.late_last_ms);
+                  s.lateness.median_ms, s.lateness.max_ms, s.lateness.camera_buffer_frames, s.lateness.last_ms);
     text << line;
   }
   return text.str();

@@ -22,5 +22,18 @@ TEST(RealtimePacer, WaitsForEachFrameAndMeasuresHowLateABusyCallerIs) {
   EXPECT_LT(late_ms, 400.0) << "generous: a loaded machine oversleeps";
 }
 
+TEST(RealtimePacer, SummarizesLatenessAndTheCameraBufferItTakes) {
+  const LatenessSummary none = SummarizeLateness({}, 30.0);
+  EXPECT_EQ(none.max_ms, 0.0);
+  EXPECT_EQ(none.camera_buffer_frames, 0);
+  // At 25 FPS (40 ms period): 90 ms late waited while 3 newer frames came.
+  const LatenessSummary s = SummarizeLateness({0.0, 10.0, 90.0, 50.0, 20.0}, 25.0);
+  EXPECT_EQ(s.median_ms, 20.0);
+  EXPECT_EQ(s.max_ms, 90.0);
+  EXPECT_EQ(s.last_ms, 20.0);
+  EXPECT_EQ(s.camera_buffer_frames, 3);
+  EXPECT_EQ(s.frames_over_a_period, 2);
+}
+
 }  // namespace
 }  // namespace fwslam

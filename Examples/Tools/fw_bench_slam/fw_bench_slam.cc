@@ -32,7 +32,6 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
@@ -186,18 +185,14 @@ int main(int argc, char** argv) {
         fwslam::Median(tracking_cpu_ms), 1000.0 / fwslam::Median(tracking_cpu_ms), process_cpu_s,
         1000.0 * process_cpu_s / images.size());
     if (!lateness_ms.empty()) {
-      // A frame taken late waited in the camera's buffer: a driver buffering
-      // that many frames drops none. Lateness that grows to the end means the
-      // system does not keep up; bounded lateness means it does.
-      const double period_ms = 1000.0 / settings.fps;
-      const double max_late_ms = *std::max_element(lateness_ms.begin(), lateness_ms.end());
-      const auto late = std::count_if(lateness_ms.begin(), lateness_ms.end(),
-                                      [&](double ms) { return ms > period_ms; });
+      // Lateness that grows to the end means the system does not keep up;
+      // bounded lateness means it does.
+      const fwslam::LatenessSummary late = fwslam::SummarizeLateness(lateness_ms, settings.fps);
       std::printf(
           "realtime at %.1f FPS: frames taken late by median %.2f ms, max %.2f ms (a camera buffer of %d frames "
-          "drops none); %ld of %zu more than a frame period late; last frame %.2f ms late\n",
-          settings.fps, fwslam::Median(lateness_ms), max_late_ms, static_cast<int>(std::ceil(max_late_ms / period_ms)),
-          static_cast<long>(late), lateness_ms.size(), lateness_ms.back());
+          "drops none); %d of %zu more than a frame period late; last frame %.2f ms late\n",
+          settings.fps, late.median_ms, late.max_ms, late.camera_buffer_frames, late.frames_over_a_period,
+          lateness_ms.size(), late.last_ms);
     }
     // Everything but the tracking thread: local mapping, and the OpenCV workers
     // of extraction and preprocessing.

@@ -6,8 +6,11 @@
 // counted late by how long it waited: bounded lateness means the system keeps
 // up with the camera, lateness that grows means it does not.
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <thread>
+#include <vector>
 
 #include "fwslam/core/timer.h"
 
@@ -38,5 +41,29 @@ class RealtimePacer {
   double first_timestamp_s_ = 0.0;  ///< The first frame's stamp; its due time is the clock's start.
   Timer clock_;
 };
+
+/// What a run's lateness says (all 0 for none).
+struct LatenessSummary {
+  double median_ms = 0.0;
+  double max_ms = 0.0;
+  double last_ms = 0.0;  ///< How far behind the camera the run ended.
+  /// A frame taken L ms late waited while ceil(L / period) newer ones
+  /// arrived: a camera buffering that many frames drops none.
+  int camera_buffer_frames = 0;
+  int frames_over_a_period = 0;  ///< Frames more than one frame period late.
+};
+
+inline LatenessSummary SummarizeLateness(const std::vector<double>& lateness_ms, double fps) {
+  LatenessSummary s;
+  if (lateness_ms.empty()) return s;
+  const double period_ms = 1000.0 / fps;
+  s.median_ms = Median(lateness_ms);
+  s.max_ms = *std::max_element(lateness_ms.begin(), lateness_ms.end());
+  s.last_ms = lateness_ms.back();
+  s.camera_buffer_frames = static_cast<int>(std::ceil(s.max_ms / period_ms));
+  s.frames_over_a_period = static_cast<int>(
+      std::count_if(lateness_ms.begin(), lateness_ms.end(), [&](double ms) { return ms > period_ms; }));
+  return s;
+}
 
 }  // namespace fwslam

@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "fwslam/core/realtime_pacer.h"
 #include "fwslam/slam/system.h"
 
 namespace fwslam {
@@ -74,13 +75,8 @@ struct RunSummary {
   std::vector<std::pair<std::string, double>> loop_correction_mean_ms;
   double wall_s = 0.0;
   double fps = 0.0;             ///< Frames pushed / wall_s (the whole run, threads included).
-  /// Realtime runs: how late the frames were handed (median, max, last, ms)
-  /// and the camera buffer (frames) the maximum takes; all 0 otherwise.
   bool realtime = false;
-  double late_median_ms = 0.0;
-  double late_max_ms = 0.0;
-  double late_last_ms = 0.0;
-  int camera_buffer_frames = 0;
+  LatenessSummary lateness;  ///< Realtime runs: how late the frames were handed; all 0 otherwise.
   bool interrupted = false;
   std::string stopped_by;
 };
