@@ -1,5 +1,7 @@
 #include "fwslam/preprocess/preprocessing_stage.h"
 
+#include <algorithm>
+
 #include "fwslam/core/timer.h"
 
 namespace fwslam {
@@ -7,6 +9,8 @@ namespace fwslam {
 PreprocessingStage::PreprocessingStage(const PreprocessorConfig& config, const CameraModel& camera, double fps,
                                        bool threaded)
     : preprocessor_(config, camera, fps),
+      // Frames in the chain's look-ahead, plus those queued, in work and on their way out.
+      input_copies_(static_cast<size_t>(std::max(0, config.stabilizer.lookahead_frames)) + 6),
       stage_([this](Job job) { return Process(std::move(job)); }, threaded, "fw_preprocess") {}
 
 PreprocessingStage::Result PreprocessingStage::Process(Job job) {
@@ -27,7 +31,7 @@ std::optional<PreprocessedFrame> PreprocessingStage::Push(double timestamp, cons
   ++pushed_;  // A rejected frame takes no index, as in the chain.
   // A copy: the chain keeps frames for its look-ahead (measured faster than
   // converting a colour frame to grey here, at 1080p: 12.7 vs 23.6 ms).
-  std::optional<Result> result = stage_.Push(Job{timestamp, image.clone(), false});
+  std::optional<Result> result = stage_.Push(Job{timestamp, input_copies_.Copy(image), false});
   if (push_ms) *push_ms = result ? result->push_ms : 0.0;
   if (!result) return std::nullopt;
   return std::move(result->frame);

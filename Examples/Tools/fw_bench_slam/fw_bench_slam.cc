@@ -4,7 +4,9 @@
 // track, total), the tracking frame rate, local-mapping time per keyframe,
 // the frame the map was initialized at, and the tracked fraction. Wall times grow when other processes share the
 // cores, so the tracking thread's CPU time and the process CPU time are
-// printed too.
+// printed too, as is each thread's CPU time per frame (caller = tracking,
+// fw_preprocess and fw_extract = the pipeline stages, fw_mapping, fw_loop,
+// unnamed = OpenCV's workers) and the minor page faults per frame.
 //
 //   fw_synth --preset straight --seconds 4 --width 1920 --height 1080 --out /tmp/seq1080
 //   fw_bench_slam /tmp/seq1080 --features 2000
@@ -35,6 +37,7 @@
 #include <cstdio>
 #include <ctime>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,6 +51,7 @@
 #include "fwslam/io/settings.h"
 #include "fwslam/io/system_settings.h"
 #include "fwslam/slam/system.h"
+#include "thread_cpu.h"
 
 namespace {
 
@@ -57,6 +61,12 @@ double ThreadCpuMs() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+long MinorPageFaults() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_minflt;
 }
 
 double ProcessCpuS() {
@@ -116,6 +126,10 @@ int main(int argc, char** argv) {
           "[--opencv-threads T] [--max-frames N] [--realtime] [--background-nice N] [--trajectory FILE]");
     if (!default_malloc) fwslam::KeepFreedHeapMemory();
     if (opencv_threads >= 0) cv::setNumThreads(opencv_threads);
+    // OpenCV starts its workers at the first parallel loop, and a Linux thread
+    // inherits its creator's name: started here they keep the process name
+    // ("unnamed" below) instead of the name of whichever stage ran one first.
+    cv::parallel_for_(cv::Range(0, std::max(1, cv::getNumThreads())), [](const cv::Range&) {});
 
     const fwslam::Settings settings = fwslam::LoadSettings(dir + "/camera.yaml");
     fwslam::SystemSettings system_settings = fwslam::ToSystemSettings(settings);
@@ -142,6 +156,8 @@ int main(int argc, char** argv) {
     fwslam::System system("", system_settings);
     fwslam::Timer wall;
     const double cpu_start_s = ProcessCpuS();
+    const std::map<int, fwslam_bench::ThreadCpu> threads_before = fwslam_bench::ReadThreadCpu();
+    const long faults_before = MinorPageFaults();
     std::vector<double> tracking_cpu_ms;
     std::vector<double> call_wall_ms;  // What the caller waits per frame.
     std::vector<double> lateness_ms;   // --realtime: frame handed after its time by this much.
@@ -155,6 +171,13 @@ int main(int argc, char** argv) {
       tracking_cpu_ms.push_back(ThreadCpuMs() - before);
     }
     const double tracking_s = wall.ElapsedMs() / 1000.0;
+    // Fresh memory costs a page fault per 4 KB on first touch (~5 us each on
+    // the benchmark machine): a per-frame buffer allocated anew shows here.
+    const double faults_per_frame = static_cast<double>(MinorPageFaults() - faults_before) / images.size();
+    // Before Shutdown, while every thread of the System still exists; what
+    // local mapping does after the last frame is not in it.
+    const std::map<std::string, double> cpu_by_thread =
+        fwslam_bench::CpuByName(threads_before, fwslam_bench::ReadThreadCpu());
     system.Shutdown();
     const double total_s = wall.ElapsedMs() / 1000.0;
     const double process_cpu_s = ProcessCpuS() - cpu_start_s;
@@ -203,6 +226,13 @@ int main(int argc, char** argv) {
         "other threads CPU    %.2f s (mapping + OpenCV workers) = %.2f ms per frame, %.2f ms per mapped keyframe\n",
         process_cpu_s - tracking_cpu_s, 1000.0 * (process_cpu_s - tracking_cpu_s) / images.size(),
         mapped > 0 ? 1000.0 * (process_cpu_s - tracking_cpu_s) / mapped : 0.0);
+    // "caller" tracks (and runs the stages inline when not pipelined);
+    // "unnamed" are OpenCV's workers.
+    std::printf("CPU per frame by thread (until the last frame returned):");
+    for (const auto& [name, cpu_s] : cpu_by_thread) {
+      std::printf(" %s %.2f ms", name.c_str(), 1000.0 * cpu_s / images.size());
+    }
+    std::printf("\nminor page faults    %.0f per frame\n", faults_per_frame);
     const fwslam::StageStatistics mapping = system.GetLocalMapping().Statistics();
     for (const std::string& stage : mapping.Stages()) {
       std::printf("mapping  %-14s median %8.2f ms  mean %8.2f ms per keyframe\n", stage.c_str(),

@@ -20,6 +20,7 @@
 #include <opencv2/core.hpp>
 
 #include "fwslam/core/one_ahead_stage.h"
+#include "fwslam/preprocess/frame_buffer_pool.h"
 #include "fwslam/preprocess/preprocessor.h"
 
 namespace fwslam {
@@ -56,6 +57,7 @@ class PreprocessingStage {
 
   Preprocessor preprocessor_;  ///< Used by stage_'s function only (CheckFrame, Config: read-only).
   int pushed_ = 0;             ///< Frames pushed; caller thread only.
+  FrameBufferPool input_copies_;  ///< The jobs' copies of the caller's frames; caller thread only.
   /// Declared after preprocessor_, which its worker uses, so it is joined first.
   OneAheadStage<Job, Result> stage_;
 };
