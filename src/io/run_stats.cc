@@ -50,6 +50,7 @@ void WriteSummary(JsonWriter& json, const RunInfo& info, const RunSummary& s) {
       .Field("map_points", s.map_points);
   WritePairs(json, "median_ms", s.median_ms);
   WritePairs(json, "mapping_median_ms", s.mapping_median_ms);
+  WritePairs(json, "mapping_keyframes", s.mapping_keyframes);
   json.Field("loops", s.loops);
   WritePairs(json, "loop_mean_ms", s.loop_mean_ms);
   WritePairs(json, "loop_correction_mean_ms", s.loop_correction_mean_ms);
@@ -130,7 +131,11 @@ RunSummary SummarizeRun(const System& system, const RunInfo& info) {
   // frame the stabilizer releases).
   s.median_ms = OrderedMedians(stages, {"preprocess", "extract", "track"});
   s.median_ms.emplace_back("total", Median(totals));
-  s.mapping_median_ms = OrderedMedians(system.GetLocalMapping().Statistics(), {});
+  const StageStatistics mapping_stats = system.GetLocalMapping().Statistics();
+  s.mapping_median_ms = OrderedMedians(mapping_stats, {});
+  for (const auto& [stage, ms] : s.mapping_median_ms) {
+    s.mapping_keyframes.emplace_back(stage, static_cast<double>(mapping_stats.Count(stage)));
+  }
   s.loops = system.GetLoopClosing().Loops().size();
   const StageStatistics loop_stats = system.GetLoopClosing().Statistics();
   for (const std::string& stage : loop_stats.Stages()) s.loop_mean_ms.emplace_back(stage, loop_stats.Mean(stage));
@@ -213,6 +218,12 @@ std::string FormatRunSummary(const RunSummary& s) {
     text << "median ms   local mapping per keyframe:";
     for (const auto& [stage, ms] : s.mapping_median_ms) {
       std::snprintf(line, sizeof(line), " %s %.1f", stage.c_str(), ms);
+      text << line;
+    }
+    text << '\n';
+    text << "keyframes   through each local-mapping stage:";
+    for (const auto& [stage, count] : s.mapping_keyframes) {
+      std::snprintf(line, sizeof(line), " %s %.0f", stage.c_str(), count);
       text << line;
     }
     text << '\n';

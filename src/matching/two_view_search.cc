@@ -9,6 +9,7 @@
 #include "fwslam/core/error.h"
 #include "fwslam/core/nearest_two.h"
 #include "fwslam/features/descriptor.h"
+#include "fwslam/geometry/two_view_geometry.h"
 #include "fwslam/matching/orb_matcher.h"
 
 namespace fwslam {
@@ -68,15 +69,20 @@ class EpipolarBuckets {
     }
   }
 
+  /// The axis a line's buckets are walked along: x (true) where the line is
+  /// closer to horizontal, else y.
+  static bool WalksAlongX(const Vec3& line) { return std::abs(line.y()) >= std::abs(line.x()); }
+
   /// Calls visit(member) once for every keypoint in a bucket that the band
   /// |a x + b y + c| <= half_width of the unit-normal line (a, b, c) overlaps
-  /// (a superset of the keypoints in the band).
+  /// within [u_min, u_max] of the walking axis' pixel coordinate (a superset
+  /// of the keypoints in that part of the band).
   template <typename Visit>
-  void ForEachNearLine(const Vec3& line, double half_width, Visit&& visit) const {
+  void ForEachNearLine(const Vec3& line, double half_width, double u_min, double u_max, Visit&& visit) const {
     if (members_.empty()) return;
     // Walk the buckets along the line's dominant axis: per column (or row) of
     // buckets, the band covers a contiguous run of rows (or columns).
-    const bool along_x = std::abs(line.y()) >= std::abs(line.x());
+    const bool along_x = WalksAlongX(line);
     const double u_coef = along_x ? line.x() : line.y(), v_coef = along_x ? line.y() : line.x();
     const double u_origin = along_x ? min_x_ : min_y_, v_origin = along_x ? min_y_ : min_x_;
     const int num_u = along_x ? cols_ : rows_, num_v = along_x ? rows_ : cols_;
@@ -84,7 +90,11 @@ class EpipolarBuckets {
     const double slope = -u_coef / v_coef;
     const double v_at_origin = (-(u_coef * u_origin + line.z()) / v_coef - v_origin) / cell_px_;
     const double slack = half_width / std::abs(v_coef) / cell_px_;
-    for (int u = 0; u < num_u; ++u) {
+    // Clamped as doubles: the bounds may be infinite.
+    const int u_first = static_cast<int>(std::clamp(std::floor((u_min - u_origin) / cell_px_), 0.0, double(num_u)));
+    const int u_last =
+        static_cast<int>(std::clamp(std::floor((u_max - u_origin) / cell_px_), -1.0, double(num_u - 1)));
+    for (int u = u_first; u <= u_last; ++u) {
       const double va = v_at_origin + slope * u, vb = va + slope;
       // Clamped as doubles: a line far outside the buckets gives huge v.
       const int first = static_cast<int>(std::clamp(std::floor(std::min(va, vb) - slack), 0.0, double(num_v)));
@@ -138,9 +148,13 @@ std::vector<std::pair<size_t, size_t>> ORBmatcher::SearchForTriangulation(const 
   double max_sigma2 = 0;
   for (double sigma2 : pyramid2.level_sigma2) max_sigma2 = std::max(max_sigma2, sigma2);
   const double band_half_width = std::sqrt(options_.epipolar_chi2 * max_sigma2) + kBandMarginPx;
+  // Per level: the band's half-width, by which the segment is extended too.
+  std::vector<double> band_pad;
+  for (double sigma2 : pyramid2.level_sigma2) band_pad.push_back(std::sqrt(options_.epipolar_chi2 * sigma2));
   const EpipolarBuckets buckets(f2, free2, options_.triangulation_keypoints_per_cell, band_half_width);
 
   // Epipole in image 2: the projection of camera 1's centre.
+  const SE3 T_2_1 = kf2.T_c_w() * kf1.T_w_c();
   const Vec3 c1_in_2 = kf2.T_c_w() * kf1.CameraCenter();
   const bool has_epipole = c1_in_2.z() > 0;
   const Vec2 epipole = has_epipole ? f2.Intrinsics().Project(c1_in_2) : Vec2::Zero();
@@ -154,11 +168,20 @@ std::vector<std::pair<size_t, size_t>> ORBmatcher::SearchForTriangulation(const 
     const Vec3 line = F12.transpose() * Vec3(kp1.pt.x, kp1.pt.y, 1.0);
     const double norm2 = line.x() * line.x() + line.y() * line.y();
     if (!(norm2 > 0)) continue;
+    // Only the part of the line where the point would be in front of both
+    // cameras (padded by the band for keypoints near its ends).
+    const bool along_x = EpipolarBuckets::WalksAlongX(line);
+    const EpipolarSegment segment = EpipolarSegmentOfRay(f1.Intrinsics().Unproject(Vec2(kp1.pt.x, kp1.pt.y)), T_2_1,
+                                                         f2.Intrinsics(), along_x ? 0 : 1);
+    if (segment.empty) continue;
     const uint8_t* d1 = f1.Descriptor(i1);
     NearestTwo nearest;
-    buckets.ForEachNearLine(line / std::sqrt(norm2), band_half_width, [&](const BucketMember& kp2) {
-      const double residual = line.x() * kp2.x + line.y() * kp2.y + line.z();
+    buckets.ForEachNearLine(line / std::sqrt(norm2), band_half_width, segment.lo - band_half_width,
+                            segment.hi + band_half_width, [&](const BucketMember& kp2) {
       const auto level = static_cast<size_t>(kp2.level);
+      const double u = along_x ? kp2.x : kp2.y;
+      if (u < segment.lo - band_pad[level] || u > segment.hi + band_pad[level]) return;
+      const double residual = line.x() * kp2.x + line.y() * kp2.y + line.z();
       if (residual * residual > options_.epipolar_chi2 * pyramid2.level_sigma2[level] * norm2) return;
       const size_t i2 = kp2.index;
       if (has_epipole) {

@@ -9,12 +9,14 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <random>
 
 #include "fwslam/core/error.h"
 #include "fwslam/features/descriptor.h"
+#include "fwslam/geometry/two_view_geometry.h"
 #include "fwslam/map/atlas.h"
 #include "fwslam/matching/orb_matcher.h"
 #include "synthetic_scene.h"
@@ -48,6 +50,11 @@ std::vector<std::pair<size_t, size_t>> BruteForceSearch(const KeyFrame& kf1, con
     const cv::Point2f& p1 = f1.UndistortedKeypoint(i1).pt;
     const Vec3 line = F12.transpose() * Vec3(p1.x, p1.y, 1.0);
     const double norm2 = line.head<2>().squaredNorm();
+    // The candidates' part of the line: in front of both cameras.
+    const int axis = std::abs(line.y()) >= std::abs(line.x()) ? 0 : 1;
+    const EpipolarSegment segment = EpipolarSegmentOfRay(f1.Intrinsics().Unproject(Vec2(p1.x, p1.y)),
+                                                         kf2.T_c_w() * kf1.T_w_c(), f2.Intrinsics(), axis);
+    if (segment.empty) continue;
     int best = kFar, second = kFar;
     size_t best_i2 = 0;
     for (size_t i2 = 0; i2 < f2.NumFeatures(); ++i2) {
@@ -56,6 +63,9 @@ std::vector<std::pair<size_t, size_t>> BruteForceSearch(const KeyFrame& kf1, con
       const auto level = static_cast<size_t>(kp2.octave);
       const double residual = line.x() * kp2.pt.x + line.y() * kp2.pt.y + line.z();
       if (residual * residual > options.epipolar_chi2 * f2.Pyramid().level_sigma2[level] * norm2) continue;
+      const double pad = std::sqrt(options.epipolar_chi2 * f2.Pyramid().level_sigma2[level]);
+      const double u = axis == 0 ? kp2.pt.x : kp2.pt.y;
+      if (u < segment.lo - pad || u > segment.hi + pad) continue;
       const double min_distance = options.epipole_min_distance_px * f2.Pyramid().scale_factors[level];
       if (has_epipole && (Vec2(kp2.pt.x, kp2.pt.y) - epipole).squaredNorm() < min_distance * min_distance) continue;
       const int distance = DescriptorDistance(f1.Descriptor(i1), f2.Descriptor(i2));

@@ -17,6 +17,20 @@ Mat3 ComputeF12(const PinholeIntrinsics& k1, const PinholeIntrinsics& k2, const 
 /// +inf when the line is undefined (x1 at the epipole).
 double SquaredEpipolarDistance2(const Mat3& F12, const Vec2& x1, const Vec2& x2);
 
+/// Where in view 2 a point on the ray of view 1 through `ray_1` (view-1
+/// camera frame, any positive scale) can appear while in front of both
+/// cameras: the interval [lo, hi] of its pixel coordinate along `axis` (0: x,
+/// 1: y) in view 2, with intrinsics k2 and T_2_1 the pose of view 1 in view 2
+/// (p_2 = T_2_1 * p_1). Along the ray the image runs from the epipole (depth
+/// 0) to the ray's vanishing point (infinite depth), or off to infinity where
+/// the ray crosses view 2's image plane; the bounds are then +-infinity.
+/// `empty` when no point of the ray is in front of view 2.
+struct EpipolarSegment {
+  double lo = 0, hi = 0;
+  bool empty = true;
+};
+EpipolarSegment EpipolarSegmentOfRay(const Vec3& ray_1, const SE3& T_2_1, const PinholeIntrinsics& k2, int axis);
+
 /// Linear triangulation (DLT, Hartley-Zisserman 12.2) of one point seen at
 /// pixels x1, x2 by cameras with 3x4 projection matrices P1, P2. Returns false
 /// when the solution is at infinity (homogeneous w ~ 0).

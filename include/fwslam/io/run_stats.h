@@ -67,6 +67,9 @@ struct RunSummary {
   std::vector<std::pair<std::string, double>> median_ms;
   /// Median ms per keyframe of each local-mapping stage.
   std::vector<std::pair<std::string, double>> mapping_median_ms;
+  /// Keyframes that went through each local-mapping stage (a busy threaded
+  /// mapper skips fusion and local BA while another keyframe waits).
+  std::vector<std::pair<std::string, double>> mapping_keyframes;
   size_t loops = 0;  ///< Loops closed (corrected).
   /// Mean ms per keyframe of each loop-closing stage (detect, verify,
   /// correct, total: a mean, since corrections are rare and the median hides them).

@@ -131,9 +131,13 @@ class ORBmatcher {
 
   /// Pairs (index in kf1, index in kf2) of keypoints without a map point in
   /// either keyframe that satisfy the epipolar constraint x1^T F12 x2 = 0
-  /// (undistorted pixels), one-to-one, by increasing index in kf1. Only the
-  /// keypoints in buckets along each epipolar band are compared, which gives
-  /// the same pairs as comparing every free keypoint of kf2.
+  /// (undistorted pixels), one-to-one, by increasing index in kf1. Candidates
+  /// lie on the part of the epipolar line where the point would be in front of
+  /// both cameras (EpipolarSegmentOfRay), extended at its ends by the band's
+  /// half-width of the candidate's level; elsewhere a match could only give a
+  /// point behind a camera, and such look-alikes are no competitors in the
+  /// ratio test either. Only the keypoints in buckets along each band are
+  /// compared, which gives the same pairs as comparing every free keypoint of kf2.
   std::vector<std::pair<size_t, size_t>> SearchForTriangulation(const KeyFrame& kf1, const KeyFrame& kf2,
                                                                 const Mat3& F12) const;
 
