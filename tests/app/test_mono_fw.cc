@@ -146,6 +146,18 @@ TEST_F(MonoFwRun, FullRunTracksAccuratelyAndWritesEveryOutput) {
   EXPECT_EQ(v[18], "true");
   EXPECT_EQ(v[19], "null");
   EXPECT_EQ(v[20], "true") << "the stabilizer's rotation prior on a tracked jittered frame";
+  // Every mapped keyframe goes through "process" and "total", local BA at most as often, and every
+  // keyframe in the map was mapped (culled ones count too); the run log says the same.
+  const std::vector<std::string> mapped =
+      JsonQuery(stats,
+                {"summary.mapping_keyframes.process", "summary.mapping_keyframes.total",
+                 "summary.mapping_keyframes.local_ba", "summary.keyframes"},
+                run.scratch);
+  EXPECT_EQ(mapped[0], mapped[1]);
+  EXPECT_LE(std::stod(mapped[2]), std::stod(mapped[1]));
+  EXPECT_GE(std::stod(mapped[1]), std::stod(mapped[3])) << "every keyframe in the map was mapped";
+  EXPECT_NE(run.result.out.find("keyframes   through each local-mapping stage: process "), std::string::npos)
+      << run.result.out;
 
   const double path_length = JsonNumber(FixtureDir() + "/meta.json", "path_length_m", run.scratch);
   const std::string ate_gt = run.scratch + "/ate_gt.json";
