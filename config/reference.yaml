@@ -121,10 +121,11 @@ System.pipelinePreprocessing: 1
 # thread only tracks. Default 1, for the same reason.
 System.pipelineExtraction: 1
 # Nice increment (0-19) of the local mapping and loop closing threads. With a
-# live camera, 10 gives tracking and the front-end the cores first and the mapper
-# the CPU left (it then maps fewer keyframes instead of holding frames back; at
-# 1080p the worst lag went from 1.0-1.2 s to 0.24-0.78 s). Default 0: offline,
-# or beside other processes, a niced mapper gets too little CPU.
+# live camera, 10-19 gives tracking and the front-end the cores first and the
+# mapper the CPU left (it then maps fewer keyframes instead of holding frames
+# back). On two cores at 1920x1080 / 2000 features, 19 keeps 30 FPS where 0
+# falls 1-5 s behind over 20 s (README, "Benchmarks"). Default 0: offline, or
+# beside other processes, a niced mapper gets too little CPU.
 System.backgroundThreadNice: 0
 
 #------------------------------------------------------------------------------
