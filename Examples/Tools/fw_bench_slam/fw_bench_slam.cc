@@ -18,8 +18,8 @@
 // or off, default the sequence's settings: on unless they say otherwise; the
 // front-end and ORB extraction each in a thread of its own), --deterministic,
 // --default-malloc, --opencv-threads T (cv::setNumThreads before the run; 1 runs
-// every cv::parallel_for_ body in the calling thread, so the "other threads"
-// line is local mapping alone), --max-frames N (the first N frames; e.g. for a
+// every cv::parallel_for_ body in the thread that calls it, so no OpenCV
+// workers run), --max-frames N (the first N frames; e.g. for a
 // run under valgrind --tool=callgrind), --realtime (frames handed at the
 // camera's rate, as a live camera would: prints how late the frames were
 // taken, so whether tracking and mapping keep up with the camera; without it
@@ -217,13 +217,13 @@ int main(int argc, char** argv) {
           settings.fps, late.median_ms, late.max_ms, late.camera_buffer_frames, late.frames_over_a_period,
           lateness_ms.size(), late.last_ms);
     }
-    // Everything but the tracking thread: local mapping, and the OpenCV workers
-    // of extraction and preprocessing.
+    // Everything but the tracking thread: the pipeline stages (when on), local
+    // mapping and loop closing, and OpenCV's workers (split by thread below).
     double tracking_cpu_s = 0.0;
     for (const double ms : tracking_cpu_ms) tracking_cpu_s += ms / 1000.0;
     const size_t mapped = system.GetLocalMapping().NumProcessed();
     std::printf(
-        "other threads CPU    %.2f s (mapping + OpenCV workers) = %.2f ms per frame, %.2f ms per mapped keyframe\n",
+        "other threads CPU    %.2f s (stages, mapping, OpenCV workers) = %.2f ms per frame, %.2f ms per mapped keyframe\n",
         process_cpu_s - tracking_cpu_s, 1000.0 * (process_cpu_s - tracking_cpu_s) / images.size(),
         mapped > 0 ? 1000.0 * (process_cpu_s - tracking_cpu_s) / mapped : 0.0);
     // "caller" tracks (and runs the stages inline when not pipelined);
