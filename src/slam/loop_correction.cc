@@ -248,13 +248,17 @@ double LoopClosing::GlobalBundleAdjustment(Map& map) {
   BundleAdjustmentOptions ba;
   ba.max_iterations = options_.global_ba_iterations;
   ba.refine_iterations = 0;
-  BundleAdjustMap(map, keyframes, ba);
+  // Local mapping pauses before the result is written: a local BA begun on
+  // the old map would otherwise write over part of it.
+  LocalMapping::PauseGuard paused;
+  BundleAdjustMap(map, keyframes, ba, [&] {
+    if (local_mapping_) paused = local_mapping_->Pause();
+  });
+  if (local_mapping_ && !paused.Active()) paused = local_mapping_->Pause();  // Nothing was solved.
 
   // Keyframes made meanwhile keep their pose relative to their nearest
   // adjusted ancestor in the spanning tree (not yet mapped: to the newest
   // adjusted keyframe); points made meanwhile follow their reference keyframe.
-  LocalMapping::PauseGuard paused;
-  if (local_mapping_) paused = local_mapping_->Pause();
   std::vector<std::shared_ptr<MapPoint>> moved_points;
   {
     std::lock_guard<std::mutex> lock(map.UpdateMutex());

@@ -7,7 +7,7 @@
 namespace fwslam {
 
 MapBAStats BundleAdjustMap(Map& map, const std::vector<std::shared_ptr<KeyFrame>>& local,
-                           const BundleAdjustmentOptions& options) {
+                           const BundleAdjustmentOptions& options, const std::function<void()>& before_write) {
   MapBAStats stats;
   BundleAdjustmentProblem problem;
   std::vector<std::shared_ptr<KeyFrame>> keyframes;
@@ -81,6 +81,7 @@ MapBAStats BundleAdjustMap(Map& map, const std::vector<std::shared_ptr<KeyFrame>
     stats.aborted = result.summary.aborted;
     stats.iterations = result.summary.iterations;
     stats.solve_ms = result.summary.solve_ms;
+    if (before_write) before_write();
     {
       std::lock_guard<std::mutex> lock(map.UpdateMutex());
       for (size_t k = 0; k < keyframes.size(); ++k) {

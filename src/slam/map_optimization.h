@@ -4,6 +4,7 @@
 // motion-only pose optimization of a Frame. Private to the slam module.
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -28,8 +29,12 @@ struct MapBAStats {
 /// keyframes seeing those points are fixed, as is the map's root (the gauge).
 /// Writes poses and points back under the map's UpdateMutex, erases outlier
 /// observations, and refreshes the points' normals and depth ranges.
+/// `before_write`, if set, runs after the solve and before anything is
+/// written (global BA pauses local mapping there, so that no local BA begun
+/// on the old map writes over the result).
 MapBAStats BundleAdjustMap(Map& map, const std::vector<std::shared_ptr<KeyFrame>>& local,
-                           const BundleAdjustmentOptions& options);
+                           const BundleAdjustmentOptions& options,
+                           const std::function<void()>& before_write = nullptr);
 
 /// Motion-only BA of `frame` on its matched map points, starting from its
 /// current pose. Outlier and behind-camera matches are cleared from the frame;

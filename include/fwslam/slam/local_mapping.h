@@ -68,6 +68,8 @@ class LocalMapping {
       return *this;
     }
     ~PauseGuard() { Release(); }
+    /// True while it keeps the mapper paused.
+    bool Active() const { return lock_.owns_lock(); }
 
    private:
     void Release() {
