@@ -21,14 +21,20 @@ KeyFrame::KeyFrame(KeyFrameId id, const Frame& frame)
 SE3 KeyFrame::T_c_w() const {
   if (bad_) {
     // Erased: T_c_parent_ was frozen before bad_ was set, and the parent is
-    // held strongly, so the chain ends at a live ancestor.
+    // held strongly, so the chain ends at a live ancestor. The offset scales
+    // with the parent's map since then.
     const std::shared_ptr<KeyFrame> parent = GetParent();
     SE3 T_c_parent;
+    double parent_scale_then = 1.0;
     {
       std::lock_guard<std::mutex> lock(pose_mutex_);
       T_c_parent = T_c_parent_;
+      parent_scale_then = parent_map_scale_erased_;
     }
-    if (parent) return T_c_parent * parent->T_c_w();
+    if (parent) {
+      T_c_parent.translation() *= parent->MapScale() / parent_scale_then;
+      return T_c_parent * parent->T_c_w();
+    }
   }
   std::lock_guard<std::mutex> lock(pose_mutex_);
   return T_c_w_;
@@ -37,6 +43,37 @@ SE3 KeyFrame::T_c_w() const {
 void KeyFrame::SetPose(const SE3& T_c_w) {
   std::lock_guard<std::mutex> lock(pose_mutex_);
   T_c_w_ = T_c_w;
+}
+
+double KeyFrame::MapScale() const {
+  const bool erased = bad_.load();  // Read first: the frozen values are written before bad_ is set.
+  double own = 1.0;
+  double parent_scale_then = 1.0;
+  {
+    std::lock_guard<std::mutex> lock(pose_mutex_);
+    own = map_scale_;
+    parent_scale_then = parent_map_scale_erased_;
+  }
+  if (erased) {
+    if (const std::shared_ptr<KeyFrame> parent = GetParent()) return own * parent->MapScale() / parent_scale_then;
+  }
+  return own;
+}
+
+void KeyFrame::RescaleMap(double factor) {
+  if (bad_) return;  // Frozen: an erased keyframe follows its parent.
+  std::lock_guard<std::mutex> lock(pose_mutex_);
+  map_scale_ *= factor;
+}
+
+KeyFrameOffset KeyFrameOffset::Measure(const SE3& T_c_w, const KeyFrame& reference) {
+  return {T_c_w * reference.T_w_c(), reference.MapScale()};
+}
+
+SE3 KeyFrameOffset::Apply(const KeyFrame& reference) const {
+  SE3 T = T_c_ref;
+  T.translation() *= ScaleChange(reference);
+  return T * reference.T_c_w();
 }
 
 std::shared_ptr<MapPoint> KeyFrame::GetMapPoint(size_t i) const {
@@ -288,9 +325,11 @@ bool KeyFrame::IsProtected() const {
 std::vector<std::shared_ptr<KeyFrame>> KeyFrame::MarkBad() {
   const std::shared_ptr<KeyFrame> parent = GetParent();
   const SE3 T_w_parent = parent ? parent->T_w_c() : SE3::Identity();
+  const double parent_scale = parent ? parent->MapScale() : 1.0;
   {
     std::lock_guard<std::mutex> lock(pose_mutex_);
     T_c_parent_ = T_c_w_ * T_w_parent;
+    parent_map_scale_erased_ = parent_scale;
   }
   std::vector<std::shared_ptr<KeyFrame>> connected;
   std::lock_guard<std::mutex> lock(connections_mutex_);

@@ -148,6 +148,7 @@ StageTimes LoopClosing::CorrectLoop(Map& map, const std::shared_ptr<KeyFrame>& k
         point->SetPosition(S_new_old * point->Position());
       }
       member->SetPose(c.after.ToSE3());
+      member->RescaleMap(c.before.scale() / c.after.scale());
     }
     map.InformBigChange();
   }
@@ -218,7 +219,10 @@ StageTimes LoopClosing::CorrectLoop(Map& map, const std::shared_ptr<KeyFrame>& k
       const Sim3 S_new_old = result.S_c_w[it->second].inverse() * graph.nodes[it->second].S_c_w;
       point->SetPosition(S_new_old * point->Position());
     }
-    for (size_t k = 0; k < graph.keyframes.size(); ++k) graph.keyframes[k]->SetPose(result.S_c_w[k].ToSE3());
+    for (size_t k = 0; k < graph.keyframes.size(); ++k) {
+      graph.keyframes[k]->SetPose(result.S_c_w[k].ToSE3());
+      graph.keyframes[k]->RescaleMap(graph.nodes[k].S_c_w.scale() / result.S_c_w[k].scale());
+    }
   }
   for (const std::shared_ptr<MapPoint>& point : map.GetAllMapPoints()) {
     if (!point->IsBad()) point->UpdateNormalAndDepth();

@@ -91,7 +91,7 @@ std::vector<StampedPoseTUM> System::GetTrajectory() const {
   const MapId active = atlas_->ActiveMap()->Id();
   for (const FrameRecord& record : tracking_->Records()) {
     if (!record.tracked || record.map != active || !record.reference) continue;
-    const SE3 T_virtual_w = record.T_c_ref * record.reference->T_c_w();
+    const SE3 T_virtual_w = record.offset.Apply(*record.reference);
     poses.push_back({record.timestamp, RealFromVirtual(T_virtual_w, record.R_virtual_real).inverse()});
   }
   return poses;

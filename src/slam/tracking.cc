@@ -118,7 +118,7 @@ TrackedFrame Tracking::Track(ExtractedFrame extracted) {
   std::unique_lock<std::mutex> snapshot;
   if (!settings_.system.deterministic && state_ != TrackingState::kNotInitialized && state_ != TrackingState::kLost)
     snapshot = std::unique_lock<std::mutex>(atlas_->ActiveMap()->UpdateMutex());
-  if (last_frame_) FollowMapCorrection(*last_frame_, last_frame_reference_, last_frame_T_c_ref_);
+  if (last_frame_) FollowMapCorrection(*last_frame_, last_frame_reference_, last_frame_offset_);
   bool tracked = false;
   bool initialized_now = false;
   bool relocalized = false;
@@ -165,9 +165,9 @@ TrackedFrame Tracking::Track(ExtractedFrame extracted) {
   if (tracked && !initialized_now && !relocalized && reference_keyframe_) {
     // In deterministic mode a loop may be closed inside CreateNewKeyFrame.
     const std::shared_ptr<KeyFrame> reference = reference_keyframe_;
-    const SE3 T_c_ref = frame.T_c_w() * reference->T_w_c();
+    const KeyFrameOffset offset = KeyFrameOffset::Measure(frame.T_c_w(), *reference);
     if (NeedNewKeyFrame(frame)) CreateNewKeyFrame(frame);
-    FollowMapCorrection(frame, reference, T_c_ref);
+    FollowMapCorrection(frame, reference, offset);
   }
 
   FrameRecord record;
@@ -177,7 +177,7 @@ TrackedFrame Tracking::Track(ExtractedFrame extracted) {
   if (record.tracked) {
     record.map = atlas_->ActiveMap()->Id();
     record.reference = reference_keyframe_;
-    record.T_c_ref = frame.T_c_w() * reference_keyframe_->T_w_c();
+    record.offset = KeyFrameOffset::Measure(frame.T_c_w(), *reference_keyframe_);
     SE3 T_real_virtual = SE3::Identity();
     T_real_virtual.linear() = input.R_virtual_real.transpose();
     result.T_c_w = T_real_virtual * frame.T_c_w();
@@ -201,7 +201,7 @@ TrackedFrame Tracking::Track(ExtractedFrame extracted) {
     last_frame_ = std::move(frame);
     last_frame_index_ = tracked ? input.index : -1;
     last_frame_reference_ = record.tracked ? record.reference : nullptr;
-    last_frame_T_c_ref_ = record.T_c_ref;
+    last_frame_offset_ = record.offset;
     last_R_virtual_real_ = input.R_virtual_real;
   } else {
     last_frame_index_ = -1;
@@ -216,15 +216,17 @@ std::optional<Mat3> Tracking::MeasuredRotationFromLastFrame(const PreprocessedFr
   return VirtualInterFrameRotation(input.R_virtual_real, input.diagnostics.R_cur_prev, last_R_virtual_real_);
 }
 
-void Tracking::FollowMapCorrection(Frame& frame, const std::shared_ptr<KeyFrame>& reference, const SE3& T_c_ref) {
+void Tracking::FollowMapCorrection(Frame& frame, const std::shared_ptr<KeyFrame>& reference,
+                                   const KeyFrameOffset& offset) {
   const std::shared_ptr<Map> map = atlas_->ActiveMap();
   const int changes = map->BigChangeCount();
   const bool moved = map->Id() == big_change_map_ && changes != big_changes_seen_;
   big_change_map_ = map->Id();
   big_changes_seen_ = changes;
-  // The velocity T_cur_last is relative and kept: the correction's scale
-  // change over one frame is below the motion model's search radius.
-  if (moved && reference && frame.HasPose()) frame.SetPose(T_c_ref * reference->T_c_w());
+  if (!moved || !reference || !frame.HasPose()) return;
+  frame.SetPose(offset.Apply(*reference));
+  // The velocity T_cur_last is relative: only its translation changes, with the map's scale there.
+  if (velocity_) velocity_->translation() *= offset.ScaleChange(*reference);
 }
 
 void Tracking::HandleLost(double timestamp) {

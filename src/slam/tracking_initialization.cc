@@ -153,7 +153,7 @@ bool Tracking::CreateInitialMap(Frame& frame, const TwoViewReconstruction::Resul
     record.tracked = true;
     record.map = map->Id();
     record.reference = kf_first;
-    record.T_c_ref = SE3::Identity();
+    record.offset = KeyFrameOffset::Measure(kf_first->T_c_w(), *kf_first);
   }
 
   RegisterPendingInitFrames(*map, kf_first, kf_second);
@@ -190,7 +190,7 @@ void Tracking::RegisterPendingInitFrames(const Map& map, const std::shared_ptr<K
     record.tracked = true;
     record.map = map.Id();
     record.reference = first;
-    record.T_c_ref = frame.T_c_w() * first->T_w_c();
+    record.offset = KeyFrameOffset::Measure(frame.T_c_w(), *first);
   }
   pending_init_frames_.clear();
 }

@@ -3,6 +3,7 @@
 #include <random>
 
 #include "fwslam/core/error.h"
+#include "fwslam/geometry/sim3.h"
 #include "fwslam/map/atlas.h"
 #include "fwslam/map/map.h"
 #include "map_test_helpers.h"
@@ -163,6 +164,51 @@ TEST_F(GraphFixture, ErasedKeyFramePoseFollowsItsParent) {
   keyframes_[0]->SetPose(T_0_w_corrected);
   const SE3 expected = T_1_w * T_0_w.inverse() * T_0_w_corrected;
   EXPECT_LT((keyframes_[1]->T_c_w().matrix() - expected.matrix()).norm(), 1e-12);
+}
+
+// A loop correction that rescales the map by a Sim(3) around a keyframe: the
+// points move by S_new_old, the keyframe takes S_after.ToSE3() and its map
+// scale the change of depths. An offset measured before must land where the
+// same Sim(3) puts that camera; so must an erased child's pose.
+TEST_F(GraphFixture, OffsetsAndErasedKeyFramesFollowARescaledMap) {
+  MakeKeyFrames(2);
+  AddPoints(20, {0, 1});
+  UpdateAll(15);
+  ASSERT_EQ(keyframes_[1]->GetParent(), keyframes_[0]);
+  const SE3 T_1_w = keyframes_[1]->T_c_w();
+  ASSERT_TRUE(map_->EraseKeyFrame(Id(1)));
+  const std::shared_ptr<KeyFrame>& keyframe = keyframes_[0];
+  const SE3 T_frame_w = MakeSE3(Quat(Eigen::AngleAxisd(0.1, Vec3::UnitX())), Vec3(0.4, -0.2, 1.5));
+  const KeyFrameOffset offset = KeyFrameOffset::Measure(T_frame_w, *keyframe);
+  EXPECT_LT((offset.Apply(*keyframe).matrix() - T_frame_w.matrix()).norm(), 1e-12);
+
+  // Two corrections in a row, as CorrectLoop makes them (propagation, then the graph).
+  const Sim3 before(keyframe->T_c_w());
+  const Sim3 middle(Mat3(Eigen::AngleAxisd(0.3, Vec3::UnitZ())), Vec3(1, -2, 0.5), 1.25);
+  const Sim3 after(Mat3(Eigen::AngleAxisd(0.35, Vec3::UnitZ())), Vec3(0.9, -2.1, 0.6), 0.8);
+  keyframe->SetPose(middle.ToSE3());
+  keyframe->RescaleMap(before.scale() / middle.scale());
+  keyframe->SetPose(after.ToSE3());
+  keyframe->RescaleMap(middle.scale() / after.scale());
+  EXPECT_NEAR(keyframe->MapScale(), 1.0 / 0.8, 1e-12);
+
+  // Where the world similarity S_new_old = after^-1 * before takes each camera.
+  const Sim3 S_new_old = after.inverse() * before;
+  auto expected_pose = [&](const SE3& T_c_w_old) {
+    const Vec3 centre = S_new_old * T_c_w_old.inverse().translation();
+    const Mat3 R_c_w = T_c_w_old.linear() * before.rotation().transpose() * after.rotation();
+    SE3 T = SE3::Identity();
+    T.linear() = R_c_w;
+    T.translation() = -R_c_w * centre;
+    return T;
+  };
+  EXPECT_LT((offset.Apply(*keyframe).matrix() - expected_pose(T_frame_w).matrix()).norm(), 1e-9);
+  EXPECT_NEAR(offset.ScaleChange(*keyframe), 1.0 / 0.8, 1e-12);
+  EXPECT_LT((keyframes_[1]->T_c_w().matrix() - expected_pose(T_1_w).matrix()).norm(), 1e-9);
+  EXPECT_NEAR(keyframes_[1]->MapScale(), 1.0 / 0.8, 1e-12);
+  // An erased keyframe's own scale is frozen: it follows its parent only.
+  keyframes_[1]->RescaleMap(3.0);
+  EXPECT_NEAR(keyframes_[1]->MapScale(), 1.0 / 0.8, 1e-12);
 }
 
 TEST_F(GraphFixture, ObservationsStayConsistentOnBothSides) {

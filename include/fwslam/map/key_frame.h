@@ -59,6 +59,12 @@ class KeyFrame : public std::enable_shared_from_this<KeyFrame> {
   SE3 T_w_c() const { return T_c_w().inverse(); }
   Vec3 CameraCenter() const { return T_w_c().translation(); }
   void SetPose(const SE3& T_c_w);
+  /// How much the map around this keyframe has been scaled since it was made:
+  /// a loop correction's Sim(3) multiplies the depths it sees by a factor
+  /// (RescaleMap). A monocular offset measured from it (KeyFrameOffset) is in
+  /// the units of its time and scales the same way. Erased: follows the parent.
+  double MapScale() const;
+  void RescaleMap(double factor);
 
   // ---- Map points per keypoint (features_mutex_). Associate through the Map. ----
   /// Null if keypoint i has no point or its point was freed.
@@ -140,6 +146,8 @@ class KeyFrame : public std::enable_shared_from_this<KeyFrame> {
   mutable std::mutex pose_mutex_;
   SE3 T_c_w_;         ///< Guarded by pose_mutex_.
   SE3 T_c_parent_;    ///< Guarded by pose_mutex_; set when erased.
+  double map_scale_ = 1.0;               ///< Guarded by pose_mutex_ (frozen when erased).
+  double parent_map_scale_erased_ = 1.0; ///< Guarded by pose_mutex_: the parent's, when erased.
 
   mutable std::mutex features_mutex_;
   std::vector<std::weak_ptr<MapPoint>> map_points_;  ///< Guarded by features_mutex_.
@@ -154,6 +162,20 @@ class KeyFrame : public std::enable_shared_from_this<KeyFrame> {
   bool protected_ = false;                              ///< Guarded by connections_mutex_.
 
   std::atomic<bool> bad_{false};
+};
+
+/// A camera pose held relative to a keyframe (a frame's offset to its
+/// reference keyframe), so that it follows the keyframe's later corrections,
+/// including a loop correction's change of scale there.
+struct KeyFrameOffset {
+  SE3 T_c_ref = SE3::Identity();  ///< Camera from keyframe, as measured.
+  double map_scale = 1.0;         ///< The keyframe's MapScale() then.
+
+  static KeyFrameOffset Measure(const SE3& T_c_w, const KeyFrame& reference);
+  /// The camera's T_c_w on the keyframe's current pose and scale.
+  SE3 Apply(const KeyFrame& reference) const;
+  /// What the offset's translation has been multiplied by since measured.
+  double ScaleChange(const KeyFrame& reference) const { return reference.MapScale() / map_scale; }
 };
 
 }  // namespace fwslam

@@ -78,7 +78,7 @@ struct FrameRecord {
   bool tracked = false;
   MapId map;
   std::shared_ptr<KeyFrame> reference;  ///< Keeps an erased keyframe's pose chain alive.
-  SE3 T_c_ref = SE3::Identity();        ///< Virtual camera from reference keyframe.
+  KeyFrameOffset offset;                ///< Virtual camera from reference keyframe.
   Mat3 R_virtual_real = Mat3::Identity();
 };
 
@@ -170,9 +170,10 @@ class Tracking {
   static void ClearAssociations(Frame& frame);
   /// After a loop correction (the active map's BigChangeCount() moved since
   /// the last call) a pose computed before it is stale: `frame` is re-posed
-  /// from `reference` (corrected with the map) by the relative pose it had,
-  /// T_c_ref. No-op otherwise or without a reference.
-  void FollowMapCorrection(Frame& frame, const std::shared_ptr<KeyFrame>& reference, const SE3& T_c_ref);
+  /// from `reference` (corrected with the map) by the offset it had, and the
+  /// motion model's translation scales as the offset did. No-op otherwise or
+  /// without a reference.
+  void FollowMapCorrection(Frame& frame, const std::shared_ptr<KeyFrame>& reference, const KeyFrameOffset& offset);
 
   // ---- Relocalization (tracking_relocalization.cc). ----
   /// The frame's BoW, computed once per frame (requires database_).
@@ -223,7 +224,7 @@ class Tracking {
   std::shared_ptr<KeyFrame> reference_keyframe_;
   /// last_frame_'s reference keyframe and pose relative to it (null when it was not tracked).
   std::shared_ptr<KeyFrame> last_frame_reference_;
-  SE3 last_frame_T_c_ref_ = SE3::Identity();
+  KeyFrameOffset last_frame_offset_;
   MapId big_change_map_;     ///< The map big_changes_seen_ counts for.
   int big_changes_seen_ = 0;
   std::shared_ptr<KeyFrame> last_keyframe_;
