@@ -11,7 +11,7 @@
 //    as long as someone (Tracking's per-frame reference) still holds it, which is
 //    what lets T_c_w() of an erased keyframe follow its surviving ancestors.
 //
-// Locking: pose_mutex_ (pose), features_mutex_ (keypoint -> point associations),
+// Locking: pose_mutex_ (pose, map scale), features_mutex_ (keypoint -> point associations),
 // connections_mutex_ (covisibility, spanning tree, loop edges, protection).
 // A KeyFrame holds at most one of its mutexes at a time and never holds one
 // while calling into another entity, so these leaf locks cannot deadlock.
