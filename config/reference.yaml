@@ -120,13 +120,19 @@ System.pipelinePreprocessing: 1
 # the same features one frame later; with pipelinePreprocessing the tracking
 # thread only tracks. Default 1, for the same reason.
 System.pipelineExtraction: 1
-# Nice increment (0-19) of the local mapping and loop closing threads. With a
-# live camera, 10-19 gives tracking and the front-end the cores first and the
-# mapper the CPU left (it then maps fewer keyframes instead of holding frames
-# back). On two cores at 1920x1080 / 2000 features, 19 keeps 30 FPS where 0
-# falls 1-5 s behind over 20 s (README, "Benchmarks"). Default 0: offline, or
-# beside other processes, a niced mapper gets too little CPU.
-System.backgroundThreadNice: 0
+# The frames come from a live camera at its frame rate (0/1); mono_fw
+# --realtime, which replays a sequence so, sets it. It changes only the default
+# of backgroundThreadNice. Default 0.
+System.liveCamera: 0
+# Nice increment (0-19) of the local mapping and loop closing threads: the
+# threads running at the camera's rate (tracking, the front-end) get the cores
+# first and the mapper the CPU left (it then maps fewer keyframes instead of
+# holding frames back). Unset (as here): 19 with liveCamera, 0 without. On two
+# cores at 1920x1080 / 2000 features 19 keeps a live camera's 30 FPS where 0
+# falls behind, at the same accuracy (README, "Benchmarks"); offline the
+# front-end always has a frame to work on and a niced mapper maps too few
+# keyframes (the 1280x720 bar circles lose track). Give it to override.
+# System.backgroundThreadNice: 0
 
 #------------------------------------------------------------------------------
 # LoopClosing (FW-ORB-SLAM's own; needs the vocabulary)

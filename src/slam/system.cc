@@ -41,12 +41,12 @@ System::System(const std::string& vocabulary_path, const SystemSettings& setting
   const bool threaded = !settings_.system.deterministic;
   atlas_ = std::make_shared<Atlas>();
   LoopClosingOptions loop = settings_.loop_closing;
-  loop.thread_nice = settings_.system.background_thread_nice;
+  loop.thread_nice = settings_.system.BackgroundThreadNice();
   loop_closing_ = std::make_unique<LoopClosing>(threaded, settings_.mapping.queue_capacity, loop,
                                                 database_, settings_.mapping.covisibility_min_weight);
   LocalMappingOptions mapping = settings_.mapping;
   if (settings_.system.deterministic) mapping.ceres_threads = 1;
-  mapping.thread_nice = settings_.system.background_thread_nice;
+  mapping.thread_nice = settings_.system.BackgroundThreadNice();
   local_mapping_ = std::make_unique<LocalMapping>(mapping, threaded, *loop_closing_, database_);
   loop_closing_->SetLocalMapping(local_mapping_.get());
   tracking_ = std::make_unique<Tracking>(settings_, atlas_, *local_mapping_, database_);

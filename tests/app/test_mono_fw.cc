@@ -211,7 +211,10 @@ TEST_F(MonoFwRun, SigintMidRunWritesEverythingComputedSoFar) {
 
 TEST_F(MonoFwRun, RealtimeHandsTheFramesAtTheCamerasPaceAndReportsLateness) {
   ASSERT_EQ(full_->result.exit_code, 0);
-  EXPECT_EQ(JsonQuery(full_->out + "/stats.json", {"summary.realtime"}, full_->scratch)[0], "false");
+  const std::vector<std::string> offline =
+      JsonQuery(full_->out + "/stats.json", {"summary.realtime", "options.background_thread_nice"}, full_->scratch);
+  EXPECT_EQ(offline[0], "false");
+  EXPECT_EQ(offline[1], "0");  // Offline the mapper keeps its priority.
   constexpr int kFrames = 60;  // 2 s of video at 30 fps.
   const std::string dir = FreshDir("realtime");
   const std::string out = dir + "/out";
@@ -224,9 +227,11 @@ TEST_F(MonoFwRun, RealtimeHandsTheFramesAtTheCamerasPaceAndReportsLateness) {
   const std::vector<std::string> v =
       JsonQuery(out + "/stats.json",
                 {"summary.realtime", "summary.wall_s", "summary.late_median_ms", "summary.late_max_ms",
-                 "summary.camera_buffer_frames", "frames.0.timestamp", "frames.59.timestamp"},
+                 "summary.camera_buffer_frames", "frames.0.timestamp", "frames.59.timestamp",
+                 "options.background_thread_nice"},
                 dir);
   EXPECT_EQ(v[0], "true");
+  EXPECT_EQ(v[7], "19");  // A live camera's: mapping yields to the threads at the camera's rate.
   // The last frame is handed no earlier than its time after the first.
   const double video_s = std::stod(v[6]) - std::stod(v[5]);
   EXPECT_NEAR(video_s, (kFrames - 1) / 30.0, 1e-6);

@@ -3,6 +3,7 @@
 // (ORB-SLAM3's System.LoadAtlasFromFile / SaveAtlasToFile are ignored). The
 // SLAM engineers extend this struct; io/settings.cc reads it.
 
+#include <optional>
 #include <string>
 
 #include "fwslam/core/error.h"
@@ -31,14 +32,25 @@ struct SystemConfig {
   /// the two cores are busy either way, so a run is neither faster nor
   /// measurably less accurate. Off: one thread, one frame less of delay each.
   bool pipeline_preprocessing = true;
+  /// System.liveCamera: the frames come from a live camera at its frame rate
+  /// (mono_fw --realtime replays a sequence so, and sets it). It changes the
+  /// default of backgroundThreadNice only.
+  bool live_camera = false;
   /// System.backgroundThreadNice: nice increment (0-19) of the local mapping
-  /// and loop closing threads, so that with a live camera the threads running
-  /// at its frame rate (tracking, the front-end) get the cores first and the
-  /// mapper takes what is left (a keyframe is inserted only while it is idle,
-  /// so it then maps fewer keyframes rather than falling behind). 0 by
-  /// default: in an offline run the tracker would never leave the mapper a
-  /// core to itself, nor would a neighbouring process.
-  int background_thread_nice = 0;
+  /// and loop closing threads, so that the threads running at the camera's
+  /// frame rate (tracking, the front-end) get the cores first and the mapper
+  /// takes what is left (a keyframe is inserted only while it is idle, so it
+  /// then maps fewer keyframes rather than holding frames back). Unset: 19
+  /// with a live camera (1920x1080 / 2000 features keeps 30 FPS on two cores
+  /// where 0 falls behind, with the same accuracy), 0 offline: there the
+  /// front-end always has a frame to work on, and a niced mapper left too few
+  /// keyframes to track the 1280x720 bar circles (lost, 2 maps).
+  std::optional<int> background_thread_nice;
+  static constexpr int kLiveCameraBackgroundThreadNice = 19;
+  /// The nice increment in force: the setting, else the default above.
+  int BackgroundThreadNice() const {
+    return background_thread_nice.value_or(live_camera ? kLiveCameraBackgroundThreadNice : 0);
+  }
   /// System.pipelineExtraction: run ORB extraction in a thread of its own,
   /// one frame ahead of tracking (the same features, one frame more of
   /// delay); with pipelinePreprocessing the tracking thread only tracks. On by
@@ -48,7 +60,7 @@ struct SystemConfig {
   /// Throws Error naming the first inconsistent option.
   void Check() const {
     if (seed < 0) throw Error("System.seed must be >= 0");
-    if (background_thread_nice < 0 || background_thread_nice > 19)
+    if (background_thread_nice && (*background_thread_nice < 0 || *background_thread_nice > 19))
       throw Error("System.backgroundThreadNice must be in [0, 19]");
   }
 };

@@ -13,3 +13,4 @@ System.useStabilizerRotationPrior: false
 System.pipelinePreprocessing: 0
 System.pipelineExtraction: 0
 System.backgroundThreadNice: 7
+System.liveCamera: 1
