@@ -129,9 +129,10 @@ System.liveCamera: 0
 # first and the mapper the CPU left (it then maps fewer keyframes instead of
 # holding frames back). Unset (as here): 19 with liveCamera, 0 without. On two
 # cores at 1920x1080 / 2000 features 19 keeps a live camera's 30 FPS where 0
-# falls behind, at the same accuracy (README, "Benchmarks"); offline the
-# front-end always has a frame to work on and a niced mapper maps too few
-# keyframes (the 1280x720 bar circles lose track). Give it to override.
+# falls behind; where 0 keeps up too, the fewer keyframes cost accuracy
+# (README, "Benchmarks"). Offline the front-end always has a frame to work on
+# and a niced mapper maps too few keyframes (the 1280x720 bar circles lose
+# track). Give it to override.
 # System.backgroundThreadNice: 0
 
 #------------------------------------------------------------------------------

@@ -5,10 +5,9 @@ and its input errors; benchmark_slam.sh's argument errors."""
 import json
 import os
 import subprocess
-import tempfile
 import unittest
 
-from eval_testing import PYTHON, SCRIPTS_DIR
+from eval_testing import PYTHON, SCRIPTS_DIR, EvalTestCase
 
 SPEED_SUMMARY = os.path.join(SCRIPTS_DIR, "fwslam_eval", "speed_summary.py")
 BENCHMARK_SLAM = os.path.join(SCRIPTS_DIR, "benchmark_slam.sh")
@@ -25,13 +24,10 @@ def bench_json(wall_fps, keyframes, last_late_ms=None, nice=0, width=1920):
             "lateness_ms": lateness, "keyframes_mapped": keyframes, "tracked": 597}
 
 
-class SpeedSummaryTest(unittest.TestCase):
+class SpeedSummaryTest(EvalTestCase):
     def setUp(self):
-        self.tmp = tempfile.TemporaryDirectory()
-        self.runs = self.tmp.name
-
-    def tearDown(self):
-        self.tmp.cleanup()
+        super().setUp()
+        self.runs = self.dir
 
     def add_run(self, name, run, ate_m):
         with open(os.path.join(self.runs, name + ".json"), "w") as f:

@@ -41,10 +41,11 @@ struct SystemConfig {
   /// frame rate (tracking, the front-end) get the cores first and the mapper
   /// takes what is left (a keyframe is inserted only while it is idle, so it
   /// then maps fewer keyframes rather than holding frames back). Unset: 19
-  /// with a live camera (1920x1080 / 2000 features keeps 30 FPS on two cores
-  /// where 0 falls behind, with the same accuracy), 0 offline: there the
-  /// front-end always has a frame to work on, and a niced mapper left too few
-  /// keyframes to track the 1280x720 bar circles (lost, 2 maps).
+  /// with a live camera, which cannot wait (1920x1080 / 2000 features keeps
+  /// 30 FPS on two cores where 0 falls behind; where 0 keeps up too, the
+  /// fewer keyframes cost accuracy: README), 0 offline: there the front-end
+  /// always has a frame to work on, and a niced mapper left too few keyframes
+  /// to track the 1280x720 bar circles (lost, 2 maps).
   std::optional<int> background_thread_nice;
   static constexpr int kLiveCameraBackgroundThreadNice = 19;
   /// The nice increment in force: the setting, else the default above.
