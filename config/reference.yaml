@@ -121,19 +121,19 @@ System.pipelinePreprocessing: 1
 # thread only tracks. Default 1, for the same reason.
 System.pipelineExtraction: 1
 # The frames come from a live camera at its frame rate (0/1); mono_fw
-# --realtime, which replays a sequence so, sets it. It changes only the default
-# of backgroundThreadNice. Default 0.
+# --realtime, which replays a sequence so, sets it. While the frames fall
+# behind the camera (a frame over 100 ms late, until one is under 33 ms late)
+# tracking then makes fewer keyframes (Tracking's 0.7 instead of ORB-SLAM3's
+# 0.9 of the reference keyframe's points), so that local mapping leaves the
+# camera-rate threads the CPU; threaded mode only. Default 0.
 System.liveCamera: 0
 # Nice increment (0-19) of the local mapping and loop closing threads: the
 # threads running at the camera's rate (tracking, the front-end) get the cores
-# first and the mapper the CPU left (it then maps fewer keyframes instead of
-# holding frames back). Unset (as here): 19 with liveCamera, 0 without. On two
-# cores at 1920x1080 / 2000 features 19 keeps a live camera's 30 FPS where 0
-# falls behind; where 0 keeps up too, the fewer keyframes cost accuracy
-# (README, "Benchmarks"). Offline the front-end always has a frame to work on
-# and a niced mapper maps too few keyframes (the 1280x720 bar circles lose
-# track). Give it to override.
-# System.backgroundThreadNice: 0
+# first and the mapper the CPU left, all the time (liveCamera only while
+# behind, at less cost in accuracy; README, "Benchmarks"). Default 0: offline
+# the front-end always has a frame to work on and a niced mapper maps too few
+# keyframes (the 1280x720 bar circles lose track).
+System.backgroundThreadNice: 0
 
 #------------------------------------------------------------------------------
 # LoopClosing (FW-ORB-SLAM's own; needs the vocabulary)

@@ -9,8 +9,9 @@
 #
 # Runs fw_bench_slam (frames decoded before the run) per size: once unpaced
 # (frames handed as fast as taken), N times at the camera's pace (--realtime,
-# which sets System.liveCamera) with System.backgroundThreadNice 19 (a live
-# camera's default) and N times with 0 (the offline default; 1080p only), scores each trajectory against groundtruth.txt, and prints a
+# which sets System.liveCamera: keyframes shed while the frames fall behind)
+# with System.backgroundThreadNice 0 (the default) and N times with 19 (the
+# mapper yields all the time; 1080p only), scores each trajectory against groundtruth.txt, and prints a
 # table of medians and ranges (writes OUT/summary.json). Before the runs it
 # times ORB extraction on one thread pinned to each core: on a shared virtual
 # machine a core can run 1.5x slower than its neighbour for a while, which
@@ -96,11 +97,11 @@ run() {
 rm -f "$out"/runs/*.json
 run 1080_unpaced "straight_1920x1080_${seconds}s" 2000
 for k in $(seq 1 "$runs"); do
+  run "1080_realtime_nice0_$k" "straight_1920x1080_${seconds}s" 2000 --realtime
   run "1080_realtime_nice19_$k" "straight_1920x1080_${seconds}s" 2000 --realtime --background-nice 19
-  run "1080_realtime_nice0_$k" "straight_1920x1080_${seconds}s" 2000 --realtime --background-nice 0
 done
 run 480_unpaced straight_640x480_10s 1000
-run 480_realtime_nice19_1 straight_640x480_10s 1000 --realtime
+run 480_realtime_nice0_1 straight_640x480_10s 1000 --realtime
 
 "$python" "$root/scripts/fwslam_eval/speed_summary.py" --runs "$out/runs" --cores "$cores" \
   --json "$out/summary.json"

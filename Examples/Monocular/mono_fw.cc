@@ -56,8 +56,7 @@ constexpr const char* kUsage =
     "  --max-frames N   process only the first N frames\n"
     "  --realtime       hand the frames at the camera's pace (their timestamps), as a live\n"
     "                   camera would, and report how late they were taken (sets\n"
-    "                   System.liveCamera: mapping yields to tracking unless the settings\n"
-    "                   give System.backgroundThreadNice)\n"
+    "                   System.liveCamera: fewer keyframes while the frames fall behind)\n"
     "  --save-frames    write the stabilized+enhanced frames into DIR/frames/NNNNNN.png\n"
     "                   (colour when the input is; NNNNNN is the sequence's frame number)\n"
     "  --quiet          no progress line (it is shown only when stderr is a terminal)\n"
@@ -285,7 +284,7 @@ int Run(const Arguments& args) {
   system_settings.preprocess.stabilizer_enable &= args.stabilizer;
   system_settings.preprocess.enhancer_enable &= args.enhancer;
   system_settings.preprocess.keep_colour |= args.save_frames;
-  // Replayed at the camera's pace, as a live camera: the System's priorities for one.
+  // Replayed at the camera's pace, as a live camera: keyframes shed while behind.
   system_settings.system.live_camera |= args.realtime;
 
   fwslam::System system(args.vocabulary, system_settings);
@@ -302,7 +301,7 @@ int Run(const Arguments& args) {
   info.stabilizer = system_settings.preprocess.stabilizer_enable;
   info.enhancer = system_settings.preprocess.enhancer_enable;
   info.max_frames = args.max_frames;
-  info.background_thread_nice = system_settings.system.BackgroundThreadNice();
+  info.live_camera = system_settings.system.live_camera;
   info.sequence_frames = sequence->size();
   std::optional<FrameSaver> saver;
   if (args.save_frames) {

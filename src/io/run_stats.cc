@@ -177,7 +177,7 @@ void WriteRunStatsJson(const std::string& path, const System& system, const RunI
       .Field("stabilizer", info.stabilizer)
       .Field("enhancer", info.enhancer)
       .Field("max_frames", info.max_frames)
-      .Field("background_thread_nice", info.background_thread_nice)
+      .Field("live_camera", info.live_camera)
       .EndObject();
   WriteSummary(json, info, summary);
   json.Key("skipped").BeginArray();

@@ -129,8 +129,7 @@ void ReadSystemConfig(SettingsReader& reader, SystemConfig* config) {
   reader.Read("System.useStabilizerRotationPrior", &config->use_stabilizer_rotation_prior);
   reader.Read("System.pipelinePreprocessing", &config->pipeline_preprocessing);
   reader.Read("System.liveCamera", &config->live_camera);
-  int nice = 0;
-  if (reader.Read("System.backgroundThreadNice", &nice, 0, 19)) config->background_thread_nice = nice;
+  reader.Read("System.backgroundThreadNice", &config->background_thread_nice, 0, 19);
   reader.Read("System.pipelineExtraction", &config->pipeline_extraction);
 }
 
@@ -219,8 +218,8 @@ std::string DescribeSettings(const Settings& settings) {
       << " useStabilizerRotationPrior=" << system.use_stabilizer_rotation_prior
       << " pipelinePreprocessing=" << system.pipeline_preprocessing
       << " pipelineExtraction=" << system.pipeline_extraction
-      << " liveCamera=" << system.live_camera << " backgroundThreadNice=" << system.BackgroundThreadNice()
-      << (system.background_thread_nice ? "" : " (default)") << "\n";
+      << " liveCamera=" << system.live_camera << " backgroundThreadNice=" << system.background_thread_nice
+      << "\n";
   const LoopClosingOptions& loop = settings.loop_closing;
   out << "  LoopClosing: enable=" << loop.enable << " minMapKeyFrames=" << loop.min_map_keyframes
       << " minKeyFramesSinceLoop=" << loop.min_keyframes_since_loop

@@ -41,12 +41,12 @@ System::System(const std::string& vocabulary_path, const SystemSettings& setting
   const bool threaded = !settings_.system.deterministic;
   atlas_ = std::make_shared<Atlas>();
   LoopClosingOptions loop = settings_.loop_closing;
-  loop.thread_nice = settings_.system.BackgroundThreadNice();
+  loop.thread_nice = settings_.system.background_thread_nice;
   loop_closing_ = std::make_unique<LoopClosing>(threaded, settings_.mapping.queue_capacity, loop,
                                                 database_, settings_.mapping.covisibility_min_weight);
   LocalMappingOptions mapping = settings_.mapping;
   if (settings_.system.deterministic) mapping.ceres_threads = 1;
-  mapping.thread_nice = settings_.system.BackgroundThreadNice();
+  mapping.thread_nice = settings_.system.background_thread_nice;
   local_mapping_ = std::make_unique<LocalMapping>(mapping, threaded, *loop_closing_, database_);
   loop_closing_->SetLocalMapping(local_mapping_.get());
   tracking_ = std::make_unique<Tracking>(settings_, atlas_, *local_mapping_, database_);
@@ -63,6 +63,9 @@ System::~System() {
 std::optional<SE3> System::TrackMonocular(const cv::Mat& image, double timestamp) {
   if (shut_down_) throw Error("System::TrackMonocular: called after Shutdown()");
   ++frames_pushed_;
+  if (settings_.system.live_camera && !settings_.system.deterministic) {
+    tracking_->SetBehindCamera(camera_lateness_.Update(timestamp, clock_.ElapsedMs()));
+  }
   std::optional<SE3> pose;
   for (TrackedFrame& frame : tracking_->GrabImageMonocular(image, timestamp)) {
     pose = frame.T_c_w;

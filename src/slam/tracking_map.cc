@@ -177,8 +177,8 @@ bool Tracking::NeedNewKeyFrame(const Frame& frame) const {
   if (local_mapping_.IsPaused()) return false;
   const bool idle = local_mapping_.IsIdle();
   const bool interval_elapsed = frame.Timestamp() - last_keyframe_time_ >= options.max_keyframe_interval_s;
-  const bool weak =
-      last_inliers_ < options.ref_ratio * reference_points && last_inliers_ > options.keyframe_min_inliers;
+  const double ratio = behind_camera_ ? options.behind_camera_ref_ratio : options.ref_ratio;
+  const bool weak = last_inliers_ < ratio * reference_points && last_inliers_ > options.keyframe_min_inliers;
   if (!((interval_elapsed || idle) && weak)) return false;
   if (idle) return true;
   // Monocular: do not queue behind a busy mapper; make it finish sooner instead.

@@ -212,9 +212,9 @@ TEST_F(MonoFwRun, SigintMidRunWritesEverythingComputedSoFar) {
 TEST_F(MonoFwRun, RealtimeHandsTheFramesAtTheCamerasPaceAndReportsLateness) {
   ASSERT_EQ(full_->result.exit_code, 0);
   const std::vector<std::string> offline =
-      JsonQuery(full_->out + "/stats.json", {"summary.realtime", "options.background_thread_nice"}, full_->scratch);
+      JsonQuery(full_->out + "/stats.json", {"summary.realtime", "options.live_camera"}, full_->scratch);
   EXPECT_EQ(offline[0], "false");
-  EXPECT_EQ(offline[1], "0");  // Offline the mapper keeps its priority.
+  EXPECT_EQ(offline[1], "false");
   constexpr int kFrames = 60;  // 2 s of video at 30 fps.
   const std::string dir = FreshDir("realtime");
   const std::string out = dir + "/out";
@@ -228,10 +228,10 @@ TEST_F(MonoFwRun, RealtimeHandsTheFramesAtTheCamerasPaceAndReportsLateness) {
       JsonQuery(out + "/stats.json",
                 {"summary.realtime", "summary.wall_s", "summary.late_median_ms", "summary.late_max_ms",
                  "summary.camera_buffer_frames", "frames.0.timestamp", "frames.59.timestamp",
-                 "options.background_thread_nice"},
+                 "options.live_camera"},
                 dir);
   EXPECT_EQ(v[0], "true");
-  EXPECT_EQ(v[7], "19");  // A live camera's: mapping yields to the threads at the camera's rate.
+  EXPECT_EQ(v[7], "true");  // Replayed as a live camera.
   // The last frame is handed no earlier than its time after the first.
   const double video_s = std::stod(v[6]) - std::stod(v[5]);
   EXPECT_NEAR(video_s, (kFrames - 1) / 30.0, 1e-6);

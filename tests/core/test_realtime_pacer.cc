@@ -37,3 +37,24 @@ TEST(RealtimePacer, SummarizesLatenessAndTheCameraBufferItTakes) {
 
 }  // namespace
 }  // namespace fwslam
+
+namespace fwslam {
+namespace {
+
+TEST(LatenessMonitor, BehindFromAFrameTooLateUntilOneNearlyOnTime) {
+  LatenessMonitor monitor(/*enter_ms=*/100.0, /*leave_ms=*/33.0);
+  // A 30 FPS camera; wall times from an arbitrary origin.
+  EXPECT_FALSE(monitor.Update(10.0, 5000.0));  // The first frame is on time by definition.
+  EXPECT_FALSE(monitor.Update(10.0 + 1 / 30.0, 5000.0 + 1000 / 30.0 + 60.0));  // 60 ms late.
+  EXPECT_NEAR(monitor.LatenessMs(), 60.0, 1e-9);
+  EXPECT_TRUE(monitor.Update(10.0 + 2 / 30.0, 5000.0 + 2000 / 30.0 + 120.0));  // 120 ms: behind.
+  EXPECT_TRUE(monitor.Update(10.0 + 3 / 30.0, 5000.0 + 3000 / 30.0 + 50.0));   // Catching up: still behind.
+  EXPECT_TRUE(monitor.Behind());
+  EXPECT_FALSE(monitor.Update(10.0 + 4 / 30.0, 5000.0 + 4000 / 30.0 + 20.0));  // Under 33 ms: caught up.
+  // A camera that drops frames while the system is slow hands newer ones: time-stamped gaps are not late.
+  EXPECT_FALSE(monitor.Update(12.0, 5000.0 + 2000.0 + 10.0));
+  EXPECT_NEAR(monitor.LatenessMs(), 10.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace fwslam

@@ -139,25 +139,11 @@ TEST(Settings, SystemSectionEveryField) {
   EXPECT_FALSE(s.system.pipeline_preprocessing);
   EXPECT_FALSE(s.system.pipeline_extraction);
   EXPECT_TRUE(s.system.live_camera);
-  ASSERT_TRUE(s.system.background_thread_nice.has_value());
-  EXPECT_EQ(*s.system.background_thread_nice, 7);
-  EXPECT_EQ(s.system.BackgroundThreadNice(), 7);  // Given: it wins over the live camera's default.
+  EXPECT_EQ(s.system.background_thread_nice, 7);
   EXPECT_TRUE(s.warnings.empty());
-}
-
-TEST(Settings, BackgroundThreadsYieldByDefaultOnlyToALiveCamera) {
-  const Settings offline = LoadSettings(WriteTemp("offline.yaml", std::string(kMinimalCamera)));
-  EXPECT_FALSE(offline.system.live_camera);
-  EXPECT_FALSE(offline.system.background_thread_nice.has_value());
-  EXPECT_EQ(offline.system.BackgroundThreadNice(), 0);
-  const Settings live = LoadSettings(WriteTemp("live.yaml", std::string(kMinimalCamera) + "System.liveCamera: 1\n"));
-  EXPECT_TRUE(live.system.live_camera);
-  EXPECT_EQ(live.system.BackgroundThreadNice(), SystemConfig::kLiveCameraBackgroundThreadNice);
-  const Settings live_unniced = LoadSettings(WriteTemp(
-      "live0.yaml", std::string(kMinimalCamera) + "System.liveCamera: 1\nSystem.backgroundThreadNice: 0\n"));
-  EXPECT_EQ(live_unniced.system.BackgroundThreadNice(), 0);
-  EXPECT_NE(DescribeSettings(live).find("liveCamera=1 backgroundThreadNice=19 (default)"), std::string::npos)
-      << DescribeSettings(live);
+  EXPECT_NE(DescribeSettings(s).find("liveCamera=1 backgroundThreadNice=7"), std::string::npos)
+      << DescribeSettings(s);
+  EXPECT_FALSE(LoadSettings(WriteTemp("offline.yaml", kMinimalCamera)).system.live_camera);  // Default.
 }
 
 TEST(Settings, LoopClosingSectionEveryField) {

@@ -54,9 +54,10 @@ inline SystemSettings SequenceSettings(const std::string& dir, bool frontend, bo
 inline std::string VocabularyPath() { return std::string(FWSLAM_SOURCE_DIR) + "/Vocabulary/fw_orb_vocab.bin"; }
 
 /// Runs the first `max_frames` frames (all when negative), without place
-/// recognition unless a vocabulary is given.
+/// recognition unless a vocabulary is given; the frames are stamped at
+/// `timestamp_scale` times their times (the trajectory too).
 inline RunOutcome RunSequence(const std::string& dir, const SystemSettings& settings, int max_frames = -1,
-                              const std::string& vocabulary = "") {
+                              const std::string& vocabulary = "", double timestamp_scale = 1.0) {
   const std::unique_ptr<ImageSequence> sequence = ImageSequence::Open(dir, settings.fps);
   System system(vocabulary, settings);
   RunOutcome outcome;
@@ -65,7 +66,7 @@ inline RunOutcome RunSequence(const std::string& dir, const SystemSettings& sett
   for (size_t i = 0; i < n; ++i) {
     const ImageSequence::Frame frame = sequence->Read(i);
     if (!frame.ok()) throw Error(frame.error);
-    system.TrackMonocular(frame.image, sequence->timestamp(i));
+    system.TrackMonocular(frame.image, timestamp_scale * sequence->timestamp(i));
     ++outcome.frames;
   }
   system.Shutdown();

@@ -34,5 +34,27 @@ TEST(SlamStraightClean, InitializesEarlyTracksAndIsAccurate) {
   EXPECT_EQ(run.initializations, 1);
 }
 
+TEST(SlamStraightClean, ALiveCameraFallingBehindGetsFewerKeyframesAndStillTracks) {
+  // Frames stamped ten times closer than rendered: a 300 FPS camera, which
+  // the system cannot keep up with, so a live camera's frames fall behind.
+  constexpr double kFastCamera = 0.1;
+  const std::string dir = SequenceDir("straight_clean");
+  SystemSettings settings = SequenceSettings(dir, /*frontend=*/false, /*deterministic=*/false);
+  const RunOutcome every = RunSequence(dir, settings, -1, "", kFastCamera);
+  settings.system.live_camera = true;
+  RunOutcome shed = RunSequence(dir, settings, -1, "", kFastCamera);
+  for (StampedPoseTUM& pose : shed.trajectory) pose.timestamp /= kFastCamera;
+  const double path_length = PathLength(dir + "/meta.json");
+  const double ate = AbsoluteTrajectoryError(shed.trajectory, ReadGroundTruth(dir + "/groundtruth.txt"));
+  const double tracked = static_cast<double>(shed.trajectory.size()) / shed.frames;
+  std::printf("straight_clean at 10x its frame rate: %zu keyframes offline, %zu as a live camera falling behind "
+              "(tracked %.1f %%, ATE %.4f m = %.3f %% of the path)\n",
+              every.keyframes, shed.keyframes, 100 * tracked, ate, 100 * ate / path_length);
+  EXPECT_LT(shed.keyframes, 0.85 * every.keyframes);
+  EXPECT_GE(tracked, 0.98);
+  EXPECT_LE(ate, 0.005 * path_length);
+  EXPECT_EQ(shed.initializations, 1);
+}
+
 }  // namespace
 }  // namespace fwslam::test

@@ -22,10 +22,10 @@
 // workers run), --max-frames N (the first N frames; e.g. for a
 // run under valgrind --tool=callgrind), --realtime (frames handed at the
 // camera's rate, as a live camera would: prints how late the frames were
-// taken, so whether tracking and mapping keep up with the camera; without it
+// taken, so whether tracking and mapping keep up with the camera; sets
+// System.liveCamera, as mono_fw --realtime does; without it
 // every frame is handed as soon as the previous call returns),
-// --background-nice N (System.backgroundThreadNice; default 19 with
-// --realtime, which sets System.liveCamera, else 0), --trajectory
+// --background-nice N (System.backgroundThreadNice), --trajectory
 // FILE (the TUM trajectory, for scripts/evaluate_ate.py --gt), --json FILE
 // (the printed figures, machine-readable: scripts/benchmark_slam.sh reads them).
 //
@@ -215,7 +215,7 @@ int main(int argc, char** argv) {
     int opencv_threads = -1;  // -1: OpenCV's default.
     size_t max_frames = 0;    // 0: every frame.
     bool realtime = false;
-    std::optional<int> background_nice;  // Unset: the System's default (19 with --realtime, else 0).
+    int background_nice = 0;
     std::string trajectory_path;
     std::string json_path;
     for (int i = 1; i < argc; ++i) {
@@ -275,7 +275,7 @@ int main(int argc, char** argv) {
     }
     const bool pipelined = system_settings.system.pipeline_preprocessing || system_settings.system.pipeline_extraction;
     system_settings.system.live_camera = realtime;
-    if (background_nice) system_settings.system.background_thread_nice = *background_nice;
+    system_settings.system.background_thread_nice = background_nice;
     system_settings.preprocess.stabilizer_enable = frontend;
     system_settings.preprocess.enhancer_enable = frontend;
 
@@ -326,7 +326,7 @@ int main(int argc, char** argv) {
     f.frontend = frontend;
     f.pipelined = pipelined;
     f.deterministic = deterministic;
-    f.background_nice = system_settings.system.BackgroundThreadNice();
+    f.background_nice = background_nice;
     f.realtime = realtime;
     f.default_malloc = default_malloc;
     f.opencv_threads = cv::getNumThreads();

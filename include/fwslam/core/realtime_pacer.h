@@ -42,6 +42,36 @@ class RealtimePacer {
   Timer clock_;
 };
 
+/// Frame by frame, whether a live camera's frames reach the system later and
+/// later: a frame's lateness is the wall time passed since the first frame
+/// minus its camera time since then (how long it waited for the system).
+/// Behind from a frame more than `enter_ms` late until one less than
+/// `leave_ms` late (hysteresis, so that one slow frame does not flip it).
+class LatenessMonitor {
+ public:
+  LatenessMonitor(double enter_ms, double leave_ms) : enter_ms_(enter_ms), leave_ms_(leave_ms) {}
+  /// The frame stamped `timestamp_s` arrives `wall_ms` after some fixed
+  /// origin; returns Behind() after it.
+  bool Update(double timestamp_s, double wall_ms) {
+    if (!started_) {
+      started_ = true;
+      first_timestamp_s_ = timestamp_s;
+      first_wall_ms_ = wall_ms;
+    }
+    lateness_ms_ = (wall_ms - first_wall_ms_) - 1000.0 * (timestamp_s - first_timestamp_s_);
+    if (lateness_ms_ > enter_ms_) behind_ = true;
+    if (lateness_ms_ < leave_ms_) behind_ = false;
+    return behind_;
+  }
+  bool Behind() const { return behind_; }
+  double LatenessMs() const { return lateness_ms_; }
+
+ private:
+  double enter_ms_, leave_ms_;
+  bool started_ = false, behind_ = false;
+  double first_timestamp_s_ = 0.0, first_wall_ms_ = 0.0, lateness_ms_ = 0.0;
+};
+
 /// What a run's lateness says (all 0 for none).
 struct LatenessSummary {
   double median_ms = 0.0;

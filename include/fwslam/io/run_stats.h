@@ -37,7 +37,7 @@ struct RunInfo {
   bool stabilizer = true;     ///< Stabilizer enabled for the run.
   bool enhancer = true;       ///< Enhancer enabled for the run.
   long max_frames = -1;       ///< --max-frames, -1 for all.
-  int background_thread_nice = 0;  ///< Of local mapping and loop closing (SystemConfig::BackgroundThreadNice).
+  bool live_camera = false;   ///< System.liveCamera (mono_fw --realtime sets it).
   size_t sequence_frames = 0; ///< Frames in the sequence.
   /// Sequence index of every frame given to System, in push order
   /// (TrackedFrame::index counts pushes).

@@ -47,6 +47,9 @@ struct TrackingOptions {
   // ---- Keyframe insertion (ORB-SLAM3 monocular policy) ----
   double max_keyframe_interval_s = 1.0;  ///< Insert at least this often if tracking weakens, s.
   double ref_ratio = 0.9;                ///< Insert when tracked inliers < ref_ratio x reference's points.
+  /// ref_ratio while a live camera's frames fall behind (System.liveCamera):
+  /// fewer keyframes, so that the mapper leaves the camera-rate threads the CPU.
+  double behind_camera_ref_ratio = 0.7;
   int keyframe_min_inliers = 15;         ///< ... and at least this many inliers remain.
 
   double pose_sigma_rotation_prior_rad = 0.01;  ///< Std of the stabilizer's rotation prior, rad.

@@ -20,6 +20,8 @@
 #include <optional>
 #include <string>
 
+#include "fwslam/core/realtime_pacer.h"
+#include "fwslam/core/timer.h"
 #include "fwslam/map/atlas.h"
 #include "fwslam/place_recognition/key_frame_database.h"
 #include "fwslam/place_recognition/orb_vocabulary.h"
@@ -97,6 +99,11 @@ class System {
   std::unique_ptr<Tracking> tracking_;
   bool shut_down_ = false;
   int frames_pushed_ = 0;
+  /// System.liveCamera, threaded: whether the frames fall behind the camera.
+  LatenessMonitor camera_lateness_{kBehindCameraEnterMs, kBehindCameraLeaveMs};
+  static constexpr double kBehindCameraEnterMs = 100.0;  ///< 3 frames at 30 FPS.
+  static constexpr double kBehindCameraLeaveMs = 33.0;
+  Timer clock_;
   std::vector<TrackedFrame> tracked_frames_;
 };
 

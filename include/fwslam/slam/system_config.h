@@ -3,7 +3,6 @@
 // (ORB-SLAM3's System.LoadAtlasFromFile / SaveAtlasToFile are ignored). The
 // SLAM engineers extend this struct; io/settings.cc reads it.
 
-#include <optional>
 #include <string>
 
 #include "fwslam/core/error.h"
@@ -33,25 +32,26 @@ struct SystemConfig {
   /// measurably less accurate. Off: one thread, one frame less of delay each.
   bool pipeline_preprocessing = true;
   /// System.liveCamera: the frames come from a live camera at its frame rate
-  /// (mono_fw --realtime replays a sequence so, and sets it). It changes the
-  /// default of backgroundThreadNice only.
+  /// (mono_fw --realtime replays a sequence so, and sets it). Then, in the
+  /// threaded mode, while the frames fall behind the camera (System's
+  /// LatenessMonitor: from a frame more than 100 ms late to one less than
+  /// 33 ms late) Tracking makes keyframes at TrackingOptions'
+  /// behind_camera_ref_ratio instead of ref_ratio: fewer, so that the mapper
+  /// leaves the camera-rate threads the CPU they need, and only then. At
+  /// 1920x1080 / 2000 features on two cores this keeps 30 FPS where every
+  /// keyframe ORB-SLAM3's policy asks for falls seconds behind; where the
+  /// camera is kept up with anyway nothing changes (README, "Benchmarks").
   bool live_camera = false;
   /// System.backgroundThreadNice: nice increment (0-19) of the local mapping
   /// and loop closing threads, so that the threads running at the camera's
   /// frame rate (tracking, the front-end) get the cores first and the mapper
   /// takes what is left (a keyframe is inserted only while it is idle, so it
-  /// then maps fewer keyframes rather than holding frames back). Unset: 19
-  /// with a live camera, which cannot wait (1920x1080 / 2000 features keeps
-  /// 30 FPS on two cores where 0 falls behind; where 0 keeps up too, the
-  /// fewer keyframes cost accuracy: README), 0 offline: there the front-end
-  /// always has a frame to work on, and a niced mapper left too few keyframes
-  /// to track the 1280x720 bar circles (lost, 2 maps).
-  std::optional<int> background_thread_nice;
-  static constexpr int kLiveCameraBackgroundThreadNice = 19;
-  /// The nice increment in force: the setting, else the default above.
-  int BackgroundThreadNice() const {
-    return background_thread_nice.value_or(live_camera ? kLiveCameraBackgroundThreadNice : 0);
-  }
+  /// then maps fewer keyframes rather than falling behind), all the time,
+  /// where liveCamera sheds keyframes only while behind (and costs less
+  /// accuracy). 0 by default: offline the front-end always has a frame to
+  /// work on, and a niced mapper left the 1280x720 bar circles too few
+  /// keyframes to track (lost, 2 maps).
+  int background_thread_nice = 0;
   /// System.pipelineExtraction: run ORB extraction in a thread of its own,
   /// one frame ahead of tracking (the same features, one frame more of
   /// delay); with pipelinePreprocessing the tracking thread only tracks. On by
@@ -61,7 +61,7 @@ struct SystemConfig {
   /// Throws Error naming the first inconsistent option.
   void Check() const {
     if (seed < 0) throw Error("System.seed must be >= 0");
-    if (background_thread_nice && (*background_thread_nice < 0 || *background_thread_nice > 19))
+    if (background_thread_nice < 0 || background_thread_nice > 19)
       throw Error("System.backgroundThreadNice must be in [0, 19]");
   }
 };

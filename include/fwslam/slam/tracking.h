@@ -110,6 +110,9 @@ class Tracking {
   int FirstTrackedIndex() const { return first_tracked_index_; }
   const StageStatistics& Statistics() const { return stats_; }
   void SetPreprocessedFrameObserver(PreprocessedFrameObserver observer) { observer_ = std::move(observer); }
+  /// A live camera's frames are falling behind (System sets it before each
+  /// frame): keyframes are then made at TrackingOptions::behind_camera_ref_ratio.
+  void SetBehindCamera(bool behind) { behind_camera_ = behind; }
   /// Successful relocalizations so far.
   int NumRelocalizations() const { return num_relocalizations_; }
   /// Times of every relocalization attempt on a frame with features (query =
@@ -230,6 +233,7 @@ class Tracking {
   std::shared_ptr<KeyFrame> last_keyframe_;
   double last_keyframe_time_ = 0.0;
   int last_inliers_ = 0;
+  bool behind_camera_ = false;
   double lost_since_ = 0.0;
   std::vector<std::shared_ptr<KeyFrame>> local_keyframes_;
   std::vector<std::shared_ptr<MapPoint>> local_points_;
