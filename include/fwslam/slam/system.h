@@ -99,7 +99,8 @@ class System {
   std::unique_ptr<Tracking> tracking_;
   bool shut_down_ = false;
   int frames_pushed_ = 0;
-  /// System.liveCamera, threaded: whether the frames fall behind the camera.
+  /// System.liveCamera, threaded: whether the frames fall behind the camera,
+  /// on the wall clock clock_ (both used by the caller's thread only).
   LatenessMonitor camera_lateness_{kBehindCameraEnterMs, kBehindCameraLeaveMs};
   static constexpr double kBehindCameraEnterMs = 100.0;  ///< 3 frames at 30 FPS.
   static constexpr double kBehindCameraLeaveMs = 33.0;
