@@ -12,11 +12,11 @@
 
 namespace fwslam {
 
-LocalMapping::LocalMapping(const LocalMappingOptions& options, bool threaded, LoopClosing& loop_closing,
+LocalMapping::LocalMapping(const LocalMappingOptions& options, bool threaded, KeyFrameSink next,
                            std::shared_ptr<KeyFrameDatabase> database)
     : options_(options),
       threaded_(threaded),
-      loop_closing_(loop_closing),
+      next_(std::move(next)),
       database_(std::move(database)),
       queue_(options.queue_capacity) {
   options_.Check();
@@ -61,7 +61,7 @@ void LocalMapping::Run() {
   }
 }
 
-LocalMapping::PauseGuard LocalMapping::Pause() {
+PauseGuard LocalMapping::Pause() {
   abort_ba_.store(true);
   paused_.store(true);
   return PauseGuard(std::unique_lock<std::mutex>(pause_mutex_), &paused_);
@@ -126,7 +126,7 @@ void LocalMapping::ProcessOne(const MappedKeyFrame& input) {
     stats_.Add(times);
   }
   not_paused.unlock();
-  loop_closing_.InsertKeyFrame(input);
+  if (next_) next_(input);
 }
 
 void LocalMapping::ProcessNewKeyFrame(Map& /*map*/, const std::shared_ptr<KeyFrame>& keyframe) {

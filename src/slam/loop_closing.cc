@@ -13,10 +13,12 @@
 namespace fwslam {
 
 LoopClosing::LoopClosing(bool threaded, size_t queue_capacity, const LoopClosingOptions& options,
-                         std::shared_ptr<KeyFrameDatabase> database, int covisibility_min_weight)
+                         std::shared_ptr<KeyFrameDatabase> database, int covisibility_min_weight,
+                         MapperControl* mapper)
     : options_(options),
       database_(std::move(database)),
       covisibility_min_weight_(covisibility_min_weight),
+      mapper_(mapper),
       queue_(queue_capacity) {
   options_.Check();
   if (threaded) thread_ = std::thread([this] { Run(); });

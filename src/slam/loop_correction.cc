@@ -7,7 +7,6 @@
 #include <set>
 
 #include "fwslam/optimization/pose_graph.h"
-#include "fwslam/slam/local_mapping.h"
 #include "fwslam/slam/loop_closing.h"
 #include "map_optimization.h"
 
@@ -103,11 +102,11 @@ StageTimes LoopClosing::CorrectLoop(Map& map, const std::shared_ptr<KeyFrame>& k
   Timer total;
   Timer timer;
   // The mapper finishes its keyframe and waits; queued keyframes stay queued.
-  LocalMapping::PauseGuard paused;
+  PauseGuard paused;
   std::vector<std::shared_ptr<KeyFrame>> pending;  ///< Keyframes Tracking made that the mapper has not started.
-  if (local_mapping_) {
-    paused = local_mapping_->Pause();
-    for (const MappedKeyFrame& entry : local_mapping_->PendingKeyFrames()) {
+  if (mapper_) {
+    paused = mapper_->Pause();
+    for (const MappedKeyFrame& entry : mapper_->PendingKeyFrames()) {
       if (entry.keyframe != keyframe && !entry.keyframe->IsBad() && map.HasKeyFrame(entry.keyframe->Id()))
         pending.push_back(entry.keyframe);
     }
@@ -254,11 +253,11 @@ double LoopClosing::GlobalBundleAdjustment(Map& map) {
   ba.refine_iterations = 0;
   // Local mapping pauses before the result is written: a local BA begun on
   // the old map would otherwise write over part of it.
-  LocalMapping::PauseGuard paused;
+  PauseGuard paused;
   BundleAdjustMap(map, keyframes, ba, [&] {
-    if (local_mapping_) paused = local_mapping_->Pause();
+    if (mapper_) paused = mapper_->Pause();
   });
-  if (local_mapping_ && !paused.Active()) paused = local_mapping_->Pause();  // Nothing was solved.
+  if (mapper_ && !paused.Active()) paused = mapper_->Pause();  // Nothing was solved.
 
   // Keyframes made meanwhile keep their pose relative to their nearest
   // adjusted ancestor in the spanning tree (not yet mapped: to the newest

@@ -10,11 +10,11 @@
 namespace fwslam {
 namespace {
 
-/// T_real_w from the virtual camera's T_virtual_w: T_real_virtual = [R_virtual_real^T | 0].
-SE3 RealFromVirtual(const SE3& T_virtual_w, const Mat3& R_virtual_real) {
-  SE3 T_real_virtual = SE3::Identity();
-  T_real_virtual.linear() = R_virtual_real.transpose();
-  return T_real_virtual * T_virtual_w;
+std::vector<StampedPoseTUM> ToTUM(const std::vector<StampedPose>& poses) {
+  std::vector<StampedPoseTUM> out;
+  out.reserve(poses.size());
+  for (const StampedPose& pose : poses) out.push_back({pose.timestamp, pose.T_w_c});
+  return out;
 }
 
 }  // namespace
@@ -40,16 +40,20 @@ System::System(const std::string& vocabulary_path, const SystemSettings& setting
   }
   const bool threaded = !settings_.system.deterministic;
   atlas_ = std::make_shared<Atlas>();
-  LoopClosingOptions loop = settings_.loop_closing;
-  loop.thread_nice = settings_.system.background_thread_nice;
-  loop_closing_ = std::make_unique<LoopClosing>(threaded, settings_.mapping.queue_capacity, loop,
-                                                database_, settings_.mapping.covisibility_min_weight);
   LocalMappingOptions mapping = settings_.mapping;
   if (settings_.system.deterministic) mapping.ceres_threads = 1;
   mapping.thread_nice = settings_.system.background_thread_nice;
-  local_mapping_ = std::make_unique<LocalMapping>(mapping, threaded, *loop_closing_, database_);
-  loop_closing_->SetLocalMapping(local_mapping_.get());
+  local_mapping_ = std::make_unique<LocalMapping>(
+      mapping, threaded, [this](MappedKeyFrame keyframe) { loop_closing_->InsertKeyFrame(std::move(keyframe)); },
+      database_);
+  LoopClosingOptions loop = settings_.loop_closing;
+  loop.thread_nice = settings_.system.background_thread_nice;
+  loop_closing_ = std::make_unique<LoopClosing>(threaded, settings_.mapping.queue_capacity, loop, database_,
+                                                settings_.mapping.covisibility_min_weight, local_mapping_.get());
   tracking_ = std::make_unique<Tracking>(settings_, atlas_, *local_mapping_, database_);
+  front_end_ = std::make_unique<FrontEnd>(settings_.preprocess, *settings_.camera, settings_.fps, settings_.orb,
+                                          settings_.system.pipeline_preprocessing,
+                                          settings_.system.pipeline_extraction);
 }
 
 System::~System() {
@@ -66,10 +70,15 @@ std::optional<SE3> System::TrackMonocular(const cv::Mat& image, double timestamp
   if (settings_.system.live_camera && !settings_.system.deterministic) {
     tracking_->SetBehindCamera(camera_lateness_.Update(timestamp, clock_.ElapsedMs()));
   }
+  return TrackReleased(front_end_->Push(image, timestamp));
+}
+
+std::optional<SE3> System::TrackReleased(std::vector<ExtractedFrame> frames) {
   std::optional<SE3> pose;
-  for (TrackedFrame& frame : tracking_->GrabImageMonocular(image, timestamp)) {
-    pose = frame.T_c_w;
-    tracked_frames_.push_back(std::move(frame));
+  for (ExtractedFrame& frame : frames) {
+    if (observer_) observer_(frame.input);
+    tracked_frames_.push_back(tracking_->Track(std::move(frame)));
+    pose = tracked_frames_.back().T_c_w;
   }
   return pose;
 }
@@ -80,7 +89,7 @@ void System::Shutdown() {
   // The threads stop even when tracking the last frames throws.
   std::exception_ptr flush_error;
   try {
-    for (TrackedFrame& frame : tracking_->Flush()) tracked_frames_.push_back(std::move(frame));
+    TrackReleased(front_end_->Flush());
   } catch (...) {
     flush_error = std::current_exception();
   }
@@ -90,25 +99,45 @@ void System::Shutdown() {
 }
 
 std::vector<StampedPoseTUM> System::GetTrajectory() const {
-  std::vector<StampedPoseTUM> poses;
-  const MapId active = atlas_->ActiveMap()->Id();
-  for (const FrameRecord& record : tracking_->Records()) {
-    if (!record.tracked || record.map != active || !record.reference) continue;
-    const SE3 T_virtual_w = record.offset.Apply(*record.reference);
-    poses.push_back({record.timestamp, RealFromVirtual(T_virtual_w, record.R_virtual_real).inverse()});
-  }
-  return poses;
+  return ToTUM(tracking_->Trajectory().CameraTrajectory(*atlas_->ActiveMap()));
 }
 
 std::vector<StampedPoseTUM> System::GetKeyFrameTrajectory() const {
-  std::vector<StampedPoseTUM> poses;
-  const auto& corrections = tracking_->KeyFrameCorrections();
-  for (const std::shared_ptr<KeyFrame>& keyframe : atlas_->ActiveMap()->GetAllKeyFrames()) {
-    const auto it = corrections.find(keyframe->Id());
-    const Mat3 R_virtual_real = it == corrections.end() ? Mat3::Identity() : it->second;
-    poses.push_back({keyframe->Timestamp(), RealFromVirtual(keyframe->T_c_w(), R_virtual_real).inverse()});
+  return ToTUM(tracking_->Trajectory().KeyFrameTrajectory(*atlas_->ActiveMap()));
+}
+
+SystemSummary System::Summary() const {
+  SystemSummary s;
+  s.frames_pushed = frames_pushed_;
+  s.initializations = tracking_->NumInitializations();
+  s.first_tracked_index = tracking_->FirstTrackedIndex();
+  s.relocalizations = tracking_->NumRelocalizations();
+  s.tracking = tracking_->Statistics();
+  s.relocalization_attempts = tracking_->RelocalizationAttemptStatistics();
+  s.relocalization_successes = tracking_->RelocalizationStatistics();
+  s.mapping = local_mapping_->Statistics();
+  s.keyframes_mapped = local_mapping_->NumProcessed();
+  s.loop_closing = loop_closing_->Statistics();
+  s.loop_corrections = loop_closing_->CorrectionStatistics();
+  s.loops = loop_closing_->Loops();
+  s.maps = atlas_->NumMaps();
+  const std::shared_ptr<Map> active = atlas_->ActiveMap();
+  s.active_map = active->Id();
+  s.active_keyframes = active->NumKeyFrames();
+  s.active_map_points = active->NumMapPoints();
+  if (database_) s.database_keyframes = database_->Size();
+  return s;
+}
+
+MapSnapshot System::ActiveMapSnapshot() const {
+  MapSnapshot snapshot;
+  const std::shared_ptr<Map> active = atlas_->ActiveMap();
+  snapshot.id = active->Id();
+  snapshot.keyframes = tracking_->Trajectory().KeyFrameTrajectory(*active);
+  for (const std::shared_ptr<MapPoint>& point : active->GetAllMapPoints()) {
+    if (!point->IsBad()) snapshot.points.push_back(point->Position());
   }
-  return poses;
+  return snapshot;
 }
 
 void System::SaveTrajectoryTUM(const std::string& path) const { WriteTrajectoryTUM(path, GetTrajectory()); }

@@ -1,6 +1,4 @@
-// Tracking: the front-end chain, the state machine and the trajectory records.
-// Initialization is in tracking_initialization.cc, tracking against the map in
-// tracking_map.cc.
+// Tracking: the state machine over its parts (see tracking.h).
 
 #include "fwslam/slam/tracking.h"
 
@@ -8,6 +6,18 @@
 #include "fwslam/slam/stabilizer_rotation.h"
 
 namespace fwslam {
+namespace {
+
+MonocularInitializer::Options InitializerOptions(const SystemSettings& settings) {
+  MonocularInitializer::Options options;
+  options.tracking = settings.tracking;
+  options.seed = settings.system.seed;
+  options.covisibility_min_weight = settings.mapping.covisibility_min_weight;
+  options.ba_threads = settings.system.deterministic ? 1 : settings.mapping.ceres_threads;
+  return options;
+}
+
+}  // namespace
 
 const char* ToString(TrackingState state) {
   switch (state) {
@@ -23,195 +33,203 @@ const char* ToString(TrackingState state) {
   return "UNKNOWN";
 }
 
-Tracking::Tracking(const SystemSettings& settings, std::shared_ptr<Atlas> atlas, LocalMapping& local_mapping,
+Tracking::Tracking(const SystemSettings& settings, std::shared_ptr<Atlas> atlas, KeyFrameMapper& mapper,
                    std::shared_ptr<KeyFrameDatabase> database)
-    : settings_(settings),
+    : options_(settings.tracking),
+      camera_(settings.camera),
+      deterministic_(settings.system.deterministic),
+      use_stabilizer_rotation_prior_(settings.system.use_stabilizer_rotation_prior),
       atlas_(std::move(atlas)),
-      local_mapping_(local_mapping),
       database_(std::move(database)),
-      preprocessor_(settings.preprocess, *settings.camera, settings.fps, settings.system.pipeline_preprocessing),
-      extractor_(settings.orb),
-      extraction_([this](ExtractedFrame frame) { return Extract(std::move(frame)); },
-                  settings.system.pipeline_extraction, "fw_extract") {
-  settings_.Check();
+      initializer_(InitializerOptions(settings), atlas_, recorder_),
+      frame_tracker_(settings.tracking, database_),
+      keyframe_inserter_(settings.tracking, mapper) {
+  settings.Check();
   if (!atlas_) throw Error("Tracking: null Atlas");
-}
-
-std::vector<TrackedFrame> Tracking::GrabImageMonocular(const cv::Mat& image, double timestamp) {
-  double preprocess_ms = 0.0;
-  std::optional<PreprocessedFrame> ready = preprocessor_.Push(timestamp, image, &preprocess_ms);
-  std::vector<PreprocessedFrame> released;
-  if (ready) released.push_back(std::move(*ready));
-  std::vector<TrackedFrame> out;
-  ExtractAndTrack(std::move(released), preprocess_ms, &out);
-  return out;
-}
-
-std::vector<TrackedFrame> Tracking::Flush() {
-  std::vector<TrackedFrame> out;
-  ExtractAndTrack(preprocessor_.Flush(), std::nullopt, &out);
-  if (std::optional<ExtractedFrame> last = extraction_.Flush()) {
-    out.push_back(Track(std::move(*last)));
-    stats_.Add(out.back().times);
-  }
-  return out;
-}
-
-void Tracking::ExtractAndTrack(std::vector<PreprocessedFrame> ready, std::optional<double> preprocess_ms,
-                               std::vector<TrackedFrame>* out) {
-  for (PreprocessedFrame& frame : ready) {
-    ExtractedFrame item;
-    item.input = std::move(frame);
-    // The push's cost is charged to the frame it released (a flush's to none).
-    item.preprocess_ms = preprocess_ms;
-    preprocess_ms.reset();
-    if (std::optional<ExtractedFrame> extracted = extraction_.Push(std::move(item))) {
-      out->push_back(Track(std::move(*extracted)));
-      stats_.Add(out->back().times);
-    }
+  if (database_) {
+    relocalizer_.emplace(options_, database_);
+    frame_bow_.emplace(database_->Vocabulary());
   }
 }
 
-Tracking::ExtractedFrame Tracking::Extract(ExtractedFrame frame) {
-  Timer timer;
-  extractor_.Extract(frame.input.grey, frame.input.mask, &frame.features.keypoints, &frame.features.descriptors);
-  frame.features.pyramid = ScalePyramid::Make(settings_.orb.num_levels, settings_.orb.scale_factor);
-  frame.extract_ms = timer.ElapsedMs();
-  return frame;
+StageStatistics Tracking::RelocalizationAttemptStatistics() const {
+  return relocalizer_ ? relocalizer_->AttemptStatistics() : StageStatistics{};
+}
+
+StageStatistics Tracking::RelocalizationStatistics() const {
+  return relocalizer_ ? relocalizer_->SuccessStatistics() : StageStatistics{};
 }
 
 Frame Tracking::MakeFrame(const PreprocessedFrame& input, FrameFeatures features) {
   const FrameId id(next_frame_id_++);
   if (input.undistorted) {
-    return Frame(id, input.timestamp, std::move(features), settings_.camera->Intrinsics(), input.grey.cols,
-                 input.grey.rows);
+    return Frame(id, input.timestamp, std::move(features), camera_->Intrinsics(), input.grey.cols, input.grey.rows);
   }
-  return Frame(id, input.timestamp, std::move(features), *settings_.camera);
+  return Frame(id, input.timestamp, std::move(features), *camera_);
 }
 
 TrackedFrame Tracking::Track(ExtractedFrame extracted) {
   const PreprocessedFrame& input = extracted.input;
-  if (observer_) observer_(input);
   TrackedFrame result;
   result.index = input.index;
   result.timestamp = input.timestamp;
-  current_index_ = input.index;
-  current_R_virtual_real_ = input.R_virtual_real;
-
   Timer timer;
   Frame frame = MakeFrame(input, std::move(extracted.features));
   // Extraction proper (in its stage's thread when pipelined) and the frame's
   // construction here (keypoint undistortion, grid).
   result.times.Add("extract", extracted.extract_ms + timer.ElapsedMs());
-  measured_R_cur_last_ = MeasuredRotationFromLastFrame(input);
-  prior_frame_id_ = frame.Id();
-  result.rotation_prior_used = measured_R_cur_last_.has_value();
+  motion_model_.SetMeasuredRotation(MeasuredRotationFromLastFrame(input));
+  result.rotation_prior_used = motion_model_.MeasuredRotation().has_value();
   result.num_features = static_cast<int>(frame.NumFeatures());
   if (input.diagnostics.flapping.flapping) result.flapping_hz = input.diagnostics.flapping.frequency_hz;
   timer.Restart();
+  const size_t record = recorder_.Add(frame.Timestamp(), input.R_virtual_real);
 
   // Threaded: a loop correction or a BA write-back never lands in the middle
   // of a tracked frame, whose pose would then mix moved and unmoved points
   // (and whose offset to its reference keyframe would be wrong). Deterministic
-  // mode maps inside CreateNewKeyFrame in this thread, and initialization
+  // mode maps inside the keyframe insertion in this thread, and initialization
   // takes the lock itself: no lock there.
   std::unique_lock<std::mutex> snapshot;
-  if (!settings_.system.deterministic && state_ != TrackingState::kNotInitialized && state_ != TrackingState::kLost)
+  if (!deterministic_ && state_ != TrackingState::kNotInitialized && state_ != TrackingState::kLost)
     snapshot = std::unique_lock<std::mutex>(atlas_->ActiveMap()->UpdateMutex());
   if (last_frame_) FollowMapCorrection(*last_frame_, last_frame_reference_, last_frame_offset_);
-  bool tracked = false;
-  bool initialized_now = false;
-  bool relocalized = false;
-  if (state_ == TrackingState::kNotInitialized || state_ == TrackingState::kLost) {
-    state_ = TrackingState::kNotInitialized;
-    MonocularInitialization(frame);
-    tracked = state_ == TrackingState::kOk;
-    initialized_now = tracked;
-  } else {
-    const TrackingOptions& options = settings_.tracking;
-    const bool recovering = state_ == TrackingState::kRecentlyLost;
-    bool ok = false;
-    if (!recovering && velocity_) ok = TrackWithMotionModel(frame);
-    if (!ok && recovering && database_) ok = relocalized = Relocalization(frame);
-    if (!ok) {
-      ok = TrackReferenceKeyFrame(
-          frame, recovering ? options.recovery_reference_radius_factor : options.reference_radius_factor);
-    }
-    if (ok) {
-      ok = TrackLocalMap(frame,
-                         recovering ? options.recovered_radius_factor : options.local_map_radius_factor);
-    }
-    relocalized = relocalized && ok;
-    if (relocalized) ++num_relocalizations_;
-    if (ok) {
-      state_ = TrackingState::kOk;
-      tracked = true;
-    } else if (!recovering) {
-      state_ = TrackingState::kRecentlyLost;
-      lost_since_ = frame.Timestamp();
-    } else if (frame.Timestamp() - lost_since_ > options.recently_lost_seconds) {
-      HandleLost(frame.Timestamp());
-    }
-  }
 
-  if (relocalized) {
+  const Step step = state_ == TrackingState::kNotInitialized || state_ == TrackingState::kLost
+                        ? Initialize(frame, record, input.R_virtual_real)
+                        : TrackAgainstMap(frame, CurrentRotationPrior());
+  if (step.relocalized) {
     // The last frame is the coasting guess, not a measurement: the velocity
     // measured before the loss (kept while coasting) predicts the next frame.
-  } else if (tracked && !initialized_now && last_frame_ && last_frame_->HasPose()) {
-    velocity_ = frame.T_c_w() * last_frame_->T_w_c();
+  } else if (step.tracked && !step.initialized_now && last_frame_ && last_frame_->HasPose()) {
+    motion_model_.Update(frame.T_c_w(), last_frame_->T_w_c());
   }
   // A keyframe waits for a frame tracked from the relocalized one (ORB-SLAM
   // waits longer; the next frame's own checks suffice here).
-  if (tracked && !initialized_now && !relocalized && reference_keyframe_) {
-    // In deterministic mode a loop may be closed inside CreateNewKeyFrame.
-    const std::shared_ptr<KeyFrame> reference = reference_keyframe_;
-    const KeyFrameOffset offset = KeyFrameOffset::Measure(frame.T_c_w(), *reference);
-    if (NeedNewKeyFrame(frame)) CreateNewKeyFrame(frame);
-    FollowMapCorrection(frame, reference, offset);
+  if (step.tracked && !step.initialized_now && !step.relocalized && reference_keyframe_) {
+    InsertKeyFrameIfNeeded(frame, input.R_virtual_real);
   }
-
-  FrameRecord record;
-  record.timestamp = frame.Timestamp();
-  record.R_virtual_real = input.R_virtual_real;
-  record.tracked = tracked && reference_keyframe_ != nullptr;
-  if (record.tracked) {
-    record.map = atlas_->ActiveMap()->Id();
-    record.reference = reference_keyframe_;
-    record.offset = KeyFrameOffset::Measure(frame.T_c_w(), *reference_keyframe_);
-    SE3 T_real_virtual = SE3::Identity();
-    T_real_virtual.linear() = input.R_virtual_real.transpose();
-    result.T_c_w = T_real_virtual * frame.T_c_w();
-    if (first_tracked_index_ < 0) first_tracked_index_ = input.index;
-  } else if (state_ == TrackingState::kRecentlyLost && last_frame_ && last_frame_->HasPose()) {
-    // Keep coasting on the motion model so the next search starts near the truth.
-    frame.SetPose(velocity_ ? *velocity_ * last_frame_->T_c_w() : last_frame_->T_c_w());
-    for (size_t i = 0; i < frame.NumFeatures(); ++i) frame.ClearMapPoint(i);
-  }
-  records_.push_back(record);
-  result.state = state_;
-  result.relocalized = relocalized;
-  if (record.tracked) result.num_map_matches = frame.NumTrackedPoints();
-  const std::shared_ptr<Map> map = atlas_->ActiveMap();
-  result.map_keyframes = map->NumKeyFrames();
-  result.map_points = map->NumMapPoints();
+  RecordFrame(frame, record, step.tracked, &result);
+  result.relocalized = step.relocalized;
   result.times.Add("track", timer.ElapsedMs());
   if (extracted.preprocess_ms) result.times.Add("preprocess", *extracted.preprocess_ms);
-
-  if (state_ != TrackingState::kNotInitialized && state_ != TrackingState::kLost && frame.HasPose()) {
-    last_frame_ = std::move(frame);
-    last_frame_index_ = tracked ? input.index : -1;
-    last_frame_reference_ = record.tracked ? record.reference : nullptr;
-    last_frame_offset_ = record.offset;
-    last_R_virtual_real_ = input.R_virtual_real;
-  } else {
-    last_frame_index_ = -1;
-  }
-  measured_R_cur_last_.reset();
+  KeepAsLastFrame(std::move(frame), record, input.index, step.tracked, input.R_virtual_real);
+  motion_model_.SetMeasuredRotation(std::nullopt);
+  stats_.Add(result.times);
   return result;
 }
 
+RotationPrior Tracking::CurrentRotationPrior() const {
+  const std::optional<Mat3>& measured = motion_model_.MeasuredRotation();
+  if (!measured || !last_frame_) return {};
+  return RotationPrior::FromInterFrame(*measured, last_frame_->T_c_w().rotation(),
+                                       options_.pose_sigma_rotation_prior_rad);
+}
+
+Tracking::Step Tracking::Initialize(Frame& frame, size_t record, const Mat3& R_virtual_real) {
+  state_ = TrackingState::kNotInitialized;
+  const std::optional<InitialMap> initial = initializer_.Initialize(frame, record, R_virtual_real);
+  if (!initial) return {};
+  keyframe_inserter_.InsertInitialKeyFrames(initial->map, initial->first, initial->second);
+  reference_keyframe_ = initial->second;
+  // After the insertion: deterministic mode has mapped both keyframes by now.
+  frame_tracker_.SetLocalMap({initial->first, initial->second}, initial->map->GetAllMapPoints());
+  motion_model_.Reset();
+  state_ = TrackingState::kOk;
+  ++num_initializations_;
+  Step step;
+  step.tracked = true;
+  step.initialized_now = true;
+  return step;
+}
+
+Tracking::Step Tracking::TrackAgainstMap(Frame& frame, const RotationPrior& prior) {
+  const bool recovering = state_ == TrackingState::kRecentlyLost;
+  bool ok = false;
+  bool relocalized = false;
+  if (!recovering && motion_model_.HasVelocity() && last_frame_) {
+    ok = frame_tracker_.TrackWithMotionModel(frame, *last_frame_, motion_model_.PredictedMotion(), prior);
+  }
+  if (!ok && recovering && relocalizer_) {
+    if (std::shared_ptr<KeyFrame> found = relocalizer_->Relocalize(frame, *atlas_->ActiveMap(), prior, *frame_bow_)) {
+      reference_keyframe_ = std::move(found);
+      ok = relocalized = true;
+    }
+  }
+  if (!ok && reference_keyframe_ && !reference_keyframe_->IsBad() && last_frame_ && last_frame_->HasPose()) {
+    ok = frame_tracker_.TrackReferenceKeyFrame(
+        frame, *reference_keyframe_, *last_frame_,
+        recovering ? options_.recovery_reference_radius_factor : options_.reference_radius_factor, prior,
+        frame_bow_ ? &*frame_bow_ : nullptr);
+  }
+  if (ok) {
+    ok = frame_tracker_.TrackLocalMap(
+        frame, recovering ? options_.recovered_radius_factor : options_.local_map_radius_factor, prior,
+        &reference_keyframe_);
+  }
+  Step step;
+  step.relocalized = relocalized && ok;
+  if (step.relocalized) ++num_relocalizations_;
+  if (ok) {
+    state_ = TrackingState::kOk;
+    step.tracked = true;
+  } else if (!recovering) {
+    state_ = TrackingState::kRecentlyLost;
+    lost_since_ = frame.Timestamp();
+  } else if (frame.Timestamp() - lost_since_ > options_.recently_lost_seconds) {
+    HandleLost(frame.Timestamp());
+  }
+  return step;
+}
+
+void Tracking::InsertKeyFrameIfNeeded(Frame& frame, const Mat3& R_virtual_real) {
+  // In deterministic mode a loop may be closed inside the insertion.
+  const std::shared_ptr<KeyFrame> reference = reference_keyframe_;
+  const KeyFrameOffset offset = KeyFrameOffset::Measure(frame.T_c_w(), *reference);
+  const std::shared_ptr<Map> map = atlas_->ActiveMap();
+  if (keyframe_inserter_.NeedNewKeyFrame(frame, *map, *reference, frame_tracker_.LastInliers())) {
+    const std::shared_ptr<KeyFrame> keyframe = keyframe_inserter_.CreateNewKeyFrame(frame, map);
+    recorder_.SetKeyFrameRotation(keyframe->Id(), R_virtual_real);
+    reference_keyframe_ = keyframe;
+  }
+  FollowMapCorrection(frame, reference, offset);
+}
+
+void Tracking::RecordFrame(Frame& frame, size_t record, bool tracked, TrackedFrame* result) {
+  if (tracked && reference_keyframe_) {
+    recorder_.MarkTracked(record, atlas_->ActiveMap()->Id(), reference_keyframe_, frame.T_c_w());
+    SE3 T_real_virtual = SE3::Identity();
+    T_real_virtual.linear() = recorder_.At(record).R_virtual_real.transpose();
+    result->T_c_w = T_real_virtual * frame.T_c_w();
+    if (first_tracked_index_ < 0) first_tracked_index_ = result->index;
+    result->num_map_matches = frame.NumTrackedPoints();
+  } else if (state_ == TrackingState::kRecentlyLost && last_frame_ && last_frame_->HasPose()) {
+    // Keep coasting on the motion model so the next search starts near the truth.
+    const std::optional<SE3>& velocity = motion_model_.Velocity();
+    frame.SetPose(velocity ? *velocity * last_frame_->T_c_w() : last_frame_->T_c_w());
+    for (size_t i = 0; i < frame.NumFeatures(); ++i) frame.ClearMapPoint(i);
+  }
+  result->state = state_;
+  const std::shared_ptr<Map> map = atlas_->ActiveMap();
+  result->map_keyframes = map->NumKeyFrames();
+  result->map_points = map->NumMapPoints();
+}
+
+void Tracking::KeepAsLastFrame(Frame frame, size_t record, int index, bool tracked, const Mat3& R_virtual_real) {
+  if (state_ == TrackingState::kNotInitialized || state_ == TrackingState::kLost || !frame.HasPose()) {
+    last_frame_index_ = -1;
+    return;
+  }
+  const FrameRecord& recorded = recorder_.At(record);
+  last_frame_ = std::move(frame);
+  last_frame_index_ = tracked ? index : -1;
+  last_frame_reference_ = recorded.tracked ? recorded.reference : nullptr;
+  last_frame_offset_ = recorded.offset;
+  last_R_virtual_real_ = R_virtual_real;
+}
+
 std::optional<Mat3> Tracking::MeasuredRotationFromLastFrame(const PreprocessedFrame& input) const {
-  if (!settings_.system.use_stabilizer_rotation_prior || !input.diagnostics.rotation_valid) return std::nullopt;
+  if (!use_stabilizer_rotation_prior_ || !input.diagnostics.rotation_valid) return std::nullopt;
   if (!last_frame_ || last_frame_index_ < 0 || last_frame_index_ != input.index - 1) return std::nullopt;
   return VirtualInterFrameRotation(input.R_virtual_real, input.diagnostics.R_cur_prev, last_R_virtual_real_);
 }
@@ -225,17 +243,14 @@ void Tracking::FollowMapCorrection(Frame& frame, const std::shared_ptr<KeyFrame>
   big_changes_seen_ = changes;
   if (!moved || !reference || !frame.HasPose()) return;
   frame.SetPose(offset.Apply(*reference));
-  // The velocity T_cur_last is relative: only its translation changes, with the map's scale there.
-  if (velocity_) velocity_->translation() *= offset.ScaleChange(*reference);
+  motion_model_.ScaleTranslation(offset.ScaleChange(*reference));
 }
 
 void Tracking::HandleLost(double timestamp) {
   const std::shared_ptr<Map> map = atlas_->ActiveMap();
-  if (static_cast<int>(map->NumKeyFrames()) < settings_.tracking.reset_max_keyframes) {
+  if (static_cast<int>(map->NumKeyFrames()) < options_.reset_max_keyframes) {
     // Too small to keep: its frames leave the trajectory with it.
-    for (FrameRecord& record : records_) {
-      if (record.map == map->Id()) record.tracked = false;
-    }
+    recorder_.ForgetMap(map->Id());
     if (database_) {
       for (const std::shared_ptr<KeyFrame>& keyframe : map->GetAllKeyFrames()) database_->Erase(keyframe->Id());
     }
@@ -245,15 +260,13 @@ void Tracking::HandleLost(double timestamp) {
   }
   state_ = TrackingState::kLost;
   lost_since_ = timestamp;
-  initial_frame_.reset();
+  initializer_.Reset();
   last_frame_.reset();
   last_frame_index_ = -1;
   last_frame_reference_.reset();
-  velocity_.reset();
+  motion_model_.Reset();
   reference_keyframe_.reset();
-  last_keyframe_.reset();
-  local_keyframes_.clear();
-  local_points_.clear();
+  frame_tracker_.ClearLocalMap();
 }
 
 }  // namespace fwslam

@@ -88,7 +88,7 @@ TEST(SlamSystem, FeaturelessFramesNeverInitializeAndShutdownJoins) {
     EXPECT_TRUE(system.GetTrajectory().empty());
     EXPECT_TRUE(system.GetKeyFrameTrajectory().empty());
     // Every pushed frame left the stabilizer (Flush at Shutdown) and got a record.
-    EXPECT_EQ(system.GetTracking().Records().size(), 10u);
+    EXPECT_EQ(system.GetTracking().Trajectory().Size(), 10u);
     ASSERT_EQ(system.GetTrackedFrames().size(), 10u);
     for (size_t i = 0; i < 10; ++i) {
       const TrackedFrame& frame = system.GetTrackedFrames()[i];

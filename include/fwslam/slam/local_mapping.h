@@ -25,74 +25,45 @@
 #include "fwslam/core/timer.h"
 #include "fwslam/matching/orb_matcher.h"
 #include "fwslam/place_recognition/key_frame_database.h"
-#include "fwslam/slam/loop_closing.h"
+#include "fwslam/slam/mapper_interfaces.h"
 #include "fwslam/slam/slam_options.h"
 
 namespace fwslam {
 
-class LocalMapping {
+class LocalMapping final : public KeyFrameMapper, public MapperControl {
  public:
-  /// `loop_closing` receives every processed keyframe; it must outlive this.
-  /// `database` (null without vocabulary) gets every processed keyframe and
-  /// loses every culled one.
-  LocalMapping(const LocalMappingOptions& options, bool threaded, LoopClosing& loop_closing,
+  /// `next` receives every processed keyframe (System connects it to
+  /// LoopClosing); it may be empty. `database` (null without vocabulary) gets
+  /// every processed keyframe and loses every culled one.
+  LocalMapping(const LocalMappingOptions& options, bool threaded, KeyFrameSink next,
                std::shared_ptr<KeyFrameDatabase> database = nullptr);
-  ~LocalMapping();
+  ~LocalMapping() override;
   LocalMapping(const LocalMapping&) = delete;
   LocalMapping& operator=(const LocalMapping&) = delete;
 
   /// Queues the keyframe (threaded: also aborts a running local BA) or, in
   /// deterministic mode, processes it before returning.
-  void InsertKeyFrame(MappedKeyFrame keyframe);
+  void InsertKeyFrame(MappedKeyFrame keyframe) override;
   /// All steps above on one keyframe, in the caller's thread.
   void ProcessOne(const MappedKeyFrame& keyframe);
   /// True when no keyframe is queued or being processed (Tracking's insertion
   /// policy inserts more eagerly then).
-  bool IsIdle() const { return busy_.load() == 0; }
+  bool IsIdle() const override { return busy_.load() == 0; }
   /// Asks a running local BA to stop early (a new keyframe is coming).
-  void InterruptBA() { abort_ba_.store(true); }
-  /// Keeps the mapper paused while it lives (move-only).
-  class PauseGuard {
-   public:
-    PauseGuard() = default;
-    PauseGuard(std::unique_lock<std::mutex> lock, std::atomic<bool>* paused)
-        : lock_(std::move(lock)), paused_(paused) {}
-    PauseGuard(PauseGuard&& other) noexcept : lock_(std::move(other.lock_)), paused_(other.paused_) {
-      other.paused_ = nullptr;
-    }
-    PauseGuard& operator=(PauseGuard&& other) noexcept {
-      Release();
-      lock_ = std::move(other.lock_);
-      paused_ = other.paused_;
-      other.paused_ = nullptr;
-      return *this;
-    }
-    ~PauseGuard() { Release(); }
-    /// True while it keeps the mapper paused.
-    bool Active() const { return lock_.owns_lock(); }
-
-   private:
-    void Release() {
-      if (paused_) paused_->store(false);
-      paused_ = nullptr;
-      if (lock_.owns_lock()) lock_.unlock();
-    }
-    std::unique_lock<std::mutex> lock_;
-    std::atomic<bool>* paused_ = nullptr;
-  };
+  void InterruptBA() override { abort_ba_.store(true); }
   /// LoopClosing's correction: asks a running local BA to stop, blocks until
   /// the keyframe in processing (if any) is done and keeps the mapper from
   /// starting another while the guard lives. Queued keyframes wait (see
-  /// PendingKeyFrames). The hand-off to LoopClosing is outside the paused
+  /// PendingKeyFrames). The hand-off to the sink is outside the paused
   /// section, so the loop thread (or, deterministic, the same thread) can
   /// always take it.
-  PauseGuard Pause();
+  PauseGuard Pause() override;
   /// True from Pause() until its guard is released: Tracking inserts no
   /// keyframe then (it would be mapped with a pose from before the correction).
-  bool IsPaused() const { return paused_.load(); }
+  bool IsPaused() const override { return paused_.load(); }
   /// Keyframes inserted but not yet started: while paused, the ones a
   /// correction must carry along with the keyframes it moves.
-  std::vector<MappedKeyFrame> PendingKeyFrames() const;
+  std::vector<MappedKeyFrame> PendingKeyFrames() const override;
   /// Stops the queue, processes what is queued, joins the thread. Idempotent.
   void Shutdown();
 
@@ -117,7 +88,7 @@ class LocalMapping {
 
   const LocalMappingOptions options_;
   const bool threaded_;
-  LoopClosing& loop_closing_;
+  const KeyFrameSink next_;  ///< Called by the mapping thread only.
   ORBmatcher matcher_;
   const std::shared_ptr<KeyFrameDatabase> database_;  ///< Thread-safe on its own (its mutex_).
 

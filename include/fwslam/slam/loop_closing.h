@@ -39,16 +39,10 @@
 #include "fwslam/map/map.h"
 #include "fwslam/matching/orb_matcher.h"
 #include "fwslam/place_recognition/key_frame_database.h"
+#include "fwslam/slam/mapper_interfaces.h"
 #include "fwslam/slam/slam_options.h"
 
 namespace fwslam {
-
-class LocalMapping;
-
-struct MappedKeyFrame {
-  std::shared_ptr<Map> map;  ///< The map the keyframe belongs to.
-  std::shared_ptr<KeyFrame> keyframe;
-};
 
 /// One accepted and corrected loop.
 struct LoopRecord {
@@ -66,14 +60,14 @@ class LoopClosing {
   /// database (no vocabulary) or with options.enable off it only counts.
   /// `covisibility_min_weight` is LocalMapping's (connections are refreshed
   /// the same way). Its only RANSAC (cv::solvePnPRansac) is deterministic.
+  /// `mapper` (null: none, e.g. in unit tests) is paused during a correction;
+  /// it must outlive this.
   LoopClosing(bool threaded, size_t queue_capacity, const LoopClosingOptions& options = {},
-              std::shared_ptr<KeyFrameDatabase> database = nullptr, int covisibility_min_weight = 15);
+              std::shared_ptr<KeyFrameDatabase> database = nullptr, int covisibility_min_weight = 15,
+              MapperControl* mapper = nullptr);
   ~LoopClosing();
   LoopClosing(const LoopClosing&) = delete;
   LoopClosing& operator=(const LoopClosing&) = delete;
-
-  /// The mapper to pause during a correction (must outlive this; may stay unset).
-  void SetLocalMapping(LocalMapping* local_mapping) { local_mapping_ = local_mapping; }
 
   void InsertKeyFrame(MappedKeyFrame keyframe);
   /// Detection, verification and correction on one keyframe.
@@ -131,7 +125,7 @@ class LoopClosing {
   const std::shared_ptr<KeyFrameDatabase> database_;  ///< Thread-safe on its own (its mutex_).
   const int covisibility_min_weight_;
   ORBmatcher matcher_;
-  LocalMapping* local_mapping_ = nullptr;
+  MapperControl* const mapper_;  ///< Not owned; null without a mapper.
 
   std::vector<Group> groups_;          ///< Consistency groups of the previous keyframe.
   MapId groups_map_;                   ///< The map groups_ belong to.

@@ -1,11 +1,14 @@
 #pragma once
 // System: the public entry of FW-ORB-SLAM (ORB-SLAM3's System for the
-// monocular case). Owns the Atlas and the three threads: Tracking (in the
-// caller's thread, its front-end and ORB extraction each one frame ahead in a
-// thread of its own, fw_preprocess and fw_extract, unless
-// System.pipelinePreprocessing / pipelineExtraction are off), LocalMapping and
-// LoopClosing (own threads, fw_mapping and fw_loop, or run synchronously in
-// deterministic mode, System.deterministic).
+// monocular case). Owns the Atlas, the FrontEnd (preprocessing and ORB
+// extraction, each one frame ahead in a thread of its own, fw_preprocess and
+// fw_extract, unless System.pipelinePreprocessing / pipelineExtraction are
+// off) and the three ORB-SLAM3 threads: Tracking (in the caller's thread),
+// LocalMapping and LoopClosing (own threads, fw_mapping and fw_loop, or run
+// synchronously in deterministic mode, System.deterministic). Tracking hands
+// keyframes to LocalMapping (KeyFrameMapper), LocalMapping hands each
+// processed keyframe to LoopClosing (a KeyFrameSink into its queue), and
+// LoopClosing pauses LocalMapping during a correction (MapperControl).
 //
 // The settings come from the io module's loader (SystemSettings). The
 // vocabulary (Vocabulary/fw_orb_vocab.bin) enables place recognition: System
@@ -16,6 +19,7 @@
 // The database guards itself (its own mutex_), so no System lock is involved.
 // An empty path runs without place recognition (tests of the geometric core do that).
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,9 +29,11 @@
 #include "fwslam/map/atlas.h"
 #include "fwslam/place_recognition/key_frame_database.h"
 #include "fwslam/place_recognition/orb_vocabulary.h"
+#include "fwslam/slam/front_end.h"
 #include "fwslam/slam/local_mapping.h"
 #include "fwslam/slam/loop_closing.h"
 #include "fwslam/slam/slam_options.h"
+#include "fwslam/slam/system_summary.h"
 #include "fwslam/slam/tracking.h"
 
 namespace fwslam {
@@ -41,6 +47,11 @@ struct StampedPoseTUM {
 /// naming the file when it cannot be written. To be replaced by
 /// io/trajectory_io.h's writer once slam may use it (io sits above slam).
 void WriteTrajectoryTUM(const std::string& path, const std::vector<StampedPoseTUM>& poses);
+
+/// Sees every frame as it leaves the preprocessing chain, before it is
+/// tracked (e.g. to save the stabilized + enhanced frames). Runs in the
+/// caller's thread; it must not throw.
+using PreprocessedFrameObserver = std::function<void(const PreprocessedFrame&)>;
 
 class System {
  public:
@@ -70,9 +81,7 @@ class System {
 
   /// Calls `observer` with every frame that leaves the preprocessing chain
   /// (the stabilized + enhanced image ORB sees), in the caller's thread.
-  void SetPreprocessedFrameObserver(PreprocessedFrameObserver observer) {
-    tracking_->SetPreprocessedFrameObserver(std::move(observer));
-  }
+  void SetPreprocessedFrameObserver(PreprocessedFrameObserver observer) { observer_ = std::move(observer); }
 
   TrackingState GetTrackingState() const { return tracking_->State(); }
   /// Frames pushed so far.
@@ -80,6 +89,11 @@ class System {
   /// The outcome of every frame that left the preprocessing chain so far, in
   /// order (Shutdown adds the frames the stabilizer held back).
   const std::vector<TrackedFrame>& GetTrackedFrames() const { return tracked_frames_; }
+  /// The figures of the run so far (copies; safe while the threads run).
+  SystemSummary Summary() const;
+  /// The active map's keyframes and valid points.
+  MapSnapshot ActiveMapSnapshot() const;
+
   /// Null when constructed without a vocabulary.
   const std::shared_ptr<const OrbVocabulary>& GetVocabulary() const { return vocabulary_; }
   /// Null when constructed without a vocabulary.
@@ -94,9 +108,13 @@ class System {
   std::shared_ptr<const OrbVocabulary> vocabulary_;
   std::shared_ptr<KeyFrameDatabase> database_;  ///< Thread-safe (KeyFrameDatabase::mutex_); null without vocabulary.
   std::shared_ptr<Atlas> atlas_;
-  std::unique_ptr<LoopClosing> loop_closing_;
+  /// LocalMapping hands its keyframes to loop_closing_ (declared after it, so
+  /// destroyed first: both threads are joined by Shutdown before that).
   std::unique_ptr<LocalMapping> local_mapping_;
+  std::unique_ptr<LoopClosing> loop_closing_;  ///< Pauses local_mapping_ during a correction.
   std::unique_ptr<Tracking> tracking_;
+  std::unique_ptr<FrontEnd> front_end_;
+  PreprocessedFrameObserver observer_;  ///< Empty: none.
   bool shut_down_ = false;
   int frames_pushed_ = 0;
   /// System.liveCamera, threaded: whether the frames fall behind the camera,
@@ -106,6 +124,9 @@ class System {
   static constexpr double kBehindCameraLeaveMs = 33.0;
   Timer clock_;
   std::vector<TrackedFrame> tracked_frames_;
+
+  /// Tracks the frames the front-end released, in order.
+  std::optional<SE3> TrackReleased(std::vector<ExtractedFrame> frames);
 };
 
 }  // namespace fwslam

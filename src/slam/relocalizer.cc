@@ -1,18 +1,13 @@
-// Relocalization (ORB-SLAM's Tracking::Relocalization, monocular): the frame's
-// BoW finds candidate keyframes of the active map (KeyFrameDatabase,
-// covisibility-group scoring) and their 2D-3D matches (SearchByBoW, ratio
-// reloc_nn_ratio); per candidate, EPnP inside cv::solvePnPRansac gives a pose
-// from the matches in the virtual pinhole camera, motion-only BA refines it on
-// the PnP inliers, and a projection search of the candidate's local map
-// (the candidate and its best covisibles) adds matches until the frame has
-// reloc_min_inliers inliers or the candidate is dropped. Candidates are tried
-// by decreasing group score; the first accepted one wins.
+// Relocalizer: see relocalizer.h.
+
+#include "fwslam/slam/relocalizer.h"
 
 #include <set>
 
+#include "fwslam/core/error.h"
 #include "fwslam/geometry/pnp.h"
 #include "fwslam/place_recognition/relocalization_query.h"
-#include "fwslam/slam/tracking.h"
+#include "fwslam/slam/frame_tracker.h"
 
 namespace fwslam {
 namespace {
@@ -36,64 +31,60 @@ std::vector<std::shared_ptr<MapPoint>> CandidateLocalPoints(const KeyFrame& cand
 
 }  // namespace
 
-const BowFeatures& Tracking::FrameBow(const Frame& frame) {
-  if (!frame_bow_ || frame_bow_id_ != frame.Id()) {
-    frame_bow_ = database_->Vocabulary().Compute(frame.Features());
-    frame_bow_id_ = frame.Id();
-  }
-  return *frame_bow_;
+Relocalizer::Relocalizer(const TrackingOptions& options, std::shared_ptr<KeyFrameDatabase> database)
+    : options_(options), database_(std::move(database)) {
+  if (!database_) throw Error("Relocalizer: null KeyFrameDatabase");
 }
 
-bool Tracking::Relocalization(Frame& frame) {
-  const TrackingOptions& options = settings_.tracking;
-  ClearAssociations(frame);
+std::shared_ptr<KeyFrame> Relocalizer::Relocalize(Frame& frame, const Map& map, const RotationPrior& prior,
+                                               FrameBowCache& bow) {
+  const TrackingOptions& options = options_;
+  FrameTracker::ClearAssociations(frame);
   // A featureless (e.g. black) frame is no attempt: nothing to time either.
-  if (frame.NumFeatures() == 0) return false;
+  if (frame.NumFeatures() == 0) return nullptr;
   Timer total;
   Timer timer;
   RelocalizationQueryOptions query;
   query.min_matches = options.reloc_min_bow_matches;
   query.matcher.nn_ratio = options.reloc_nn_ratio;
   const std::vector<RelocalizationCandidate> candidates =
-      QueryRelocalization(*database_, frame, FrameBow(frame), query);
+      QueryRelocalization(*database_, frame, bow.Of(frame), query);
   StageTimes times;
   times.Add("query", timer.ElapsedMs());
 
-  const std::shared_ptr<Map> map = atlas_->ActiveMap();
   const std::optional<SE3> prior_pose = frame.HasPose() ? std::optional<SE3>(frame.T_c_w()) : std::nullopt;
   double pnp_ms = 0.0;
   double optimize_ms = 0.0;
-  bool success = false;
+  std::shared_ptr<KeyFrame> relocalized;
   int tried = 0;
   for (const RelocalizationCandidate& candidate : candidates) {
     if (tried >= options.reloc_max_candidates) break;
     const std::shared_ptr<KeyFrame>& keyframe = candidate.place.keyframe;
     // Other maps of the Atlas are for map merging, not for this map's trajectory.
-    if (!keyframe || keyframe->IsBad() || !map->HasKeyFrame(keyframe->Id())) continue;
+    if (!keyframe || keyframe->IsBad() || !map.HasKeyFrame(keyframe->Id())) continue;
     ++tried;
-    if (RelocalizeAgainst(frame, *keyframe, candidate.matches, &pnp_ms, &optimize_ms) >=
+    if (RelocalizeAgainst(frame, *keyframe, candidate.matches, prior, &pnp_ms, &optimize_ms) >=
         options.reloc_min_inliers) {
-      reference_keyframe_ = keyframe;
-      success = true;
+      relocalized = keyframe;
       break;
     }
   }
-  if (!success) {
+  if (!relocalized) {
     // Leave the frame as it came: the caller falls back to the coasting pose.
-    ClearAssociations(frame);
+    FrameTracker::ClearAssociations(frame);
     if (prior_pose) frame.SetPose(*prior_pose);
   }
   times.Add("pnp", pnp_ms);
   times.Add("optimize", optimize_ms);
   times.Add("total", total.ElapsedMs());
-  reloc_attempt_stats_.Add(times);
-  if (success) reloc_success_stats_.Add(times);
-  return success;
+  attempt_stats_.Add(times);
+  if (relocalized) success_stats_.Add(times);
+  return relocalized;
 }
 
-int Tracking::RelocalizeAgainst(Frame& frame, const KeyFrame& candidate, const std::vector<BowMatch>& matches,
-                                double* pnp_ms, double* optimize_ms) {
-  const TrackingOptions& options = settings_.tracking;
+int Relocalizer::RelocalizeAgainst(Frame& frame, const KeyFrame& candidate, const std::vector<BowMatch>& matches,
+                                   const RotationPrior& prior, double* pnp_ms, double* optimize_ms) {
+  const TrackingOptions& options = options_;
   std::vector<cv::Point3d> object_points;
   std::vector<cv::Point2d> image_points;
   std::vector<const BowMatch*> used;
@@ -118,21 +109,21 @@ int Tracking::RelocalizeAgainst(Frame& frame, const KeyFrame& candidate, const s
 
   timer.Restart();
   frame.SetPose(result.T_c_w);
-  ClearAssociations(frame);
+  FrameTracker::ClearAssociations(frame);
   for (const int i : result.inliers) {
     const BowMatch& match = *used[static_cast<size_t>(i)];
     frame.SetMapPoint(match.frame_index, match.point);
   }
-  int good = OptimizePose(frame);
+  int good = FrameTracker::OptimizePose(frame, options.min_pose_inliers, prior);
   if (good >= options.reloc_min_optimized_inliers && good < options.reloc_min_inliers) {
     // Few inliers: look for more of the candidate's neighbourhood around the pose.
     const std::vector<std::shared_ptr<MapPoint>> points =
         CandidateLocalPoints(candidate, options.local_neighbours_per_keyframe);
     matcher_.SearchByProjection(frame, points, options.reloc_search_radius_factor);
-    good = OptimizePose(frame);
+    good = FrameTracker::OptimizePose(frame, options.min_pose_inliers, prior);
     if (good > options.reloc_refine_min_inliers && good < options.reloc_min_inliers) {
       matcher_.SearchByProjection(frame, points, options.reloc_refine_radius_factor);
-      good = OptimizePose(frame);
+      good = FrameTracker::OptimizePose(frame, options.min_pose_inliers, prior);
     }
   }
   *optimize_ms += timer.ElapsedMs();

@@ -1,11 +1,11 @@
-// Monocular initialization: two frames with enough matches -> TwoViewReconstruction
-// (homography / fundamental model selection) -> initial map -> full BA ->
-// scale set so that the median depth in the first keyframe is 1.
+// MonocularInitializer: see monocular_initializer.h.
+
+#include "fwslam/slam/monocular_initializer.h"
 
 #include <algorithm>
 
 #include "fwslam/core/error.h"
-#include "fwslam/slam/tracking.h"
+#include "fwslam/slam/frame_tracker.h"
 #include "map_optimization.h"
 
 namespace fwslam {
@@ -16,33 +16,41 @@ constexpr double kNeverHomography = 0.999999;
 
 }  // namespace
 
-void Tracking::MonocularInitialization(Frame& frame) {
-  const TrackingOptions& options = settings_.tracking;
-  auto restart_from = [&](const Frame& candidate) {
-    initial_frame_.reset();
-    init_previous_positions_.clear();
-    init_attempt_frames_ = 0;
-    init_match_failures_ = 0;
-    pending_init_frames_.clear();
-    if (static_cast<int>(candidate.NumFeatures()) <= options.init_min_features) return;
-    initial_frame_ = candidate;
-    initial_R_virtual_real_ = current_R_virtual_real_;
-    initial_record_index_ = records_.size();
-    for (const cv::KeyPoint& kp : candidate.Features().UndistortedKeypoints()) {
-      init_previous_positions_.emplace_back(kp.pt.x, kp.pt.y);
-    }
-  };
+MonocularInitializer::MonocularInitializer(const Options& options, std::shared_ptr<Atlas> atlas,
+                                           TrajectoryRecorder& recorder)
+    : options_(options), atlas_(std::move(atlas)), recorder_(recorder) {
+  if (!atlas_) throw Error("MonocularInitializer: null Atlas");
+}
+
+void MonocularInitializer::RestartFrom(const Frame& candidate, size_t record_index, const Mat3& R_virtual_real) {
+  initial_frame_.reset();
+  previous_positions_.clear();
+  attempt_frames_ = 0;
+  match_failures_ = 0;
+  pending_frames_.clear();
+  if (static_cast<int>(candidate.NumFeatures()) <= options_.tracking.init_min_features) return;
+  initial_frame_ = candidate;
+  initial_R_virtual_real_ = R_virtual_real;
+  initial_record_index_ = record_index;
+  for (const cv::KeyPoint& kp : candidate.Features().UndistortedKeypoints()) {
+    previous_positions_.emplace_back(kp.pt.x, kp.pt.y);
+  }
+}
+
+std::optional<InitialMap> MonocularInitializer::Initialize(Frame& frame, size_t record_index,
+                                                           const Mat3& R_virtual_real) {
+  const TrackingOptions& options = options_.tracking;
   if (!initial_frame_) {
-    restart_from(frame);
-    return;
+    RestartFrom(frame, record_index, R_virtual_real);
+    return std::nullopt;
   }
   if (static_cast<int>(frame.NumFeatures()) <= options.init_min_features ||
-      ++init_attempt_frames_ > options.init_max_frames) {
-    restart_from(frame);
-    return;
+      ++attempt_frames_ > options.init_max_frames) {
+    RestartFrom(frame, record_index, R_virtual_real);
+    return std::nullopt;
   }
 
-  std::vector<Vec2> positions = init_previous_positions_;
+  std::vector<Vec2> positions = previous_positions_;
   const std::vector<int> matches =
       matcher_.SearchForInitialization(*initial_frame_, frame, &positions, options.init_window_px);
   const int num_matches =
@@ -50,18 +58,18 @@ void Tracking::MonocularInitialization(Frame& frame) {
   if (num_matches < options.init_min_matches) {
     // A blurred frame between good ones is skipped; an initial frame that keeps
     // failing is replaced.
-    if (++init_match_failures_ <= options.init_max_match_failures) {
-      pending_init_frames_.push_back({frame, records_.size()});
-      return;
+    if (++match_failures_ <= options.init_max_match_failures) {
+      pending_frames_.push_back({frame, record_index});
+      return std::nullopt;
     }
-    restart_from(frame);
-    return;
+    RestartFrom(frame, record_index, R_virtual_real);
+    return std::nullopt;
   }
-  init_previous_positions_ = positions;
-  init_match_failures_ = 0;
+  previous_positions_ = positions;
+  match_failures_ = 0;
 
   TwoViewReconstructionOptions reconstruction_options;
-  reconstruction_options.seed = static_cast<uint64_t>(settings_.system.seed) + 1;
+  reconstruction_options.seed = static_cast<uint64_t>(options_.seed) + 1;
   TwoViewReconstruction::Result result;
   auto reconstruct = [&](const TwoViewReconstructionOptions& two_view) {
     return TwoViewReconstruction(frame.Intrinsics(), two_view)
@@ -78,18 +86,22 @@ void Tracking::MonocularInitialization(Frame& frame) {
     summary = reconstruct(epipolar);
   }
   if (!summary.success) {
-    pending_init_frames_.push_back({frame, records_.size()});
-    return;
+    pending_frames_.push_back({frame, record_index});
+    return std::nullopt;
   }
   for (size_t i = 0; i < matches.size(); ++i) {
     if (matches[i] < 0) result.triangulated[i] = false;
   }
-  if (!CreateInitialMap(frame, result, matches)) restart_from(frame);
+  std::optional<InitialMap> initial = CreateInitialMap(frame, result, matches, R_virtual_real);
+  if (!initial) RestartFrom(frame, record_index, R_virtual_real);
+  return initial;
 }
 
-bool Tracking::CreateInitialMap(Frame& frame, const TwoViewReconstruction::Result& result,
-                                const std::vector<int>& matches) {
-  const TrackingOptions& options = settings_.tracking;
+std::optional<InitialMap> MonocularInitializer::CreateInitialMap(Frame& frame,
+                                                                 const TwoViewReconstruction::Result& result,
+                                                                 const std::vector<int>& matches,
+                                                                 const Mat3& R_virtual_real) {
+  const TrackingOptions& options = options_.tracking;
   std::shared_ptr<Map> map = atlas_->ActiveMap();
   if (map->NumKeyFrames() > 0) map = atlas_->CreateNewMap();
 
@@ -107,12 +119,12 @@ bool Tracking::CreateInitialMap(Frame& frame, const TwoViewReconstruction::Resul
     point->ComputeDistinctiveDescriptor();
     point->UpdateNormalAndDepth();
   }
-  kf_first->UpdateConnections(settings_.mapping.covisibility_min_weight);
-  kf_second->UpdateConnections(settings_.mapping.covisibility_min_weight);
+  kf_first->UpdateConnections(options_.covisibility_min_weight);
+  kf_second->UpdateConnections(options_.covisibility_min_weight);
 
   BundleAdjustmentOptions ba;
   ba.max_iterations = options.init_ba_iterations;
-  ba.num_threads = settings_.system.deterministic ? 1 : settings_.mapping.ceres_threads;
+  ba.num_threads = options_.ba_threads;
   BundleAdjustMap(*map, {kf_first, kf_second}, ba);
 
   // Scale: median depth of the first keyframe's points = 1.
@@ -124,7 +136,7 @@ bool Tracking::CreateInitialMap(Frame& frame, const TwoViewReconstruction::Resul
   const double median_depth = Median(depths);
   if (!(median_depth > 0) || kf_second->TrackedMapPoints(1) < options.init_min_map_points) {
     map->Clear();
-    return false;
+    return std::nullopt;
   }
   const double scale = 1.0 / median_depth;
   {
@@ -145,54 +157,38 @@ bool Tracking::CreateInitialMap(Frame& frame, const TwoViewReconstruction::Resul
     if (associations[i]) frame.SetMapPoint(i, associations[i]);
   }
 
-  keyframe_corrections_[kf_first->Id()] = initial_R_virtual_real_;
-  keyframe_corrections_[kf_second->Id()] = current_R_virtual_real_;
+  recorder_.SetKeyFrameRotation(kf_first->Id(), initial_R_virtual_real_);
+  recorder_.SetKeyFrameRotation(kf_second->Id(), R_virtual_real);
   // The first frame's own record is rewritten so the trajectory starts there.
-  if (initial_record_index_ < records_.size()) {
-    FrameRecord& record = records_[initial_record_index_];
-    record.tracked = true;
-    record.map = map->Id();
-    record.reference = kf_first;
-    record.offset = KeyFrameOffset::Measure(kf_first->T_c_w(), *kf_first);
+  if (initial_record_index_ < recorder_.Size()) {
+    recorder_.MarkTracked(initial_record_index_, map->Id(), kf_first, kf_first->T_c_w());
   }
-
-  RegisterPendingInitFrames(*map, kf_first, kf_second);
-  local_mapping_.InsertKeyFrame({map, kf_first});
-  local_mapping_.InsertKeyFrame({map, kf_second});
-  last_keyframe_ = kf_second;
-  last_keyframe_time_ = frame.Timestamp();
-  reference_keyframe_ = kf_second;
-  local_keyframes_ = {kf_first, kf_second};
-  local_points_ = map->GetAllMapPoints();
+  RegisterPendingFrames(*map, kf_first, kf_second);
   initial_frame_.reset();
-  init_previous_positions_.clear();
-  velocity_.reset();
-  state_ = TrackingState::kOk;
-  ++num_initializations_;
-  return true;
+  previous_positions_.clear();
+  return InitialMap{map, kf_first, kf_second};
 }
 
-void Tracking::RegisterPendingInitFrames(const Map& map, const std::shared_ptr<KeyFrame>& first,
-                                         const std::shared_ptr<KeyFrame>& second) {
+void MonocularInitializer::RegisterPendingFrames(const Map& map, const std::shared_ptr<KeyFrame>& first,
+                                                 const std::shared_ptr<KeyFrame>& second) {
   const std::vector<std::shared_ptr<MapPoint>> points = map.GetAllMapPoints();
   const SE3 T_first_w = first->T_c_w();
   const SE3 T_second_w = second->T_c_w();
   const double span = second->Timestamp() - first->Timestamp();
-  for (auto& [frame, record_index] : pending_init_frames_) {
+  for (auto& [frame, record_index] : pending_frames_) {
     // Start from the pose interpolated in time between the two keyframes.
     const double a = span > 0 ? (frame.Timestamp() - first->Timestamp()) / span : 0.0;
     const Quat q = Quat(T_first_w.rotation()).slerp(a, Quat(T_second_w.rotation()));
     frame.SetPose(MakeSE3(q, (1 - a) * T_first_w.translation() + a * T_second_w.translation()));
     for (size_t i = 0; i < frame.NumFeatures(); ++i) frame.ClearMapPoint(i);
-    matcher_.SearchByProjection(frame, points, settings_.tracking.recovered_radius_factor);
-    if (OptimizePose(frame) < settings_.tracking.local_map_min_inliers) continue;
-    FrameRecord& record = records_.at(record_index);
-    record.tracked = true;
-    record.map = map.Id();
-    record.reference = first;
-    record.offset = KeyFrameOffset::Measure(frame.T_c_w(), *first);
+    matcher_.SearchByProjection(frame, points, options_.tracking.recovered_radius_factor);
+    // Not the current frame: no stabilizer rotation prior.
+    if (FrameTracker::OptimizePose(frame, options_.tracking.min_pose_inliers, RotationPrior{}) <
+        options_.tracking.local_map_min_inliers)
+      continue;
+    recorder_.MarkTracked(record_index, map.Id(), first, frame.T_c_w());
   }
-  pending_init_frames_.clear();
+  pending_frames_.clear();
 }
 
 }  // namespace fwslam

@@ -1,0 +1,59 @@
+#pragma once
+// TrajectoryRecorder: the per-frame trajectory of a run. Each frame that left
+// the front-end gets one record: when tracked, its pose relative to a
+// reference keyframe (KeyFrameOffset), so that later map optimization moves
+// the frame with its keyframe, as ORB-SLAM3 does, and the stabilizer's
+// R_virtual_real, so that the written pose is the REAL camera's:
+//   T_real_w = T_real_virtual T_virtual_w,  T_real_virtual = [R_virtual_real^T | 0]
+// (video_stabilizer.h). Owned and written by Tracking (the caller's thread).
+
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "fwslam/core/types.h"
+#include "fwslam/io/trajectory_io.h"
+#include "fwslam/map/ids.h"
+#include "fwslam/map/key_frame.h"
+#include "fwslam/map/map.h"
+
+namespace fwslam {
+
+/// One frame's record.
+struct FrameRecord {
+  double timestamp = 0.0;
+  bool tracked = false;
+  MapId map;
+  std::shared_ptr<KeyFrame> reference;  ///< Keeps an erased keyframe's pose chain alive.
+  KeyFrameOffset offset;                ///< Virtual camera from reference keyframe.
+  Mat3 R_virtual_real = Mat3::Identity();
+};
+
+/// The real camera's T_c_w from the virtual camera's.
+SE3 RealFromVirtual(const SE3& T_virtual_w, const Mat3& R_virtual_real);
+
+class TrajectoryRecorder {
+ public:
+  /// Appends an untracked record; returns its index (the frame's, in push order).
+  size_t Add(double timestamp, const Mat3& R_virtual_real);
+  /// The record at `index` is tracked in `map` at `T_c_w` (virtual camera).
+  void MarkTracked(size_t index, MapId map, const std::shared_ptr<KeyFrame>& reference, const SE3& T_c_w);
+  /// Every record of `map` becomes untracked (a discarded map).
+  void ForgetMap(MapId map);
+  size_t Size() const { return records_.size(); }
+  const FrameRecord& At(size_t index) const { return records_.at(index); }
+
+  /// The stabilizer's rotation of a keyframe's source frame.
+  void SetKeyFrameRotation(KeyFrameId keyframe, const Mat3& R_virtual_real);
+
+  /// Every tracked frame of `map`, real camera, in push order.
+  std::vector<StampedPose> CameraTrajectory(const Map& map) const;
+  /// Every keyframe of `map`, real camera, by id.
+  std::vector<StampedPose> KeyFrameTrajectory(const Map& map) const;
+
+ private:
+  std::vector<FrameRecord> records_;
+  std::map<KeyFrameId, Mat3> keyframe_rotations_;
+};
+
+}  // namespace fwslam
