@@ -13,7 +13,7 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Throws Error("<where>: <what>") — e.g. InputError("seq/times.txt", "line 3 is not a number").
+/// Throws Error("<where>: <what>") — e.g. ThrowInputError("seq/times.txt", "line 3 is not a number").
 [[noreturn]] inline void ThrowInputError(const std::string& where, const std::string& what) {
   throw Error(where + ": " + what);
 }

@@ -1,7 +1,8 @@
 #pragma once
 // Reads the frames of an ImageSequence ahead of their use, in a thread of its
-// own: decoding a frame (a 1280x720 PNG ~10 ms, 1920x1080 ~20 ms) then overlaps
-// the processing of the previous one instead of adding to it.
+// own: decoding a frame (with cv::imread on one core, measured 2026-12-21: a
+// 1280x720 PNG ~17 ms, 1920x1080 ~41 ms) then overlaps the processing of the
+// previous one instead of adding to it.
 //
 // Frames come out in order, each with its index and Read's outcome (a frame
 // that cannot be decoded is delivered with its error, as Read returns it). An
