@@ -70,27 +70,32 @@ if(FWSLAM_BUILD_TESTS)
   enable_testing()
 endif()
 
-# Our own SLAM-agnostic libraries (each its own target).
-foreach(lib bow)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/Thirdparty/${lib}/CMakeLists.txt)
-    add_subdirectory(Thirdparty/${lib})
-  endif()
-endforeach()
+# Our own SLAM-agnostic library: the bag-of-words vocabulary (target bow).
+add_subdirectory(Thirdparty/bow)
 
-# Modules, in dependency order (a module links only modules listed before it).
-set(FWSLAM_MODULES core geometry preprocess features map matching optimization
-    place_recognition slam io synth)
-set(FWSLAM_PRESENT_MODULES "")
+# Modules, in dependency order: a module links only modules listed before it.
+# Each one is src/<module>/CMakeLists.txt declaring fwslam_<module>; a missing
+# one fails the configure (add_subdirectory of a folder without a CMakeLists).
+set(FWSLAM_MODULES
+    core
+    geometry
+    preprocess
+    features
+    map
+    matching
+    optimization
+    place_recognition
+    slam
+    io
+    synth)
 foreach(module ${FWSLAM_MODULES})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
-    add_subdirectory(src/${module})
-    list(APPEND FWSLAM_PRESENT_MODULES fwslam_${module})
-  endif()
+  add_subdirectory(src/${module})
 endforeach()
 
 # The umbrella target `fwslam` that applications link.
 add_library(fwslam INTERFACE)
-target_link_libraries(fwslam INTERFACE ${FWSLAM_PRESENT_MODULES})
+list(TRANSFORM FWSLAM_MODULES PREPEND fwslam_ OUTPUT_VARIABLE FWSLAM_MODULE_TARGETS)
+target_link_libraries(fwslam INTERFACE ${FWSLAM_MODULE_TARGETS})
 
 add_subdirectory(Examples)
 

@@ -6,10 +6,26 @@ file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test_data)
 add_library(fwslam_test_main STATIC testing/test_main.cc)
 target_link_libraries(fwslam_test_main PUBLIC GTest::gtest PRIVATE opencv_core)
 
-# Each module owns tests/<module>/CMakeLists.txt.
-file(GLOB FWSLAM_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+# Each module owns tests/<module>/CMakeLists.txt; every test folder is listed
+# here, so a missing one fails the configure instead of dropping its tests.
+# sequences/ renders the fixtures the end-to-end tests read; testing/ (the
+# shared main) and sanitizers/ (suppressions) hold no tests.
+set(FWSLAM_TEST_DIRS
+    sequences
+    core
+    geometry
+    preprocess
+    features
+    map
+    matching
+    optimization
+    place_recognition
+    slam
+    io
+    synth
+    app
+    evaluation
+    vocabulary)
 foreach(dir ${FWSLAM_TEST_DIRS})
-  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()

@@ -1,6 +1,10 @@
-# ORB features: extractor, keypoint distribution and the 2D-2D matchers.
-file(GLOB FWSLAM_FEATURES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+# features: ORB extractor, keypoint distribution and the 2D-2D matchers.
+# Its headers expose cv::Mat, cv::KeyPoint (features2d) and core's types; the
+# two-view geometry the matchers call is private.
 fwslam_add_module(features
-  SOURCES ${FWSLAM_FEATURES_SOURCES}
-  PUBLIC_LIBS fwslam_core fwslam_geometry opencv_core opencv_features2d
-  PRIVATE_LIBS opencv_imgproc)
+  SOURCES
+    feature_matching.cc
+    keypoint_distribution.cc
+    orb_extractor.cc
+  PUBLIC_LIBS fwslam_core opencv_core opencv_features2d
+  PRIVATE_LIBS fwslam_geometry opencv_imgproc)

@@ -1,4 +1,18 @@
-file(GLOB FWSLAM_PREPROCESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+# preprocess: the front-end before ORB extraction (FFT video stabilizer,
+# contrast enhancer, colour balance) and its one-ahead pipeline stage.
+# Its headers expose cv::Mat, core's types and geometry's CameraModel; the
+# OpenCV modules that do the work stay private.
 fwslam_add_module(preprocess
-  SOURCES ${FWSLAM_PREPROCESS_SOURCES}
-  PUBLIC_LIBS fwslam_core fwslam_geometry opencv_core opencv_imgproc opencv_video opencv_ximgproc)
+  SOURCES
+    color_balance.cc
+    contrast_enhancer.cc
+    flapping_estimator.cc
+    frame_buffer_pool.cc
+    path_filter.cc
+    preprocessing_stage.cc
+    preprocessor.cc
+    rotation_fit.cc
+    video_stabilizer.cc
+    virtual_camera_warper.cc
+  PUBLIC_LIBS fwslam_core fwslam_geometry opencv_core
+  PRIVATE_LIBS opencv_imgproc opencv_video opencv_ximgproc)

@@ -1,8 +1,6 @@
 # Tests of the trajectory evaluation: scripts/evaluate_ate.py (Python
 # unittest, one CTest test per module) and fw_geodetic's readers (GoogleTest).
-if(NOT TARGET fw_geodetic)
-  return()
-endif()
+# The Python tests call fw_geodetic (Examples/Tools/fw_geodetic).
 
 set(FWSLAM_EVAL_PYTHON /usr/bin/python3)  # the interpreter with numpy and matplotlib
 set(FWSLAM_EVAL_PYTHON_TESTS test_alignment test_association test_benchmark test_evaluate_ate test_gps

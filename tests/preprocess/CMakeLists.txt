@@ -22,20 +22,17 @@ fwslam_add_gtest(test_preprocess_parts
   LIBS fwslam_preprocess fwslam_preprocess_testing
   LABELS preprocess)
 
-# On the fw_synth sequences of tests/sequences (only when fw_synth exists).
-if(TARGET fw_synth)
-  fwslam_add_gtest(test_preprocess_sequences
-    SOURCES test_rendered_sequences.cc rendered_sequence.cc
-    LIBS fwslam_preprocess fwslam_preprocess_testing opencv_imgcodecs opencv_features2d
-    LABELS preprocess)
-  set_tests_properties(test_preprocess_sequences PROPERTIES
-    FIXTURES_REQUIRED "seq_straight_clean;seq_straight_flap6;seq_straight_flap8;seq_straight_flap10;seq_sharp_flap8")
-endif()
+# On the fw_synth sequences of tests/sequences.
+fwslam_add_gtest(test_preprocess_sequences
+  SOURCES test_rendered_sequences.cc rendered_sequence.cc
+  LIBS fwslam_preprocess fwslam_preprocess_testing opencv_imgcodecs opencv_features2d
+  LABELS preprocess)
+set_tests_properties(test_preprocess_sequences PROPERTIES
+  FIXTURES_REQUIRED "seq_straight_clean;seq_straight_flap6;seq_straight_flap8;seq_straight_flap10;seq_sharp_flap8")
 
-if(TARGET fw_stabilize)
-  fwslam_add_gtest(test_fw_stabilize
-    SOURCES test_fw_stabilize.cc
-    LIBS fwslam_preprocess_testing opencv_imgcodecs
-    LABELS preprocess)
-  add_dependencies(test_fw_stabilize fw_stabilize)
-endif()
+# fw_stabilize (Examples/Tools/fw_stabilize) end to end.
+fwslam_add_gtest(test_fw_stabilize
+  SOURCES test_fw_stabilize.cc
+  LIBS fwslam_preprocess_testing opencv_imgcodecs
+  LABELS preprocess)
+add_dependencies(test_fw_stabilize fw_stabilize)

@@ -1,9 +1,6 @@
 # The synthetic sequences the suite renders at test time (640x360, 30 fps).
 # Each is the CTest fixture seq_<name> in <build>/test_data/<name>; see
-# fwslam_add_sequence_fixture in cmake/fwslam_helpers.cmake.
-if(NOT TARGET fw_synth)
-  return()
-endif()
+# fwslam_add_sequence_fixture in cmake/fwslam_helpers.cmake (renders with fw_synth).
 fwslam_add_sequence_fixture(straight_clean  --preset straight --seconds 10 --no-jitter --seed 11)
 fwslam_add_sequence_fixture(straight_flap6  --preset straight --seconds 10 --flap-hz 5.8:6.2 --seed 12)
 fwslam_add_sequence_fixture(straight_flap8  --preset straight --seconds 10 --flap-hz 7.8:8.2 --seed 13)
