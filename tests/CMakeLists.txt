@@ -8,8 +8,8 @@ target_link_libraries(fwslam_test_main PUBLIC GTest::gtest PRIVATE opencv_core)
 
 # Each module owns tests/<module>/CMakeLists.txt; every test folder is listed
 # here, so a missing one fails the configure instead of dropping its tests.
-# sequences/ renders the fixtures the end-to-end tests read; testing/ (the
-# shared main) and sanitizers/ (suppressions) hold no tests.
+# sequences/ renders the fixtures the end-to-end tests read; docs/ checks the
+# README; testing/ (the shared main) and sanitizers/ (suppressions) hold no tests.
 set(FWSLAM_TEST_DIRS
     sequences
     core
@@ -25,7 +25,8 @@ set(FWSLAM_TEST_DIRS
     synth
     app
     evaluation
-    vocabulary)
+    vocabulary
+    docs)
 foreach(dir ${FWSLAM_TEST_DIRS})
   add_subdirectory(${dir})
 endforeach()
