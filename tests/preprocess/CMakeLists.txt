@@ -1,10 +1,12 @@
+# The synthetic rotations the stabilizer tests share; its header exposes cv::Mat
+# and geometry's CameraModel, the warping behind it (imgproc) stays private.
 add_library(fwslam_preprocess_testing STATIC synthetic_rotation.cc)
 target_include_directories(fwslam_preprocess_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fwslam_preprocess_testing PUBLIC fwslam_geometry opencv_imgproc)
+target_link_libraries(fwslam_preprocess_testing PUBLIC fwslam_geometry opencv_core PRIVATE opencv_imgproc)
 
 fwslam_add_gtest(test_preprocess_stabilizer
   SOURCES test_video_stabilizer.cc
-  LIBS fwslam_preprocess fwslam_preprocess_testing
+  LIBS fwslam_preprocess fwslam_preprocess_testing opencv_imgproc
   LABELS preprocess)
 
 fwslam_add_gtest(test_preprocess_settings
@@ -14,18 +16,18 @@ fwslam_add_gtest(test_preprocess_settings
 
 fwslam_add_gtest(test_preprocess_enhance
   SOURCES test_enhance_colour.cc test_preprocessor.cc test_preprocessing_stage.cc test_frame_buffer_pool.cc
-  LIBS fwslam_preprocess fwslam_preprocess_testing opencv_features2d opencv_ximgproc
+  LIBS fwslam_preprocess fwslam_preprocess_testing opencv_imgproc opencv_features2d opencv_ximgproc
   LABELS preprocess)
 
 fwslam_add_gtest(test_preprocess_parts
   SOURCES test_stabilizer_parts.cc
-  LIBS fwslam_preprocess fwslam_preprocess_testing
+  LIBS fwslam_preprocess fwslam_preprocess_testing opencv_imgproc
   LABELS preprocess)
 
 # On the fw_synth sequences of tests/sequences.
 fwslam_add_gtest(test_preprocess_sequences
   SOURCES test_rendered_sequences.cc rendered_sequence.cc
-  LIBS fwslam_preprocess fwslam_preprocess_testing opencv_imgcodecs opencv_features2d
+  LIBS fwslam_preprocess fwslam_preprocess_testing opencv_imgproc opencv_imgcodecs opencv_features2d
   LABELS preprocess)
 set_tests_properties(test_preprocess_sequences PROPERTIES
   FIXTURES_REQUIRED "seq_straight_clean;seq_straight_flap6;seq_straight_flap8;seq_straight_flap10;seq_sharp_flap8")
@@ -33,6 +35,6 @@ set_tests_properties(test_preprocess_sequences PROPERTIES
 # fw_stabilize (Examples/Tools/fw_stabilize) end to end.
 fwslam_add_gtest(test_fw_stabilize
   SOURCES test_fw_stabilize.cc
-  LIBS fwslam_preprocess_testing opencv_imgcodecs
+  LIBS fwslam_preprocess_testing opencv_imgproc opencv_imgcodecs
   LABELS preprocess)
 add_dependencies(test_fw_stabilize fw_stabilize)
