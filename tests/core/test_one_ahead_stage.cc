@@ -69,7 +69,9 @@ TEST(OneAheadStage, AnErrorIsRethrownWhereItsOutputWouldHaveArrivedAndTheStageGo
     OneAheadStage<int, int> stage(SquareUnless13, threaded, "test_stage");
     for (int i = 10; i < 13; ++i) stage.Push(i);
     // Inline: item 13's own push; threaded: the push after it.
-    if (threaded) EXPECT_EQ(stage.Push(13), std::optional<int>(144));
+    if (threaded) {
+      EXPECT_EQ(stage.Push(13), std::optional<int>(144));
+    }
     const int thrower = threaded ? 14 : 13;
     EXPECT_EQ(test::ErrorMessage([&] { stage.Push(thrower); }), "item 13 refused") << "threaded " << threaded;
     // The item pushed with the throwing call is still processed.
