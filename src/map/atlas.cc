@@ -3,6 +3,7 @@
 #include <string>
 
 #include "fwslam/core/error.h"
+#include "fwslam/map/map_builder.h"
 
 namespace fwslam {
 
@@ -16,6 +17,20 @@ std::shared_ptr<Map> Atlas::CreateNewMap() {
   std::lock_guard<std::mutex> lock(atlas_mutex_);
   maps_.emplace(map->Id(), map);
   active_ = map;
+  return map;
+}
+
+std::shared_ptr<Map> Atlas::RestoreMap(const MapData& data) {
+  {
+    std::lock_guard<std::mutex> lock(atlas_mutex_);
+    if (maps_.count(data.id)) throw Error("Atlas: map " + std::to_string(data.id.value()) + " already exists");
+  }
+  std::shared_ptr<Map> map = MapBuilder::Build(data, ids_, options_);
+  std::lock_guard<std::mutex> lock(atlas_mutex_);
+  // Checked again: another thread may have added that id while we built.
+  if (!maps_.emplace(map->Id(), map).second) {
+    throw Error("Atlas: map " + std::to_string(data.id.value()) + " already exists");
+  }
   return map;
 }
 

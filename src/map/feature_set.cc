@@ -88,6 +88,52 @@ FeatureSet::FeatureSet(FrameFeatures features, const CameraModel& lens,
   Initialize(options);
 }
 
+FeatureSet::FeatureSet(FeatureSetData data)
+    : keypoints_(std::move(data.keypoints)),
+      undistorted_(std::move(data.undistorted_keypoints)),
+      descriptors_(std::move(data.descriptors)),
+      pyramid_(std::move(data.pyramid)),
+      intrinsics_(data.intrinsics),
+      bounds_(data.bounds) {
+  if (undistorted_.size() != keypoints_.size()) {
+    throw Error("FeatureSet: " + std::to_string(keypoints_.size()) + " keypoints but " +
+                std::to_string(undistorted_.size()) + " undistorted keypoints");
+  }
+  for (size_t i = 0; i < keypoints_.size(); ++i) {
+    if (undistorted_[i].octave != keypoints_[i].octave) {
+      throw Error("FeatureSet: keypoint " + std::to_string(i) + " has octave " +
+                  std::to_string(keypoints_[i].octave) + " but its undistorted copy " +
+                  std::to_string(undistorted_[i].octave));
+    }
+  }
+  // Written as !(a < b) so that NaN bounds fail too.
+  if (!(bounds_.min_x < bounds_.max_x) || !(bounds_.min_y < bounds_.max_y) || !std::isfinite(bounds_.min_x) ||
+      !std::isfinite(bounds_.max_x) || !std::isfinite(bounds_.min_y) || !std::isfinite(bounds_.max_y)) {
+    throw Error("FeatureSet: image bounds must be finite with min < max");
+  }
+  if (!(intrinsics_.fx > 0) || !(intrinsics_.fy > 0) || !std::isfinite(intrinsics_.fx) ||
+      !std::isfinite(intrinsics_.fy) || !std::isfinite(intrinsics_.cx) || !std::isfinite(intrinsics_.cy)) {
+    throw Error("FeatureSet: intrinsics must be finite with fx, fy > 0");
+  }
+  FrameOptions options;
+  options.grid_cols = data.grid_cols;
+  options.grid_rows = data.grid_rows;
+  Initialize(options);
+}
+
+FeatureSetData FeatureSet::Data() const {
+  FeatureSetData data;
+  data.keypoints = keypoints_;
+  data.undistorted_keypoints = undistorted_;
+  data.descriptors = descriptors_.clone();
+  data.pyramid = pyramid_;
+  data.intrinsics = intrinsics_;
+  data.bounds = bounds_;
+  data.grid_cols = grid_cols_;
+  data.grid_rows = grid_rows_;
+  return data;
+}
+
 void FeatureSet::Initialize(const FrameOptions& options) {
   options.Check();
   pyramid_.Check();

@@ -1,6 +1,7 @@
 #include "fwslam/map/key_frame.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "fwslam/core/error.h"
@@ -9,35 +10,83 @@
 
 namespace fwslam {
 
+namespace {
+
+/// Loaded rotations are orthonormal to ~1e-15 (they were written from exact
+/// rotation matrices); this catches a corrupted or non-rotation matrix
+/// without rejecting rounding.
+constexpr double kRotationTolerance = 1e-6;
+
+bool IsRotation(const Mat3& R) {
+  return R.allFinite() && (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff() < kRotationTolerance &&
+         R.determinant() > 0;
+}
+
+std::string KeyFrameName(KeyFrameId id) { return "KeyFrame " + std::to_string(id.value()); }
+
+}  // namespace
+
 KeyFrame::KeyFrame(KeyFrameId id, const Frame& frame)
     : id_(id),
       frame_id_(frame.Id()),
       timestamp_(frame.Timestamp()),
       features_(frame.SharedFeatures()),
+      R_virtual_real_(frame.R_virtual_real()),
       T_c_w_(frame.T_c_w()),
-      T_c_parent_(SE3::Identity()),
       map_points_(frame.NumFeatures()) {}
 
-SE3 KeyFrame::T_c_w() const {
+KeyFrame::KeyFrame(const KeyFrameData& data)
+    : id_(data.id),
+      frame_id_(data.source_frame_id),
+      timestamp_(data.timestamp),
+      features_(data.features),
+      R_virtual_real_(data.R_virtual_real),
+      T_c_w_(data.T_c_w),
+      map_scale_(data.map_scale),
+      protected_(data.is_protected) {
+  if (!features_) throw Error(KeyFrameName(id_) + ": no features");
+  if (!std::isfinite(timestamp_)) throw Error(KeyFrameName(id_) + ": timestamp is not finite");
+  if (!IsRotation(T_c_w_.linear()) || !T_c_w_.translation().allFinite()) {
+    throw Error(KeyFrameName(id_) + ": T_c_w is not a finite rigid transform");
+  }
+  if (!IsRotation(R_virtual_real_)) throw Error(KeyFrameName(id_) + ": R_virtual_real is not a rotation");
+  if (!(map_scale_ > 0) || !std::isfinite(map_scale_)) {
+    throw Error(KeyFrameName(id_) + ": map scale must be finite and positive");
+  }
+  map_points_.resize(features_->NumFeatures());
+}
+
+KeyFrameData KeyFrame::Data() const {
+  KeyFrameData data;
+  data.id = id_;
+  data.source_frame_id = frame_id_;
+  data.timestamp = timestamp_;
+  data.features = features_;
+  data.R_virtual_real = R_virtual_real_;
+  {
+    std::lock_guard<std::mutex> lock(pose_mutex_);
+    data.T_c_w = T_c_w_;
+    data.map_scale = map_scale_;
+  }
+  data.is_protected = IsProtected();
+  return data;
+}
+
+KeyFramePoseAndScale KeyFrame::PoseAndScale() const {
   if (bad_) {
-    // Erased: T_c_parent_ was frozen before bad_ was set, and the parent is
-    // held strongly, so the chain ends at a live ancestor. The offset scales
-    // with the parent's map since then.
-    const std::shared_ptr<KeyFrame> parent = GetParent();
-    SE3 T_c_parent;
-    double parent_scale_then = 1.0;
-    {
-      std::lock_guard<std::mutex> lock(pose_mutex_);
-      T_c_parent = T_c_parent_;
-      parent_scale_then = parent_map_scale_erased_;
-    }
-    if (parent) {
-      T_c_parent.translation() *= parent->MapScale() / parent_scale_then;
-      return T_c_parent * parent->T_c_w();
+    // Erased: erased_ was frozen before bad_ was set, and the parent is held
+    // strongly, so the chain ends at a live ancestor.
+    if (const std::shared_ptr<KeyFrame> parent = GetParent()) {
+      ErasedKeyFrame record;
+      {
+        std::lock_guard<std::mutex> lock(pose_mutex_);
+        record = erased_;
+      }
+      return record.Follow(parent->PoseAndScale());
     }
   }
   std::lock_guard<std::mutex> lock(pose_mutex_);
-  return T_c_w_;
+  return {T_c_w_, map_scale_};
 }
 
 void KeyFrame::SetPose(const SE3& T_c_w) {
@@ -45,35 +94,22 @@ void KeyFrame::SetPose(const SE3& T_c_w) {
   T_c_w_ = T_c_w;
 }
 
-double KeyFrame::MapScale() const {
-  const bool erased = bad_.load();  // Read first: the frozen values are written before bad_ is set.
-  double own = 1.0;
-  double parent_scale_then = 1.0;
-  {
-    std::lock_guard<std::mutex> lock(pose_mutex_);
-    own = map_scale_;
-    parent_scale_then = parent_map_scale_erased_;
-  }
-  if (erased) {
-    if (const std::shared_ptr<KeyFrame> parent = GetParent()) return own * parent->MapScale() / parent_scale_then;
-  }
-  return own;
-}
-
 void KeyFrame::RescaleMap(double factor) {
-  if (bad_) return;  // Frozen: an erased keyframe follows its parent.
+  // Checked under the lock MarkBad freezes with, so a rescale racing with the
+  // erasure lands wholly before the frozen record or not at all.
   std::lock_guard<std::mutex> lock(pose_mutex_);
+  if (frozen_) return;  // An erased keyframe follows its parent.
   map_scale_ *= factor;
 }
 
-KeyFrameOffset KeyFrameOffset::Measure(const SE3& T_c_w, const KeyFrame& reference) {
-  return {T_c_w * reference.T_w_c(), reference.MapScale()};
+KeyFrameOffset KeyFrameOffset::Measure(const SE3& T_c_w, const KeyFramePoseAndScale& reference) {
+  return {T_c_w * reference.T_c_w.inverse(), reference.map_scale};
 }
 
-SE3 KeyFrameOffset::Apply(const KeyFrame& reference) const {
+SE3 KeyFrameOffset::Apply(const KeyFramePoseAndScale& reference) const {
   SE3 T = T_c_ref;
   T.translation() *= ScaleChange(reference);
-  return T * reference.T_c_w();
+  return T * reference.T_c_w;
 }
 
 std::shared_ptr<MapPoint> KeyFrame::GetMapPoint(size_t i) const {
@@ -276,6 +312,10 @@ void KeyFrame::ChangeParent(const std::shared_ptr<KeyFrame>& parent) {
   if (!parent || parent.get() == this) {
     throw Error("KeyFrame " + std::to_string(id_.value()) + ": invalid spanning-tree parent");
   }
+  // Map::EraseKeyFrame re-parents only live children (an erased keyframe
+  // leaves its parent's child set), so this never happens in the map; a
+  // caller doing it would make the pose diverge from the Map's record.
+  if (bad_) throw Error("KeyFrame " + std::to_string(id_.value()) + ": erased, its parent is frozen");
   std::shared_ptr<KeyFrame> old_parent;
   {
     std::lock_guard<std::mutex> lock(connections_mutex_);
@@ -322,24 +362,29 @@ bool KeyFrame::IsProtected() const {
   return protected_;
 }
 
-std::vector<std::shared_ptr<KeyFrame>> KeyFrame::MarkBad() {
+KeyFrame::Erasure KeyFrame::MarkBad() {
   const std::shared_ptr<KeyFrame> parent = GetParent();
   const SE3 T_w_parent = parent ? parent->T_w_c() : SE3::Identity();
   const double parent_scale = parent ? parent->MapScale() : 1.0;
+  Erasure erasure;
   {
     std::lock_guard<std::mutex> lock(pose_mutex_);
-    T_c_parent_ = T_c_w_ * T_w_parent;
-    parent_map_scale_erased_ = parent_scale;
+    erased_.id = id_;
+    erased_.parent = parent ? parent->Id() : KeyFrameId();
+    erased_.T_c_parent = T_c_w_ * T_w_parent;
+    erased_.map_scale = map_scale_;
+    erased_.parent_map_scale = parent_scale;
+    frozen_ = true;
+    erasure.record = erased_;
   }
-  std::vector<std::shared_ptr<KeyFrame>> connected;
   std::lock_guard<std::mutex> lock(connections_mutex_);
   bad_ = true;
   for (const auto& [id, connection] : connections_) {
-    if (auto keyframe = connection.keyframe.lock()) connected.push_back(std::move(keyframe));
+    if (auto keyframe = connection.keyframe.lock()) erasure.connected.push_back(std::move(keyframe));
   }
   connections_.clear();
   ordered_.clear();
-  return connected;
+  return erasure;
 }
 
 }  // namespace fwslam

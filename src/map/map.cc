@@ -36,7 +36,7 @@ std::shared_ptr<MapPoint> Map::CreateMapPoint(const Vec3& position_w,
 void Map::AddKeyFrame(const std::shared_ptr<KeyFrame>& keyframe) {
   if (!keyframe) throw Error("Map::AddKeyFrame: null keyframe");
   std::lock_guard<std::mutex> lock(map_mutex_);
-  if (!keyframes_.emplace(keyframe->Id(), keyframe).second) {
+  if (erased_keyframes_.count(keyframe->Id()) || !keyframes_.emplace(keyframe->Id(), keyframe).second) {
     throw Error("Map::AddKeyFrame: duplicate keyframe id " + std::to_string(keyframe->Id().value()));
   }
   if (!root_) root_ = keyframe;
@@ -112,6 +112,48 @@ std::shared_ptr<KeyFrame> Map::RootKeyFrame() const {
 KeyFrameId Map::MaxKeyFrameId() const {
   std::lock_guard<std::mutex> lock(map_mutex_);
   return keyframes_.empty() ? KeyFrameId() : keyframes_.rbegin()->first;
+}
+
+std::optional<KeyFramePoseAndScale> Map::ResolveKeyFrame(KeyFrameId id) const {
+  // Copy the records up to the first live ancestor under the lock (they are
+  // immutable), compute outside it. Were that ancestor erased meanwhile, its
+  // KeyFrame follows its own record with the same values, so the result is
+  // the same either way.
+  std::vector<ErasedKeyFrame> chain;
+  std::shared_ptr<KeyFrame> ancestor;
+  {
+    std::lock_guard<std::mutex> lock(map_mutex_);
+    KeyFrameId current = id;
+    while (!ancestor) {
+      if (const auto live = keyframes_.find(current); live != keyframes_.end()) {
+        ancestor = live->second;
+      } else if (const auto erased = erased_keyframes_.find(current); erased != erased_keyframes_.end()) {
+        chain.push_back(erased->second);
+        current = erased->second.parent;
+      } else if (chain.empty()) {
+        return std::nullopt;
+      } else {
+        // EraseKeyFrame only erases keyframes with a live parent and Clear
+        // drops all records, so a chain always ends at a live keyframe.
+        throw Error("Map " + std::to_string(id_.value()) + ": erased keyframe " +
+                    std::to_string(chain.back().id.value()) + " has an unknown parent " +
+                    std::to_string(current.value()));
+      }
+    }
+  }
+  KeyFramePoseAndScale resolved = ancestor->PoseAndScale();
+  for (auto record = chain.rbegin(); record != chain.rend(); ++record) resolved = record->Follow(resolved);
+  return resolved;
+}
+
+bool Map::HasErasedKeyFrame(KeyFrameId id) const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  return erased_keyframes_.count(id) > 0;
+}
+
+size_t Map::NumErasedKeyFrames() const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  return erased_keyframes_.size();
 }
 
 void Map::AddObservation(const std::shared_ptr<KeyFrame>& keyframe, size_t index,
@@ -226,15 +268,19 @@ bool Map::EraseKeyFrame(KeyFrameId id) {
   }
   if (keyframe->IsProtected() || !keyframe->GetParent()) return false;
 
-  for (const std::shared_ptr<KeyFrame>& other : keyframe->MarkBad()) other->EraseConnection(id);
+  const KeyFrame::Erasure erasure = keyframe->MarkBad();
+  for (const std::shared_ptr<KeyFrame>& other : erasure.connected) other->EraseConnection(id);
   for (const std::shared_ptr<MapPoint>& point : keyframe->TakeAllMapPoints()) {
     DropObservationLocked(point, id);
   }
   ReparentChildrenLocked(keyframe);
+  // Out of its parent's child set, nobody re-parents it again (and
+  // KeyFrame::ChangeParent refuses an erased keyframe): the record stays true.
   keyframe->GetParent()->EraseChild(id);
 
   std::lock_guard<std::mutex> map_lock(map_mutex_);
   keyframes_.erase(id);
+  erased_keyframes_.emplace(id, erasure.record);
   return true;
 }
 
@@ -275,6 +321,7 @@ void Map::Clear() {
     keyframes.swap(keyframes_);
     points.swap(map_points_);
     root_.reset();
+    erased_keyframes_.clear();
   }
   // Mark everything bad so Frames still holding points see it.
   for (const auto& [id, point] : points) point->MarkBad(nullptr);

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
+#include "fwslam/core/error.h"
 #include "fwslam/features/descriptor.h"
 #include "fwslam/map/key_frame.h"
 
@@ -13,6 +15,54 @@ MapPoint::MapPoint(MapPointId id, const Vec3& position_w, const std::shared_ptr<
       first_keyframe_id_(reference ? reference->Id() : KeyFrameId()),
       position_w_(position_w),
       reference_(reference) {}
+
+MapPoint::MapPoint(const MapPointData& data, const std::shared_ptr<KeyFrame>& reference)
+    : id_(data.id),
+      first_keyframe_id_(data.first_keyframe_id),
+      position_w_(data.position_w),
+      normal_(data.normal),
+      min_distance_(data.min_distance),
+      max_distance_(data.max_distance),
+      reference_(reference),
+      has_descriptor_(data.descriptor.has_value()),
+      visible_(data.visible),
+      found_(data.found) {
+  const std::string name = "MapPoint " + std::to_string(id_.value());
+  const std::optional<KeyFrameId> reference_id =
+      reference ? std::optional<KeyFrameId>(reference->Id()) : std::nullopt;
+  if (reference_id != data.reference_keyframe) throw Error(name + ": reference keyframe does not match its data");
+  if (!position_w_.allFinite() || !normal_.allFinite()) throw Error(name + ": position or normal is not finite");
+  if (!std::isfinite(min_distance_) || !std::isfinite(max_distance_) || !(min_distance_ >= 0) ||
+      !(min_distance_ <= max_distance_)) {
+    throw Error(name + ": distance range must be finite with 0 <= min <= max");
+  }
+  if (visible_ < 0 || found_ < 0) throw Error(name + ": visible and found counts must be >= 0");
+  if (data.descriptor) descriptor_ = *data.descriptor;
+}
+
+MapPointData MapPoint::Data() const {
+  MapPointData data;
+  data.id = id_;
+  data.first_keyframe_id = first_keyframe_id_;
+  {
+    std::lock_guard<std::mutex> lock(position_mutex_);
+    data.position_w = position_w_;
+    data.normal = normal_;
+    data.min_distance = min_distance_;
+    data.max_distance = max_distance_;
+  }
+  std::shared_ptr<KeyFrame> reference;
+  {
+    std::lock_guard<std::mutex> lock(features_mutex_);
+    if (has_descriptor_) data.descriptor = descriptor_;
+    reference = reference_.lock();
+    data.visible = visible_;
+    data.found = found_;
+  }
+  // Outside the point's lock: a point never holds its mutex while calling into a keyframe.
+  if (reference && !reference->IsBad()) data.reference_keyframe = reference->Id();
+  return data;
+}
 
 Vec3 MapPoint::Position() const {
   std::lock_guard<std::mutex> lock(position_mutex_);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "fwslam/map/map.h"
+#include "fwslam/map/map_data.h"
 
 namespace fwslam {
 
@@ -19,6 +20,10 @@ class Atlas {
 
   /// Creates an empty map, makes it active and returns it. Earlier maps stay.
   std::shared_ptr<Map> CreateNewMap();
+  /// Builds a map from stored data (MapBuilder::Build with this Atlas's ids,
+  /// whose counters then continue after the loaded ones, and options) and adds
+  /// it; the active map stays. Throws Error for bad data or a map id in use.
+  std::shared_ptr<Map> RestoreMap(const MapData& data);
   std::shared_ptr<Map> ActiveMap() const;
   /// Throws Error for an unknown id.
   void SetActiveMap(MapId id);

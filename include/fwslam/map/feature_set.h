@@ -3,7 +3,8 @@
 // positions, descriptors, pyramid scales, camera, bounds and a search grid).
 // Built once by Frame; a KeyFrame made from that Frame shares the same object
 // (std::shared_ptr<const FeatureSet>), so the features are never copied and,
-// being immutable, need no mutex.
+// being immutable, need no mutex. A loaded map rebuilds it from its stored
+// fields (FeatureSetData).
 //
 // Built from what the ORB extractor outputs: keypoints in level-0 pixels of the
 // image the extractor saw (octave = pyramid level, angle in degrees), an N x 32
@@ -64,6 +65,20 @@ struct FrameFeatures {
   ScalePyramid pyramid;
 };
 
+/// What a FeatureSet stores that cannot be derived (the search grid is
+/// rebuilt from it); FeatureSet::Data() gives it back, so a map can be saved
+/// and loaded without the lens model or the image.
+struct FeatureSetData {
+  std::vector<cv::KeyPoint> keypoints;              ///< As extracted (distorted pixels in the raw path).
+  std::vector<cv::KeyPoint> undistorted_keypoints;  ///< The same keypoints at undistorted positions.
+  cv::Mat descriptors;                              ///< N x 32 CV_8U.
+  ScalePyramid pyramid;
+  PinholeIntrinsics intrinsics;
+  ImageBounds bounds;
+  int grid_cols = 0;  ///< FrameOptions::grid_cols the set was built with.
+  int grid_rows = 0;  ///< FrameOptions::grid_rows.
+};
+
 class FeatureSet {
  public:
   /// "Any level" upper bound for GetFeaturesInArea.
@@ -76,6 +91,11 @@ class FeatureSet {
   /// Raw path: keypoints in the distorted image of `lens` (lens.width x lens.height),
   /// undistorted into the pinhole lens.Intrinsics().
   FeatureSet(FrameFeatures features, const CameraModel& lens, const FrameOptions& options = {});
+  /// From stored fields; throws Error naming what is inconsistent (sizes,
+  /// octaves, bounds, intrinsics, grid).
+  explicit FeatureSet(FeatureSetData data);
+  /// The stored fields (descriptors cloned: this set stays immutable).
+  FeatureSetData Data() const;
 
   size_t NumFeatures() const { return keypoints_.size(); }
   /// As the extractor returned them (distorted pixels in the raw path).

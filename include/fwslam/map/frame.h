@@ -67,7 +67,17 @@ class Frame {
   Vec3 CameraCenter() const { return T_w_c().translation(); }
   void SetPose(const SE3& T_c_w) { T_c_w_ = T_c_w; }
 
-  // A bag-of-words vector will be added here by the place-recognition module.
+  // ---- The stabilizer's rotation of this image (video_stabilizer.h). ----
+  /// p_virtual = R_virtual_real * p_real: the features and the pose are the
+  /// virtual (stabilized) camera's; the real camera is T_real_w =
+  /// [R_virtual_real^T | 0] * T_c_w. Identity without stabilizer. A KeyFrame
+  /// made from this frame keeps a copy.
+  const Mat3& R_virtual_real() const { return R_virtual_real_; }
+  void SetR_virtual_real(const Mat3& R_virtual_real) { R_virtual_real_ = R_virtual_real; }
+
+  // No bag-of-words vector here: the map module knows no vocabulary. Tracking
+  // computes a frame's BoW when it needs one, and the keyframes' live in
+  // place recognition's KeyFrameDatabase (place_recognition/key_frame_database.h).
 
  private:
   FrameId id_;
@@ -76,6 +86,7 @@ class Frame {
   std::vector<std::shared_ptr<MapPoint>> map_points_;
   std::vector<uint8_t> outliers_;
   std::optional<SE3> T_c_w_;
+  Mat3 R_virtual_real_ = Mat3::Identity();
 };
 
 }  // namespace fwslam

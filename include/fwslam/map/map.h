@@ -15,23 +15,34 @@
 //  4. the entities' own mutexes (leaf locks, one at a time).
 // No method here calls back into user code while holding a lock.
 //
-// Typical use:
-//   Tracking:     Frame frame(id, t, features, intrinsics, w, h);  // value, its own
-//                 matcher.SearchByProjection(frame, last_frame, 15); ... frame.SetPose(T);
-//                 auto kf = map->CreateKeyFrame(frame); map->AddObservations(kf, frame);
+// Erased keyframes: EraseKeyFrame keeps a record of each (ErasedKeyFrame: its
+// parent's id, its pose relative to the parent and the map scales, frozen at
+// erasure; ~150 bytes, no features), so that ResolveKeyFrame gives the current
+// pose of any keyframe this map ever held, live or erased, and a pose kept
+// relative to it (KeyFrameOffset) follows later corrections, while the erased
+// KeyFrame itself is freed once callers let go.
+//
+// Typical use (as src/slam does it):
+//   Tracking:     Frame frame(id, t, features, intrinsics, w, h);  // a value, its own
+//                 matcher.SearchByProjection(frame, last_frame, radius); ... frame.SetPose(T);
+//                 initial map: CreateKeyFrame(first), CreateKeyFrame(frame),
+//                 CreateMapPoint + AddObservation per triangulated match (Clear if
+//                 it is rejected); new keyframe: CreateKeyFrame(frame), then
+//                 AddObservation for each inlier, non-bad point of the frame
+//                 (what AddObservations does in one call); then LocalMapping::InsertKeyFrame.
 //   LocalMapping: points: UpdateNormalAndDepth(), ComputeDistinctiveDescriptor();
 //                 kf->UpdateConnections(min_shared); new points: CreateMapPoint +
 //                 AddObservation; culling: EraseMapPoint / EraseKeyFrame; duplicates:
 //                 ORBmatcher::Fuse (which calls ReplaceMapPoint / AddObservation).
-//   BA / loops:   hold UpdateMutex() while writing SetPose / SetPosition.
-// Erased keyframes held by someone (e.g. Tracking's per-frame reference) stay
-// alive with their features (~120 kB at 2000 keypoints) and keep their parent
-// chain alive, so that T_c_w() can follow the corrected ancestors.
+//   BA / loops:   hold UpdateMutex() while writing SetPose / SetPosition / RescaleMap;
+//                 InformBigChange() after a loop correction.
+//   Save / load:  MapBuilder::Snapshot(map) -> MapData -> MapBuilder::Build (map_builder.h).
 
 #include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "fwslam/core/types.h"
@@ -52,6 +63,7 @@ struct MapOptions {
 
 class Map {
  public:
+  /// Use MapBuilder::Build for a map from stored data.
   Map(MapId id, std::shared_ptr<IdSource> ids, const MapOptions& options = {});
   Map(const Map&) = delete;
   Map& operator=(const Map&) = delete;
@@ -83,6 +95,16 @@ class Map {
   std::shared_ptr<KeyFrame> RootKeyFrame() const;
   KeyFrameId MaxKeyFrameId() const;
 
+  // ---- Poses of live and erased keyframes (map_mutex_, then the keyframes'). ----
+  /// The current pose and map scale of keyframe `id` of this map: a live
+  /// keyframe's own, an erased one's followed through the erasure records up
+  /// to a live ancestor (ErasedKeyFrame::Follow), bit-identical to what the
+  /// erased KeyFrame's T_c_w() / MapScale() give. None for an id this map
+  /// never held (or dropped with Clear()).
+  std::optional<KeyFramePoseAndScale> ResolveKeyFrame(KeyFrameId id) const;
+  bool HasErasedKeyFrame(KeyFrameId id) const;
+  size_t NumErasedKeyFrames() const;
+
   // ---- Structural edits (graph_mutex_). ----
   /// Links keypoint `index` of `keyframe` and `point` on both sides. A point
   /// already seen elsewhere in that keyframe moves to `index`; a point
@@ -111,8 +133,9 @@ class Map {
   /// it bad and removes it from the map. Returns false, changing nothing, for
   /// the root, a protected keyframe, one not yet in the spanning tree (no
   /// parent: UpdateConnections() found no older covisible) or an unknown id.
+  /// Keeps the keyframe's ErasedKeyFrame record (see ResolveKeyFrame).
   bool EraseKeyFrame(KeyFrameId id);
-  /// Drops every entity.
+  /// Drops every entity and every erased-keyframe record.
   void Clear();
 
   /// See the lock order above.
@@ -125,6 +148,7 @@ class Map {
   int BigChangeCount() const { return big_changes_.load(); }
 
  private:
+  friend class MapBuilder;
   /// Requires graph_mutex_ held.
   void EraseMapPointLocked(const std::shared_ptr<MapPoint>& point,
                            const std::shared_ptr<MapPoint>& replaced_by);
@@ -144,6 +168,10 @@ class Map {
   std::map<KeyFrameId, std::shared_ptr<KeyFrame>> keyframes_;   ///< Guarded by map_mutex_.
   std::map<MapPointId, std::shared_ptr<MapPoint>> map_points_;  ///< Guarded by map_mutex_.
   std::shared_ptr<KeyFrame> root_;                              ///< Guarded by map_mutex_.
+  /// Guarded by map_mutex_. Written once per keyframe by EraseKeyFrame (in the
+  /// same critical section that removes it from keyframes_, so an id is always
+  /// in exactly one of the two), never changed afterwards.
+  std::map<KeyFrameId, ErasedKeyFrame> erased_keyframes_;
 };
 
 }  // namespace fwslam

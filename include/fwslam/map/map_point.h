@@ -13,6 +13,8 @@
 // (Map::AddObservation, Map::EraseObservation, Map::ReplaceMapPoint,
 // Map::EraseMapPoint), which keeps both sides consistent. A point never calls
 // into the Map and never holds its own mutex while calling into a keyframe.
+// A loaded map builds points from their stored fields (MapPointData,
+// MapBuilder), the observations being MapData's.
 
 #include <array>
 #include <atomic>
@@ -35,6 +37,23 @@ namespace fwslam {
 
 class KeyFrame;
 
+/// The fields of a MapPoint that are its own (its observations are MapData's).
+/// MapPoint::Data() gives them back.
+struct MapPointData {
+  MapPointId id;
+  KeyFrameId first_keyframe_id;  ///< MapPoint::FirstKeyFrameId() (that keyframe may be gone).
+  Vec3 position_w = Vec3::Zero();
+  Vec3 normal = Vec3::Zero();
+  double min_distance = 0;
+  double max_distance = 0;
+  /// None before the first ComputeDistinctiveDescriptor().
+  std::optional<std::array<uint8_t, kDescriptorBytes>> descriptor;
+  /// MapPoint::ReferenceKeyFrame(); none once every candidate is gone.
+  std::optional<KeyFrameId> reference_keyframe;
+  int visible = 1;  ///< MapPoint::Visible().
+  int found = 1;    ///< MapPoint::Found().
+};
+
 class MapPoint {
  public:
   /// One observation: keypoint `index` of `keyframe`.
@@ -45,6 +64,11 @@ class MapPoint {
 
   /// Use Map::CreateMapPoint. `reference` is the keyframe that created the point.
   MapPoint(MapPointId id, const Vec3& position_w, const std::shared_ptr<KeyFrame>& reference);
+  /// Use MapBuilder. `reference` is the keyframe data.reference_keyframe names
+  /// (null when none). Throws Error naming the point and the bad field.
+  MapPoint(const MapPointData& data, const std::shared_ptr<KeyFrame>& reference);
+  /// Its own fields, as they are now; the reference only while it is live.
+  MapPointData Data() const;
 
   MapPointId Id() const { return id_; }
   /// The keyframe that created the point (LocalMapping's culling counts from it).
@@ -114,6 +138,7 @@ class MapPoint {
 
  private:
   friend class Map;
+  friend class MapBuilder;
   void AddObservation(const std::shared_ptr<KeyFrame>& keyframe, size_t index);
   /// Removes the observation; picks a new reference keyframe if it was the reference.
   void EraseObservation(KeyFrameId keyframe);
