@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <random>
+#include <tuple>
 
 #include "fwslam/core/error.h"
+#include "fwslam/map/atlas.h"
 #include "fwslam/map/frame.h"
 #include "map_test_helpers.h"
 
@@ -131,6 +134,97 @@ TEST(ScalePyramid, MakeAndCheck) {
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "ScalePyramid: scale factors must increase with the level");
   }
+}
+
+/// All of a FeatureSet's stored fields compare equal.
+void ExpectSameData(const FeatureSetData& a, const FeatureSetData& b) {
+  ASSERT_EQ(a.keypoints.size(), b.keypoints.size());
+  for (size_t i = 0; i < a.keypoints.size(); ++i) {
+    EXPECT_EQ(a.keypoints[i].pt, b.keypoints[i].pt);
+    EXPECT_EQ(a.undistorted_keypoints[i].pt, b.undistorted_keypoints[i].pt);
+    EXPECT_EQ(a.keypoints[i].octave, b.keypoints[i].octave);
+    EXPECT_EQ(a.keypoints[i].angle, b.keypoints[i].angle);
+  }
+  EXPECT_EQ(cv::norm(a.descriptors, b.descriptors, cv::NORM_HAMMING), 0);
+  EXPECT_EQ(a.pyramid.scale_factors, b.pyramid.scale_factors);
+  EXPECT_EQ(a.intrinsics.fx, b.intrinsics.fx);
+  EXPECT_EQ(a.intrinsics.cx, b.intrinsics.cx);
+  EXPECT_EQ(a.bounds.min_x, b.bounds.min_x);
+  EXPECT_EQ(a.bounds.max_y, b.bounds.max_y);
+  EXPECT_EQ(a.grid_cols, b.grid_cols);
+  EXPECT_EQ(a.grid_rows, b.grid_rows);
+}
+
+TEST(FeatureSet, RebuiltFromItsDataIsTheSame) {
+  // The raw path: the undistorted positions and bounds come from the lens,
+  // which the stored data no longer needs.
+  PinholeRadTanCamera::Distortion distortion;
+  distortion.k1 = -0.2;
+  const PinholeRadTanCamera lens(test::TestIntrinsics(), distortion, test::kTestWidth, test::kTestHeight);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> ux(0, test::kTestWidth), uy(0, test::kTestHeight);
+  FrameFeatures features;
+  features.pyramid = ScalePyramid::Make(8, 1.2);
+  for (int i = 0; i < 500; ++i) {
+    features.keypoints.push_back(MakeKeypoint(ux(rng), uy(rng), i % 8, static_cast<float>(i)));
+    features.descriptors.push_back(test::RandomDescriptor(rng));
+  }
+  FrameOptions options;
+  options.grid_cols = 40;
+  options.grid_rows = 30;
+  const FeatureSet original(features, lens, options);
+  const FeatureSetData data = original.Data();
+  const FeatureSet rebuilt(data);
+  ExpectSameData(rebuilt.Data(), data);
+  // The search grid is rebuilt the same way.
+  for (const auto& [x, y, r] : std::vector<std::tuple<double, double, double>>{
+           {320, 180, 40}, {0, 0, 60}, {600, 340, 25}, {100, 250, 80}}) {
+    EXPECT_EQ(rebuilt.GetFeaturesInArea(x, y, r, 1, 5), original.GetFeaturesInArea(x, y, r, 1, 5));
+  }
+  // Data() hands out a copy: writing it leaves the set unchanged.
+  FeatureSetData copy = original.Data();
+  copy.descriptors.at<uint8_t>(0, 0) ^= 0xFF;
+  EXPECT_EQ(cv::norm(original.Descriptors(), data.descriptors, cv::NORM_HAMMING), 0);
+}
+
+TEST(FeatureSet, InconsistentDataIsRejected) {
+  std::mt19937 rng(4);
+  const FeatureSetData good = test::MakeGridFrame(0, 10, SE3::Identity(), rng).Features().Data();
+  auto expect_error = [&](const std::function<void(FeatureSetData&)>& edit, const std::string& message) {
+    FeatureSetData data = good;
+    edit(data);
+    try {
+      FeatureSet set(std::move(data));
+      ADD_FAILURE() << "no error, expected: " << message;
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()), message);
+    }
+  };
+  expect_error([](FeatureSetData& d) { d.undistorted_keypoints.pop_back(); },
+               "FeatureSet: 10 keypoints but 9 undistorted keypoints");
+  expect_error([](FeatureSetData& d) { d.undistorted_keypoints[3].octave = 2; },
+               "FeatureSet: keypoint 3 has octave 0 but its undistorted copy 2");
+  expect_error([](FeatureSetData& d) { d.bounds.max_x = d.bounds.min_x; },
+               "FeatureSet: image bounds must be finite with min < max");
+  expect_error([](FeatureSetData& d) { d.intrinsics.fx = 0; }, "FeatureSet: intrinsics must be finite with fx, fy > 0");
+  expect_error([](FeatureSetData& d) { d.grid_cols = 0; }, "FrameOptions: grid_cols and grid_rows must be >= 1");
+  expect_error([](FeatureSetData& d) { d.keypoints[0].octave = d.undistorted_keypoints[0].octave = 9; },
+               "FeatureSet: keypoint octave 9 outside the pyramid");
+}
+
+TEST(Frame, StabilizerRotationIsCopiedIntoTheKeyFrame) {
+  std::mt19937 rng(6);
+  Frame frame = test::MakeGridFrame(3, 10, SE3::Identity(), rng);
+  EXPECT_EQ(frame.R_virtual_real(), Mat3::Identity());
+  const Mat3 R_virtual_real = ExpSO3(Vec3(0.05, -0.02, 0.01));
+  frame.SetR_virtual_real(R_virtual_real);
+  Atlas atlas;
+  const auto keyframe = atlas.ActiveMap()->CreateKeyFrame(frame);
+  EXPECT_EQ(keyframe->R_virtual_real(), R_virtual_real);
+  EXPECT_EQ(keyframe->Data().R_virtual_real, R_virtual_real);
+  // A copy: the frame's later changes do not reach the keyframe.
+  frame.SetR_virtual_real(Mat3::Identity());
+  EXPECT_EQ(keyframe->R_virtual_real(), R_virtual_real);
 }
 
 }  // namespace
