@@ -1,7 +1,8 @@
 #pragma once
 // Atlas: the set of maps, one of them active. Tracking starts a new map when it
-// is lost and cannot relocalize; place recognition may later merge maps. All
-// maps draw ids from one IdSource, so ids are unique across the Atlas.
+// stays lost (or clears a map too small to keep). Nothing merges maps yet. All
+// maps draw ids from one IdSource, so ids are unique across the Atlas (what a
+// merge would need), and a restored map (RestoreMap) raises it past its ids.
 
 #include <map>
 #include <memory>

@@ -3,7 +3,8 @@
 // FeatureSet and adds a mutable pose, the map point of each keypoint, its
 // covisibility connections, its place in the spanning tree and loop edges.
 // A loaded map builds keyframes from their stored fields (KeyFrameData,
-// MapBuilder).
+// MapBuilder). No bag-of-words vector here: the map module knows no
+// vocabulary; place recognition's KeyFrameDatabase keeps each keyframe's.
 //
 // References (no cycles, so an erased keyframe is really freed):
 //  - keypoint -> MapPoint: std::weak_ptr (the Map owns points);

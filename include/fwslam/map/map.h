@@ -77,7 +77,9 @@ class Map {
   std::shared_ptr<KeyFrame> CreateKeyFrame(const Frame& frame);
   std::shared_ptr<MapPoint> CreateMapPoint(const Vec3& position_w,
                                            const std::shared_ptr<KeyFrame>& reference);
-  /// Adopt entities from another map (map merging); throws on a duplicate id.
+  /// Adds an entity made elsewhere (tests; a map merge, not implemented yet,
+  /// would adopt another map's this way). Throws on a duplicate id, an erased
+  /// keyframe's included.
   void AddKeyFrame(const std::shared_ptr<KeyFrame>& keyframe);
   void AddMapPoint(const std::shared_ptr<MapPoint>& point);
 
