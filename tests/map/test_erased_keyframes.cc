@@ -97,7 +97,9 @@ class ErasedKeyFrames : public ::testing::Test {
 TEST_F(ErasedKeyFrames, ResolutionEqualsTheErasedObjectsThroughAChainOfErasures) {
   ExpectResolutionMatchesTheObjects();
 
-  // kf2 goes while its parent kf1 lives; kf3 moves under kf1.
+  // kf2 goes while its parent kf1 lives (rescaled before, so that "then" is
+  // not 1 and the order of the scale arithmetic shows); kf3 moves under kf1.
+  Correct(1, 0.15, 1.7);
   const SE3 T_2_w = keyframes_[2]->T_c_w();
   const SE3 T_w_1 = keyframes_[1]->T_w_c();
   const double scale_1_then = keyframes_[1]->MapScale();
@@ -138,6 +140,7 @@ TEST_F(ErasedKeyFrames, ResolutionEqualsTheErasedObjectsThroughAChainOfErasures)
 TEST_F(ErasedKeyFrames, FreedOnceReleasedAndStillResolved) {
   Erase(3);
   Correct(2, 0.1, 1.2);
+  Correct(1, 0.1, 1.3);  // kf2's record then holds a parent scale other than 1.
   Erase(2);
   Erase(5);
   Correct(1, -0.2, 0.7);

@@ -41,12 +41,21 @@ TEST(MapFromTracking, RebuiltFromItsSnapshotTheMapEqualsTheTrackedOne) {
   const std::shared_ptr<Map> rebuilt = MapBuilder::Build(data, std::make_shared<IdSource>());
   EXPECT_TRUE(MapsEqual(*map, *rebuilt, erased));
   EXPECT_TRUE(MapDataEqual(MapBuilder::Snapshot(*rebuilt), data));
-  for (const std::shared_ptr<KeyFrame>& keyframe : map->GetAllKeyFrames()) {
-    const std::optional<KeyFramePoseAndScale> resolved = map->ResolveKeyFrame(keyframe->Id());
-    ASSERT_TRUE(resolved);
-    EXPECT_EQ(resolved->T_c_w.matrix(), keyframe->T_c_w().matrix());
-    EXPECT_EQ(resolved->map_scale, keyframe->MapScale());
+
+  // What Tracking's trajectory will do through the map: each tracked frame's
+  // reference keyframe (held by its record today, erased ones too) resolved
+  // by id gives exactly the pose the record's KeyFrame gives.
+  size_t frames_on_erased = 0;
+  for (const FrameRecord& record : system.GetTracking().Records()) {
+    if (!record.tracked || record.map != map->Id()) continue;
+    const std::optional<KeyFramePoseAndScale> resolved = map->ResolveKeyFrame(record.reference->Id());
+    ASSERT_TRUE(resolved) << "keyframe " << record.reference->Id();
+    EXPECT_EQ(resolved->T_c_w.matrix(), record.reference->T_c_w().matrix());
+    EXPECT_EQ(resolved->map_scale, record.reference->MapScale());
+    EXPECT_EQ(record.offset.Apply(*resolved).matrix(), record.offset.Apply(*record.reference).matrix());
+    if (record.reference->IsBad()) ++frames_on_erased;
   }
+  std::cout << "[ map      ] " << frames_on_erased << " frames follow an erased reference keyframe\n";
 }
 
 }  // namespace
