@@ -39,7 +39,9 @@ void CheckAcyclic(const std::map<Key, Key>& parent_of, OnCycle on_cycle) {
 /// Assembles one Map from MapData, step by step. The map is not shared with
 /// any other thread until Build returns it, so the containers are written
 /// without the map's locks (the entities' own leaf locks are still taken
-/// where their helpers take them).
+/// where their helpers take them). Not restored, by design: MapOptions (the
+/// loader's) and BigChangeCount() (a new map starts at 0; Tracking watches it
+/// change, not its value).
 class MapBuilder::Assembler {
  public:
   Assembler(const MapData& data, std::shared_ptr<IdSource> ids, const MapOptions& options)

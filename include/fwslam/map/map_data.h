@@ -4,7 +4,7 @@
 // edge of its graph and the records of its erased keyframes. No file format:
 // a map file is written from and read into this. MapBuilder::Snapshot makes it
 // from a Map, MapBuilder::Build makes a Map from it, and
-// Snapshot(Build(data)) == data.
+// Snapshot(Build(Snapshot(map))) == Snapshot(map).
 //
 // Every list is in increasing order of its first id (then of the second), as
 // Snapshot writes it; Build accepts any order.
