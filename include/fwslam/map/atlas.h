@@ -1,7 +1,8 @@
 #pragma once
 // Atlas: the set of maps, one of them active. Tracking starts a new map when it
-// is lost and cannot relocalize; place recognition may later merge maps. All
-// maps draw ids from one IdSource, so ids are unique across the Atlas.
+// stays lost (or clears a map too small to keep). Nothing merges maps yet. All
+// maps draw ids from one IdSource, so ids are unique across the Atlas (what a
+// merge would need), and a restored map (RestoreMap) raises it past its ids.
 
 #include <map>
 #include <memory>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "fwslam/map/map.h"
+#include "fwslam/map/map_data.h"
 
 namespace fwslam {
 
@@ -19,6 +21,10 @@ class Atlas {
 
   /// Creates an empty map, makes it active and returns it. Earlier maps stay.
   std::shared_ptr<Map> CreateNewMap();
+  /// Builds a map from stored data (MapBuilder::Build with this Atlas's ids,
+  /// whose counters then continue after the loaded ones, and options) and adds
+  /// it; the active map stays. Throws Error for bad data or a map id in use.
+  std::shared_ptr<Map> RestoreMap(const MapData& data);
   std::shared_ptr<Map> ActiveMap() const;
   /// Throws Error for an unknown id.
   void SetActiveMap(MapId id);
