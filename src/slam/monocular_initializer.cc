@@ -22,7 +22,7 @@ MonocularInitializer::MonocularInitializer(const Options& options, std::shared_p
   if (!atlas_) throw Error("MonocularInitializer: null Atlas");
 }
 
-void MonocularInitializer::RestartFrom(const Frame& candidate, size_t record_index, const Mat3& R_virtual_real) {
+void MonocularInitializer::RestartFrom(const Frame& candidate, size_t record_index) {
   initial_frame_.reset();
   previous_positions_.clear();
   attempt_frames_ = 0;
@@ -30,23 +30,21 @@ void MonocularInitializer::RestartFrom(const Frame& candidate, size_t record_ind
   pending_frames_.clear();
   if (static_cast<int>(candidate.NumFeatures()) <= options_.tracking.init_min_features) return;
   initial_frame_ = candidate;
-  initial_R_virtual_real_ = R_virtual_real;
   initial_record_index_ = record_index;
   for (const cv::KeyPoint& kp : candidate.Features().UndistortedKeypoints()) {
     previous_positions_.emplace_back(kp.pt.x, kp.pt.y);
   }
 }
 
-std::optional<InitialMap> MonocularInitializer::Initialize(Frame& frame, size_t record_index,
-                                                           const Mat3& R_virtual_real) {
+std::optional<InitialMap> MonocularInitializer::Initialize(Frame& frame, size_t record_index) {
   const TrackingOptions& options = options_.tracking;
   if (!initial_frame_) {
-    RestartFrom(frame, record_index, R_virtual_real);
+    RestartFrom(frame, record_index);
     return std::nullopt;
   }
   if (static_cast<int>(frame.NumFeatures()) <= options.init_min_features ||
       ++attempt_frames_ > options.init_max_frames) {
-    RestartFrom(frame, record_index, R_virtual_real);
+    RestartFrom(frame, record_index);
     return std::nullopt;
   }
 
@@ -62,7 +60,7 @@ std::optional<InitialMap> MonocularInitializer::Initialize(Frame& frame, size_t 
       pending_frames_.push_back({frame, record_index});
       return std::nullopt;
     }
-    RestartFrom(frame, record_index, R_virtual_real);
+    RestartFrom(frame, record_index);
     return std::nullopt;
   }
   previous_positions_ = positions;
@@ -92,15 +90,14 @@ std::optional<InitialMap> MonocularInitializer::Initialize(Frame& frame, size_t 
   for (size_t i = 0; i < matches.size(); ++i) {
     if (matches[i] < 0) result.triangulated[i] = false;
   }
-  std::optional<InitialMap> initial = CreateInitialMap(frame, result, matches, R_virtual_real);
-  if (!initial) RestartFrom(frame, record_index, R_virtual_real);
+  std::optional<InitialMap> initial = CreateInitialMap(frame, result, matches);
+  if (!initial) RestartFrom(frame, record_index);
   return initial;
 }
 
 std::optional<InitialMap> MonocularInitializer::CreateInitialMap(Frame& frame,
                                                                  const TwoViewReconstruction::Result& result,
-                                                                 const std::vector<int>& matches,
-                                                                 const Mat3& R_virtual_real) {
+                                                                 const std::vector<int>& matches) {
   const TrackingOptions& options = options_.tracking;
   std::shared_ptr<Map> map = atlas_->ActiveMap();
   if (map->NumKeyFrames() > 0) map = atlas_->CreateNewMap();
@@ -157,11 +154,9 @@ std::optional<InitialMap> MonocularInitializer::CreateInitialMap(Frame& frame,
     if (associations[i]) frame.SetMapPoint(i, associations[i]);
   }
 
-  recorder_.SetKeyFrameRotation(kf_first->Id(), initial_R_virtual_real_);
-  recorder_.SetKeyFrameRotation(kf_second->Id(), R_virtual_real);
   // The first frame's own record is rewritten so the trajectory starts there.
   if (initial_record_index_ < recorder_.Size()) {
-    recorder_.MarkTracked(initial_record_index_, map->Id(), kf_first, kf_first->T_c_w());
+    recorder_.MarkTracked(initial_record_index_, map->Id(), *kf_first, kf_first->T_c_w());
   }
   RegisterPendingFrames(*map, kf_first, kf_second);
   initial_frame_.reset();
@@ -186,7 +181,7 @@ void MonocularInitializer::RegisterPendingFrames(const Map& map, const std::shar
     if (FrameTracker::OptimizePose(frame, options_.tracking.min_pose_inliers, RotationPrior{}) <
         options_.tracking.local_map_min_inliers)
       continue;
-    recorder_.MarkTracked(record_index, map.Id(), first, frame.T_c_w());
+    recorder_.MarkTracked(record_index, map.Id(), *first, frame.T_c_w());
   }
   pending_frames_.clear();
 }

@@ -62,10 +62,11 @@ StageStatistics Tracking::RelocalizationStatistics() const {
 
 Frame Tracking::MakeFrame(const PreprocessedFrame& input, FrameFeatures features) {
   const FrameId id(next_frame_id_++);
-  if (input.undistorted) {
-    return Frame(id, input.timestamp, std::move(features), camera_->Intrinsics(), input.grey.cols, input.grey.rows);
-  }
-  return Frame(id, input.timestamp, std::move(features), *camera_);
+  Frame frame = input.undistorted ? Frame(id, input.timestamp, std::move(features), camera_->Intrinsics(),
+                                          input.grey.cols, input.grey.rows)
+                                  : Frame(id, input.timestamp, std::move(features), *camera_);
+  frame.SetR_virtual_real(input.R_virtual_real);
+  return frame;
 }
 
 TrackedFrame Tracking::Track(ExtractedFrame extracted) {
@@ -96,7 +97,7 @@ TrackedFrame Tracking::Track(ExtractedFrame extracted) {
   if (last_frame_) FollowMapCorrection(*last_frame_, last_frame_reference_, last_frame_offset_);
 
   const Step step = state_ == TrackingState::kNotInitialized || state_ == TrackingState::kLost
-                        ? Initialize(frame, record, input.R_virtual_real)
+                        ? Initialize(frame, record)
                         : TrackAgainstMap(frame, CurrentRotationPrior());
   if (step.relocalized) {
     // The last frame is the coasting guess, not a measurement: the velocity
@@ -107,13 +108,13 @@ TrackedFrame Tracking::Track(ExtractedFrame extracted) {
   // A keyframe waits for a frame tracked from the relocalized one (ORB-SLAM
   // waits longer; the next frame's own checks suffice here).
   if (step.tracked && !step.initialized_now && !step.relocalized && reference_keyframe_) {
-    InsertKeyFrameIfNeeded(frame, input.R_virtual_real);
+    InsertKeyFrameIfNeeded(frame);
   }
   RecordFrame(frame, record, step.tracked, &result);
   result.relocalized = step.relocalized;
   result.times.Add("track", timer.ElapsedMs());
   if (extracted.preprocess_ms) result.times.Add("preprocess", *extracted.preprocess_ms);
-  KeepAsLastFrame(std::move(frame), record, input.index, step.tracked, input.R_virtual_real);
+  KeepAsLastFrame(std::move(frame), record, input.index, step.tracked);
   motion_model_.SetMeasuredRotation(std::nullopt);
   stats_.Add(result.times);
   return result;
@@ -126,9 +127,9 @@ RotationPrior Tracking::CurrentRotationPrior() const {
                                        options_.pose_sigma_rotation_prior_rad);
 }
 
-Tracking::Step Tracking::Initialize(Frame& frame, size_t record, const Mat3& R_virtual_real) {
+Tracking::Step Tracking::Initialize(Frame& frame, size_t record) {
   state_ = TrackingState::kNotInitialized;
-  const std::optional<InitialMap> initial = initializer_.Initialize(frame, record, R_virtual_real);
+  const std::optional<InitialMap> initial = initializer_.Initialize(frame, record);
   if (!initial) return {};
   keyframe_inserter_.InsertInitialKeyFrames(initial->map, initial->first, initial->second);
   reference_keyframe_ = initial->second;
@@ -182,24 +183,22 @@ Tracking::Step Tracking::TrackAgainstMap(Frame& frame, const RotationPrior& prio
   return step;
 }
 
-void Tracking::InsertKeyFrameIfNeeded(Frame& frame, const Mat3& R_virtual_real) {
+void Tracking::InsertKeyFrameIfNeeded(Frame& frame) {
   // In deterministic mode a loop may be closed inside the insertion.
   const std::shared_ptr<KeyFrame> reference = reference_keyframe_;
   const KeyFrameOffset offset = KeyFrameOffset::Measure(frame.T_c_w(), *reference);
   const std::shared_ptr<Map> map = atlas_->ActiveMap();
   if (keyframe_inserter_.NeedNewKeyFrame(frame, *map, *reference, frame_tracker_.LastInliers())) {
-    const std::shared_ptr<KeyFrame> keyframe = keyframe_inserter_.CreateNewKeyFrame(frame, map);
-    recorder_.SetKeyFrameRotation(keyframe->Id(), R_virtual_real);
-    reference_keyframe_ = keyframe;
+    reference_keyframe_ = keyframe_inserter_.CreateNewKeyFrame(frame, map);
   }
   FollowMapCorrection(frame, reference, offset);
 }
 
 void Tracking::RecordFrame(Frame& frame, size_t record, bool tracked, TrackedFrame* result) {
   if (tracked && reference_keyframe_) {
-    recorder_.MarkTracked(record, atlas_->ActiveMap()->Id(), reference_keyframe_, frame.T_c_w());
+    recorder_.MarkTracked(record, atlas_->ActiveMap()->Id(), *reference_keyframe_, frame.T_c_w());
     SE3 T_real_virtual = SE3::Identity();
-    T_real_virtual.linear() = recorder_.At(record).R_virtual_real.transpose();
+    T_real_virtual.linear() = frame.R_virtual_real().transpose();
     result->T_c_w = T_real_virtual * frame.T_c_w();
     if (first_tracked_index_ < 0) first_tracked_index_ = result->index;
     result->num_map_matches = frame.NumTrackedPoints();
@@ -215,7 +214,7 @@ void Tracking::RecordFrame(Frame& frame, size_t record, bool tracked, TrackedFra
   result->map_points = map->NumMapPoints();
 }
 
-void Tracking::KeepAsLastFrame(Frame frame, size_t record, int index, bool tracked, const Mat3& R_virtual_real) {
+void Tracking::KeepAsLastFrame(Frame frame, size_t record, int index, bool tracked) {
   if (state_ == TrackingState::kNotInitialized || state_ == TrackingState::kLost || !frame.HasPose()) {
     last_frame_index_ = -1;
     return;
@@ -223,15 +222,14 @@ void Tracking::KeepAsLastFrame(Frame frame, size_t record, int index, bool track
   const FrameRecord& recorded = recorder_.At(record);
   last_frame_ = std::move(frame);
   last_frame_index_ = tracked ? index : -1;
-  last_frame_reference_ = recorded.tracked ? recorded.reference : nullptr;
+  last_frame_reference_ = recorded.tracked ? reference_keyframe_ : nullptr;
   last_frame_offset_ = recorded.offset;
-  last_R_virtual_real_ = R_virtual_real;
 }
 
 std::optional<Mat3> Tracking::MeasuredRotationFromLastFrame(const PreprocessedFrame& input) const {
   if (!use_stabilizer_rotation_prior_ || !input.diagnostics.rotation_valid) return std::nullopt;
   if (!last_frame_ || last_frame_index_ < 0 || last_frame_index_ != input.index - 1) return std::nullopt;
-  return VirtualInterFrameRotation(input.R_virtual_real, input.diagnostics.R_cur_prev, last_R_virtual_real_);
+  return VirtualInterFrameRotation(input.R_virtual_real, input.diagnostics.R_cur_prev, last_frame_->R_virtual_real());
 }
 
 void Tracking::FollowMapCorrection(Frame& frame, const std::shared_ptr<KeyFrame>& reference,

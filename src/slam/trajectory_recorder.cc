@@ -16,13 +16,12 @@ size_t TrajectoryRecorder::Add(double timestamp, const Mat3& R_virtual_real) {
   return records_.size() - 1;
 }
 
-void TrajectoryRecorder::MarkTracked(size_t index, MapId map, const std::shared_ptr<KeyFrame>& reference,
-                                     const SE3& T_c_w) {
+void TrajectoryRecorder::MarkTracked(size_t index, MapId map, const KeyFrame& reference, const SE3& T_c_w) {
   FrameRecord& record = records_.at(index);
   record.tracked = true;
   record.map = map;
-  record.reference = reference;
-  record.offset = KeyFrameOffset::Measure(T_c_w, *reference);
+  record.reference = reference.Id();
+  record.offset = KeyFrameOffset::Measure(T_c_w, reference);
 }
 
 void TrajectoryRecorder::ForgetMap(MapId map) {
@@ -31,15 +30,13 @@ void TrajectoryRecorder::ForgetMap(MapId map) {
   }
 }
 
-void TrajectoryRecorder::SetKeyFrameRotation(KeyFrameId keyframe, const Mat3& R_virtual_real) {
-  keyframe_rotations_[keyframe] = R_virtual_real;
-}
-
 std::vector<StampedPose> TrajectoryRecorder::CameraTrajectory(const Map& map) const {
   std::vector<StampedPose> poses;
   for (const FrameRecord& record : records_) {
-    if (!record.tracked || record.map != map.Id() || !record.reference) continue;
-    const SE3 T_virtual_w = record.offset.Apply(*record.reference);
+    if (!record.tracked || record.map != map.Id()) continue;
+    const std::optional<KeyFramePoseAndScale> reference = map.ResolveKeyFrame(record.reference);
+    if (!reference) continue;  // Only a map cleared since (its records are untracked by then).
+    const SE3 T_virtual_w = record.offset.Apply(*reference);
     poses.push_back({record.timestamp, RealFromVirtual(T_virtual_w, record.R_virtual_real).inverse()});
   }
   return poses;
@@ -48,9 +45,8 @@ std::vector<StampedPose> TrajectoryRecorder::CameraTrajectory(const Map& map) co
 std::vector<StampedPose> TrajectoryRecorder::KeyFrameTrajectory(const Map& map) const {
   std::vector<StampedPose> poses;
   for (const std::shared_ptr<KeyFrame>& keyframe : map.GetAllKeyFrames()) {
-    const auto it = keyframe_rotations_.find(keyframe->Id());
-    const Mat3 R_virtual_real = it == keyframe_rotations_.end() ? Mat3::Identity() : it->second;
-    poses.push_back({keyframe->Timestamp(), RealFromVirtual(keyframe->T_c_w(), R_virtual_real).inverse()});
+    poses.push_back(
+        {keyframe->Timestamp(), RealFromVirtual(keyframe->T_c_w(), keyframe->R_virtual_real()).inverse()});
   }
   return poses;
 }

@@ -42,18 +42,15 @@ TEST(MapFromTracking, RebuiltFromItsSnapshotTheMapEqualsTheTrackedOne) {
   EXPECT_TRUE(MapsEqual(*map, *rebuilt, erased));
   EXPECT_TRUE(MapDataEqual(MapBuilder::Snapshot(*rebuilt), data));
 
-  // What Tracking's trajectory will do through the map: each tracked frame's
-  // reference keyframe (held by its record today, erased ones too) resolved
-  // by id gives exactly the pose the record's KeyFrame gives.
+  // Tracking's records name their reference keyframe by id: every tracked
+  // frame's resolves through the map, erased (culled) ones included.
   size_t frames_on_erased = 0;
-  for (const FrameRecord& record : system.GetTracking().Records()) {
+  const TrajectoryRecorder& trajectory = system.GetTracking().Trajectory();
+  for (size_t i = 0; i < trajectory.Size(); ++i) {
+    const FrameRecord& record = trajectory.At(i);
     if (!record.tracked || record.map != map->Id()) continue;
-    const std::optional<KeyFramePoseAndScale> resolved = map->ResolveKeyFrame(record.reference->Id());
-    ASSERT_TRUE(resolved) << "keyframe " << record.reference->Id();
-    EXPECT_EQ(resolved->T_c_w.matrix(), record.reference->T_c_w().matrix());
-    EXPECT_EQ(resolved->map_scale, record.reference->MapScale());
-    EXPECT_EQ(record.offset.Apply(*resolved).matrix(), record.offset.Apply(*record.reference).matrix());
-    if (record.reference->IsBad()) ++frames_on_erased;
+    EXPECT_TRUE(map->ResolveKeyFrame(record.reference)) << "keyframe " << record.reference;
+    if (map->HasErasedKeyFrame(record.reference)) ++frames_on_erased;
   }
   std::cout << "[ map      ] " << frames_on_erased << " frames follow an erased reference keyframe\n";
 }

@@ -43,17 +43,17 @@ class MonocularInitializer {
   /// are marked tracked in `recorder`. Both must outlive this.
   MonocularInitializer(const Options& options, std::shared_ptr<Atlas> atlas, TrajectoryRecorder& recorder);
 
-  /// One more frame (its record's index in the recorder, its stabilizer
-  /// rotation). Returns the new map when it was made: the frame then holds
-  /// the second keyframe's pose and matches.
-  std::optional<InitialMap> Initialize(Frame& frame, size_t record_index, const Mat3& R_virtual_real);
+  /// One more frame (and its record's index in the recorder). Returns the new
+  /// map when it was made: the frame then holds the second keyframe's pose
+  /// and matches.
+  std::optional<InitialMap> Initialize(Frame& frame, size_t record_index);
   /// Forgets the initial frame (after tracking was lost).
   void Reset() { initial_frame_.reset(); }
 
  private:
-  void RestartFrom(const Frame& candidate, size_t record_index, const Mat3& R_virtual_real);
+  void RestartFrom(const Frame& candidate, size_t record_index);
   std::optional<InitialMap> CreateInitialMap(Frame& frame, const TwoViewReconstruction::Result& result,
-                                             const std::vector<int>& matches, const Mat3& R_virtual_real);
+                                             const std::vector<int>& matches);
   /// Registers the frames seen between the two initial keyframes against the
   /// new map (motion-only BA from a time-interpolated pose).
   void RegisterPendingFrames(const Map& map, const std::shared_ptr<KeyFrame>& first,
@@ -68,7 +68,6 @@ class MonocularInitializer {
   std::vector<Vec2> previous_positions_;  ///< Where each initial keypoint was last matched.
   int attempt_frames_ = 0;
   int match_failures_ = 0;  ///< Consecutive frames with too few matches.
-  Mat3 initial_R_virtual_real_ = Mat3::Identity();
   size_t initial_record_index_ = 0;
   struct PendingFrame {
     Frame frame;

@@ -100,14 +100,14 @@ class Tracking {
   /// The motion-only BA's prior for the current frame: the stabilizer's
   /// measured rotation from the last frame, when there is one.
   RotationPrior CurrentRotationPrior() const;
-  Step Initialize(Frame& frame, size_t record, const Mat3& R_virtual_real);
+  Step Initialize(Frame& frame, size_t record);
   Step TrackAgainstMap(Frame& frame, const RotationPrior& prior);
   /// Makes a keyframe if the policy asks for one, then follows a loop
   /// correction that landed meanwhile (deterministic mode maps inline).
-  void InsertKeyFrameIfNeeded(Frame& frame, const Mat3& R_virtual_real);
+  void InsertKeyFrameIfNeeded(Frame& frame);
   /// The record's pose, or the coasting pose while recently lost.
   void RecordFrame(Frame& frame, size_t record, bool tracked, TrackedFrame* result);
-  void KeepAsLastFrame(Frame frame, size_t record, int index, bool tracked, const Mat3& R_virtual_real);
+  void KeepAsLastFrame(Frame frame, size_t record, int index, bool tracked);
   /// The virtual camera's rotation from the last frame to `input`, measured by
   /// the stabilizer, when the setting is on, the fit succeeded and the last
   /// frame is the previous one and was tracked.
@@ -141,7 +141,6 @@ class Tracking {
   uint64_t next_frame_id_ = 0;
   std::optional<Frame> last_frame_;
   int last_frame_index_ = -1;     ///< Input index of last_frame_ when it was tracked; else -1.
-  Mat3 last_R_virtual_real_ = Mat3::Identity();  ///< Stabilizer correction of last_frame_.
   std::shared_ptr<KeyFrame> reference_keyframe_;
   /// last_frame_'s reference keyframe and pose relative to it (null when it was not tracked).
   std::shared_ptr<KeyFrame> last_frame_reference_;

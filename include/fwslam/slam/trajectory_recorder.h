@@ -5,9 +5,11 @@
 // the frame with its keyframe, as ORB-SLAM3 does, and the stabilizer's
 // R_virtual_real, so that the written pose is the REAL camera's:
 //   T_real_w = T_real_virtual T_virtual_w,  T_real_virtual = [R_virtual_real^T | 0]
-// (video_stabilizer.h). Owned and written by Tracking (the caller's thread).
+// (video_stabilizer.h). A record names its keyframe by id and the pose is
+// resolved through the Map (Map::ResolveKeyFrame), which follows a culled
+// keyframe through its erasure record: records hold no keyframe, so culled
+// keyframes are freed. Owned and written by Tracking (the caller's thread).
 
-#include <map>
 #include <memory>
 #include <vector>
 
@@ -24,8 +26,8 @@ struct FrameRecord {
   double timestamp = 0.0;
   bool tracked = false;
   MapId map;
-  std::shared_ptr<KeyFrame> reference;  ///< Keeps an erased keyframe's pose chain alive.
-  KeyFrameOffset offset;                ///< Virtual camera from reference keyframe.
+  KeyFrameId reference;   ///< A keyframe of `map`, live or erased since.
+  KeyFrameOffset offset;  ///< Virtual camera from reference keyframe.
   Mat3 R_virtual_real = Mat3::Identity();
 };
 
@@ -37,14 +39,11 @@ class TrajectoryRecorder {
   /// Appends an untracked record; returns its index (the frame's, in push order).
   size_t Add(double timestamp, const Mat3& R_virtual_real);
   /// The record at `index` is tracked in `map` at `T_c_w` (virtual camera).
-  void MarkTracked(size_t index, MapId map, const std::shared_ptr<KeyFrame>& reference, const SE3& T_c_w);
+  void MarkTracked(size_t index, MapId map, const KeyFrame& reference, const SE3& T_c_w);
   /// Every record of `map` becomes untracked (a discarded map).
   void ForgetMap(MapId map);
   size_t Size() const { return records_.size(); }
   const FrameRecord& At(size_t index) const { return records_.at(index); }
-
-  /// The stabilizer's rotation of a keyframe's source frame.
-  void SetKeyFrameRotation(KeyFrameId keyframe, const Mat3& R_virtual_real);
 
   /// Every tracked frame of `map`, real camera, in push order.
   std::vector<StampedPose> CameraTrajectory(const Map& map) const;
@@ -53,7 +52,6 @@ class TrajectoryRecorder {
 
  private:
   std::vector<FrameRecord> records_;
-  std::map<KeyFrameId, Mat3> keyframe_rotations_;
 };
 
 }  // namespace fwslam
