@@ -77,20 +77,21 @@ foreach(lib bow)
   endif()
 endforeach()
 
-# Modules, in dependency order (a module links only modules listed before it).
+# Modules, in dependency order (a module links only modules listed before it):
+# io holds file formats only, so slam can use it; config (settings files into
+# every module's options) sits above slam; app (what the executables share:
+# run reporting) on top. A missing module fails the configure.
 set(FWSLAM_MODULES core geometry preprocess features map matching optimization
-    place_recognition slam io synth)
-set(FWSLAM_PRESENT_MODULES "")
+    place_recognition io slam config synth app)
+set(FWSLAM_MODULE_TARGETS "")
 foreach(module ${FWSLAM_MODULES})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
-    add_subdirectory(src/${module})
-    list(APPEND FWSLAM_PRESENT_MODULES fwslam_${module})
-  endif()
+  add_subdirectory(src/${module})
+  list(APPEND FWSLAM_MODULE_TARGETS fwslam_${module})
 endforeach()
 
 # The umbrella target `fwslam` that applications link.
 add_library(fwslam INTERFACE)
-target_link_libraries(fwslam INTERFACE ${FWSLAM_PRESENT_MODULES})
+target_link_libraries(fwslam INTERFACE ${FWSLAM_MODULE_TARGETS})
 
 add_subdirectory(Examples)
 

@@ -12,7 +12,10 @@
 # the same in both styles.
 #
 # All problems (missing required key, wrong type, value out of range) are
-# reported together in one error naming the file and each key. Keys that
+# reported together in one error naming the file and each key. The sections
+# of the SLAM threads (System, Tracking, LocalMapping, LoopClosing, ORBmatcher)
+# name every field of their options struct: the key is the field's name in
+# camelCase (Tracking.motionModelRadiusPx is motion_model_radius_px). Keys that
 # nothing reads are reported as warnings ("unknown key 'X' is ignored"),
 # except these ORB-SLAM3 keys, which are ignored quietly because a monocular
 # system without viewer does not use them:
@@ -192,6 +195,243 @@ LoopClosing.poseGraphIterations: 20
 # mapping goes on (0/1; default 1), and its LM iterations (default 10).
 LoopClosing.globalBA: 1
 LoopClosing.globalBAIterations: 10
+# Keyframes waiting for loop closing (threaded mode): integer, > 0. Default 8.
+# (LoopClosing refreshes covisibility connections with
+# LocalMapping.covisibilityMinWeight; its thread's nice is System.backgroundThreadNice.)
+LoopClosing.queueCapacity: 8
+
+#------------------------------------------------------------------------------
+# Tracking (ORB-SLAM3's tracking thread; include/fwslam/slam/slam_options.h)
+#------------------------------------------------------------------------------
+# Keypoints a frame needs to start or complete the monocular initialization:
+# integer, count, > 0. Default 100.
+Tracking.initMinFeatures: 100
+# Initialization matches needed to try a two-view reconstruction (ORB-SLAM:
+# 100): integer, count, > 0. Default 60.
+Tracking.initMinMatches: 60
+# Consecutive frames below initMinMatches before the initial frame is replaced:
+# integer, frames, >= 0. Default 3.
+Tracking.initMaxMatchFailures: 3
+# Search window of the initialization matcher: number, px, > 0. Default 100.0.
+Tracking.initWindowPx: 100.0
+# Frames an initial frame is kept before it is replaced: integer, frames, > 0.
+# Default 30.
+Tracking.initMaxFrames: 30
+# Points the initial map must keep after its full BA: integer, count, > 0.
+# Default 50.
+Tracking.initMinMapPoints: 50
+# LM iterations of the initial full BA: integer, count, > 0. Default 20.
+Tracking.initBaIterations: 20
+# Retry an ambiguous (planar) homography with the fundamental model: boolean
+# (0/1). Default 1.
+Tracking.initFundamentalFallback: 1
+# Motion-model projection search radius (ORB-SLAM mono: 15): number, level-0 px,
+# > 0. Default 15.0.
+Tracking.motionModelRadiusPx: 15.0
+# Below this the motion-model search is retried with twice the radius: integer,
+# count, >= 0. Default 20.
+Tracking.motionModelMinMatches: 20
+# Motion-only BA inliers for a frame-to-frame track: integer, count, > 0.
+# Default 10.
+Tracking.minPoseInliers: 10
+# Reference-keyframe projection search radius factor: number, x level scale, >
+# 0. Default 6.0.
+Tracking.referenceRadiusFactor: 6.0
+# The same in RECENTLY_LOST (the coasting pose drifts): number, x level scale, >
+# 0. Default 12.0.
+Tracking.recoveryReferenceRadiusFactor: 12.0
+# Local-map projection search radius factor: number, x level scale, > 0. Default
+# 1.0.
+Tracking.localMapRadiusFactor: 1.0
+# The same after RECENTLY_LOST and for the frames registered after
+# initialization: number, x level scale, > 0. Default 3.0.
+Tracking.recoveredRadiusFactor: 3.0
+# Inliers after local-map tracking to call a frame tracked: integer, count, > 0.
+# Default 30.
+Tracking.localMapMinInliers: 30
+# Local-map size cap (ORB-SLAM: 80): integer, keyframes, > 0. Default 80.
+Tracking.maxLocalKeyframes: 80
+# Best covisibles added to the local map per local keyframe: integer, keyframes,
+# >= 0. Default 10.
+Tracking.localNeighboursPerKeyframe: 10
+# Time in RECENTLY_LOST before a new map is started: number, s, >= 0. Default
+# 1.0.
+Tracking.recentlyLostSeconds: 1.0
+# A lost map this small is reset instead of kept: integer, keyframes, >= 0.
+# Default 5.
+Tracking.resetMaxKeyframes: 5
+# Insert a keyframe at least this often when tracking weakens: number, s, > 0.
+# Default 1.0.
+Tracking.maxKeyframeIntervalS: 1.0
+# Insert a keyframe when the tracked inliers fall below this fraction of the
+# reference keyframe's points: number, fraction, (0, 1]. Default 0.9.
+Tracking.refRatio: 0.9
+# refRatio while a live camera's frames fall behind (System.liveCamera): number,
+# fraction, (0, 1]. Default 0.7.
+Tracking.behindCameraRefRatio: 0.7
+# ... and at least this many inliers remain: integer, count, >= 0. Default 15.
+Tracking.keyframeMinInliers: 15
+# Standard deviation of the stabilizer's rotation prior: number, rad, > 0.
+# Default 0.01.
+Tracking.poseSigmaRotationPriorRad: 0.01
+# Reference-keyframe tracking by BoW: nearest/second-nearest ratio (ORB-SLAM:
+# 0.7): number, ratio, (0, 1]. Default 0.7.
+Tracking.bowReferenceNnRatio: 0.7
+# ... and matches needed before the pose is optimized (ORB-SLAM: 15): integer,
+# count, > 0. Default 15.
+Tracking.bowReferenceMinMatches: 15
+# Relocalization BoW ratio per candidate keyframe (ORB-SLAM: 0.75): number,
+# ratio, (0, 1]. Default 0.75.
+Tracking.relocNnRatio: 0.75
+# ... and BoW matches needed to try PnP (ORB-SLAM: 15): integer, count, >= 4.
+# Default 15.
+Tracking.relocMinBowMatches: 15
+# Relocalization candidates tried per frame, best BoW groups first: integer,
+# count, > 0. Default 10.
+Tracking.relocMaxCandidates: 10
+# EPnP RANSAC iterations of relocalization (ORB-SLAM: 300): integer, count, > 0.
+# Default 300.
+Tracking.relocPnpIterations: 300
+# ... and its confidence (ORB-SLAM: 0.99): number, probability, (0, 1). Default
+# 0.99.
+Tracking.relocPnpConfidence: 0.99
+# ... and its inlier bound (chi-square 95 % at pyramid level 2): number,
+# undistorted px, > 0. Default 3.5.
+Tracking.relocPnpReprojectionPx: 3.5
+# PnP inliers to keep a candidate (ORB-SLAM: 10): integer, count, >= 4. Default
+# 10.
+Tracking.relocPnpMinInliers: 10
+# Motion-only BA inliers below which a candidate is dropped at once (ORB-SLAM:
+# 10): integer, count, (0, Tracking.relocMinInliers]. Default 10.
+Tracking.relocMinOptimizedInliers: 10
+# Inliers after optimization to accept a relocalization (ORB-SLAM: 50): integer,
+# count, >= relocMinOptimizedInliers, relocRefineMinInliers. Default 50.
+Tracking.relocMinInliers: 50
+# Wide projection search of the candidate's local map, radius factor: number, x
+# level scale, > 0. Default 3.0.
+Tracking.relocSearchRadiusFactor: 3.0
+# Narrow search radius factor, run when the wide one ends with more than
+# relocRefineMinInliers but too few: number, x level scale, > 0. Default 1.0.
+Tracking.relocRefineRadiusFactor: 1.0
+# ... its threshold: integer, count, <= Tracking.relocMinInliers. Default 30.
+Tracking.relocRefineMinInliers: 30
+
+#------------------------------------------------------------------------------
+# LocalMapping (include/fwslam/slam/slam_options.h; the thread's nice is
+# System.backgroundThreadNice)
+#------------------------------------------------------------------------------
+# Shared points for a covisibility edge (ORB-SLAM: 15); LoopClosing uses the
+# same: integer, points, > 0. Default 15.
+LocalMapping.covisibilityMinWeight: 15
+# Best covisibles triangulated against (ORB-SLAM mono: 20): integer, keyframes,
+# > 0. Default 20.
+LocalMapping.triangulationNeighbours: 20
+# Skip neighbours with baseline / median depth below this: number, ratio, >= 0.
+# Default 0.01.
+LocalMapping.minBaselineDepthRatio: 0.01
+# Triangulate only rays with cos(parallax) below this: number, cosine, (0, 1).
+# Default 0.9998.
+LocalMapping.maxParallaxCos: 0.9998
+# Chi-square bound (2 dof, 95 %) on |e|^2 / sigma^2 of a new point: number, chi-
+# square, > 0. Default 5.991.
+LocalMapping.reprojectionChi2: 5.991
+# Allowed mismatch of distance ratio and level ratio, times the scale factor:
+# number, factor, >= 1. Default 1.5.
+LocalMapping.scaleConsistencyFactor: 1.5
+# Recent points found in fewer of the frames that saw them are erased: number,
+# fraction, [0, 1]. Default 0.25.
+LocalMapping.cullingFoundRatio: 0.25
+# ... as are those with fewer observations cullingCheckAge keyframes after
+# creation: integer, count, >= 0. Default 3.
+LocalMapping.cullingMinObservations: 3
+# Keyframes after creation when the observation count is checked: integer,
+# keyframes, < LocalMapping.cullingWatchAge. Default 2.
+LocalMapping.cullingCheckAge: 2
+# Keyframes after creation when a point stops being a recent one: integer,
+# keyframes, > cullingCheckAge. Default 3.
+LocalMapping.cullingWatchAge: 3
+# First-order neighbours searched for duplicates: integer, keyframes, >= 0.
+# Default 20.
+LocalMapping.fuseNeighbours: 20
+# Their best covisibles added to the search: integer, keyframes, >= 0. Default
+# 5.
+LocalMapping.fuseSecondNeighbours: 5
+# Fuse projection radius factor: number, x level scale, > 0. Default 3.0.
+LocalMapping.fuseRadiusFactor: 3.0
+# Free keyframes of local BA: the new keyframe and its best covisibles up to
+# this many: integer, keyframes, > 0. Default 30.
+LocalMapping.localBaMaxKeyframes: 30
+# LM iterations of local BA: integer, count, > 0. Default 5.
+LocalMapping.localBaIterations: 5
+# Local BA stops once an iteration lowers the cost by less than this fraction
+# (Ceres' function_tolerance): number, fraction, >= 0. Default 1e-4.
+LocalMapping.localBaFunctionTolerance: 1e-4
+# LM iterations after removing outliers: integer, count, >= 0. Default 10.
+LocalMapping.localBaRefineIterations: 10
+# ... run only when more than this fraction of the observations are outliers:
+# number, fraction, [0, 1). Default 0.01.
+LocalMapping.localBaRefineMinOutlierFraction: 0.01
+# A keyframe is culled when this fraction of its points ...: number, fraction,
+# (0, 1]. Default 0.9.
+LocalMapping.redundantRatio: 0.9
+# ... is seen by this many other keyframes at a similar scale: integer,
+# keyframes, > 0. Default 3.
+LocalMapping.redundantObservers: 3
+# Keyframes waiting for mapping (threaded mode): integer, keyframes, > 0.
+# Default 8.
+LocalMapping.queueCapacity: 8
+# Threads of local BA; 1 whatever is set when System.deterministic: integer,
+# threads, > 0. Default 1.
+LocalMapping.ceresThreads: 1
+
+#------------------------------------------------------------------------------
+# ORBmatcher (descriptor matching guided by geometry; include/fwslam/matching/orb_matcher.h)
+#------------------------------------------------------------------------------
+# Hamming distance accepted by projection searches with a pose prior (ORB-SLAM's
+# TH_HIGH): integer, bits of 256, [lowThreshold, 256]. Default 100.
+ORBmatcher.highThreshold: 100
+# Stricter distance for fuse, triangulation and initialization (ORB-SLAM's
+# TH_LOW): integer, bits of 256, [0, highThreshold]. Default 50.
+ORBmatcher.lowThreshold: 50
+# Local-map search: best below this times the second best at the same level:
+# number, ratio, (0, 1]. Default 0.8.
+ORBmatcher.nnRatio: 0.8
+# Triangulation and initialization: best/second ratio: number, ratio, (0, 1].
+# Default 0.9.
+ORBmatcher.pairNnRatio: 0.9
+# Reject matches whose keypoint-angle change disagrees with the dominant one:
+# boolean (0/1). Default 1.
+ORBmatcher.checkOrientation: 1
+# A secondary orientation bin survives if it holds this fraction of the top bin:
+# number, fraction, [0, 1]. Default 0.1.
+ORBmatcher.rotationSecondaryRatio: 0.1
+# Largest angle between the viewing ray and the point's mean normal: number,
+# deg, (0, 180]. Default 60.0.
+ORBmatcher.maxViewingAngleDeg: 60.0
+# The point's distance range is widened by these factors: lower: number, factor,
+# (0, 1]. Default 0.8.
+ORBmatcher.minDistanceMargin: 0.8
+# ... and upper: number, factor, >= 1. Default 1.2.
+ORBmatcher.maxDistanceMargin: 1.2
+# Local-map search: views with cosine to the normal above this count as frontal:
+# number, cosine, (0, 1]. Default 0.998.
+ORBmatcher.frontalViewCos: 0.998
+# Base search radius of frontal views: number, level-0 px, > 0. Default 2.5.
+ORBmatcher.frontalRadiusPx: 2.5
+# Base search radius of oblique views: number, level-0 px, > 0. Default 4.0.
+ORBmatcher.obliqueRadiusPx: 4.0
+# Fuse: chi-square bound (2 dof, 95 %) in units of the keypoint's level
+# variance: number, chi-square, > 0. Default 5.991.
+ORBmatcher.fuseChi2: 5.991
+# Triangulation: chi-square bound (1 dof, 95 %) of the point-to-epipolar-line
+# distance: number, chi-square, > 0. Default 3.841.
+ORBmatcher.epipolarChi2: 3.841
+# Triangulation: keypoints closer than this to the epipole are skipped: number,
+# px x level scale, >= 0. Default 10.0.
+ORBmatcher.epipoleMinDistancePx: 10.0
+# Triangulation: free keypoints per bucket of the epipolar search, on average:
+# number, keypoints, > 0. Default 2.0.
+ORBmatcher.triangulationKeypointsPerCell: 2.0
 
 #------------------------------------------------------------------------------
 # Stabilizer.* and Enhancer.* (the preprocessing front-end)

@@ -30,10 +30,10 @@
 #include "fwslam/core/timer.h"
 #include "fwslam/io/image_sequence.h"
 #include "fwslam/io/ply_writer.h"
-#include "fwslam/io/run_stats.h"
+#include "fwslam/app/run_stats.h"
 #include "fwslam/io/sequence_prefetcher.h"
-#include "fwslam/io/settings.h"
-#include "fwslam/io/system_settings.h"
+#include "fwslam/config/settings.h"
+#include "fwslam/config/system_settings.h"
 #include "fwslam/slam/system.h"
 
 namespace {

@@ -1,5 +1,7 @@
 #include "fwslam/geometry/camera_model.h"
 
+#include <sstream>
+
 #include <opencv2/core/eigen.hpp>
 
 #include "fwslam/core/error.h"
@@ -30,6 +32,32 @@ void CameraModel::InitPinholeAndSize(const PinholeIntrinsics& intrinsics, int wi
   if (width_px <= 0 || height_px <= 0) throw Error("camera: image size must be positive");
   width = width_px;
   height = height_px;
+}
+
+std::string CameraModel::Describe() const {
+  std::ostringstream out;
+  const PinholeIntrinsics& k = Intrinsics();
+  out << Name() << " " << width << "x" << height << " fx=" << k.fx << " fy=" << k.fy << " cx=" << k.cx
+      << " cy=" << k.cy;
+  const std::string lens = DescribeLens();
+  if (!lens.empty()) out << " " << lens;
+  return out.str();
+}
+
+CameraBuilder PinholeRadTanCamera::Parse(CameraKeys& keys) {
+  Distortion d;
+  keys.ReadGroup({"k1", "k2", "p1", "p2"}, {&d.k1, &d.k2, &d.p1, &d.p2});
+  keys.ReadOptional("k3", &d.k3);
+  return [d](const PinholeIntrinsics& intrinsics, int width, int height) {
+    return std::make_unique<PinholeRadTanCamera>(intrinsics, d, width, height);
+  };
+}
+
+std::string PinholeRadTanCamera::DescribeLens() const {
+  std::ostringstream out;
+  const Distortion& d = distortion_;
+  out << "k1=" << d.k1 << " k2=" << d.k2 << " p1=" << d.p1 << " p2=" << d.p2 << " k3=" << d.k3;
+  return out.str();
 }
 
 PinholeRadTanCamera::PinholeRadTanCamera(const PinholeIntrinsics& intrinsics,

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "fwslam/core/error.h"
 
@@ -24,6 +25,21 @@ KannalaBrandt8Camera::KannalaBrandt8Camera(const PinholeIntrinsics& intrinsics,
                                            int height_px)
     : intrinsics_(intrinsics), distortion_(distortion) {
   InitPinholeAndSize(intrinsics, width_px, height_px);
+}
+
+CameraBuilder KannalaBrandt8Camera::Parse(CameraKeys& keys) {
+  Distortion d;
+  keys.ReadGroup({"k1", "k2", "k3", "k4"}, {&d.k1, &d.k2, &d.k3, &d.k4});
+  return [d](const PinholeIntrinsics& intrinsics, int width, int height) {
+    return std::make_unique<KannalaBrandt8Camera>(intrinsics, d, width, height);
+  };
+}
+
+std::string KannalaBrandt8Camera::DescribeLens() const {
+  std::ostringstream out;
+  const Distortion& d = distortion_;
+  out << "k1=" << d.k1 << " k2=" << d.k2 << " k3=" << d.k3 << " k4=" << d.k4;
+  return out.str();
 }
 
 cv::Mat KannalaBrandt8Camera::CvDistortion() const {

@@ -1,13 +1,9 @@
-# io sits above the algorithm modules: it parses settings into their config
-# structs and reads/writes sequences and trajectories.
-file(GLOB FWSLAM_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-set(FWSLAM_IO_LIBS fwslam_core fwslam_geometry opencv_core opencv_imgproc opencv_imgcodecs
-    opencv_videoio Threads::Threads)
-foreach(module preprocess features map slam)
-  if(TARGET fwslam_${module})
-    list(APPEND FWSLAM_IO_LIBS fwslam_${module})
-  endif()
-endforeach()
+# io: file formats only (image sequences and their prefetcher, TUM
+# trajectories, GPS CSV, PLY, JSON). Knows nothing of SLAM: it links core and
+# nothing else of ours (tests/module_direction checks it), so slam and the renderer
+# can use it.
 fwslam_add_module(io
-  SOURCES ${FWSLAM_IO_SOURCES}
-  PUBLIC_LIBS ${FWSLAM_IO_LIBS})
+  SOURCES gps_csv.cc image_sequence.cc json_writer.cc ply_writer.cc sequence_prefetcher.cc
+          trajectory_io.cc
+  PUBLIC_LIBS fwslam_core opencv_core Threads::Threads
+  PRIVATE_LIBS opencv_imgproc opencv_imgcodecs opencv_videoio)

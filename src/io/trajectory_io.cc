@@ -64,7 +64,7 @@ std::vector<StampedPose> ReadTumTrajectory(const std::string& path) {
 void WriteTumTrajectory(const std::string& path, const std::vector<StampedPose>& poses,
                         const std::string& comment) {
   std::FILE* file = std::fopen(path.c_str(), "w");
-  if (file == nullptr) ThrowInputError(path, "cannot write trajectory file");
+  if (file == nullptr) ThrowInputError(path, "cannot open for writing");
   if (!comment.empty()) std::fprintf(file, "# %s\n", comment.c_str());
   for (const StampedPose& pose : poses) {
     const Quat q(pose.T_w_c.linear());
@@ -73,7 +73,7 @@ void WriteTumTrajectory(const std::string& path, const std::vector<StampedPose>&
                  t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
   }
   const bool failed = std::ferror(file) != 0;
-  if (std::fclose(file) != 0 || failed) ThrowInputError(path, "error while writing trajectory file");
+  if (std::fclose(file) != 0 || failed) ThrowInputError(path, "write failed");
 }
 
 }  // namespace fwslam

@@ -52,25 +52,30 @@ bool IsTaken(const Frame& frame, size_t i) {
 
 }  // namespace
 
-void ORBmatcherOptions::Check() const {
-  auto fail = [](const std::string& what) { throw Error("ORBmatcherOptions: " + what); };
-  if (low_threshold < 0 || high_threshold < low_threshold || high_threshold > 256) {
-    fail("need 0 <= low_threshold <= high_threshold <= 256");
-  }
-  if (!(nn_ratio > 0 && nn_ratio <= 1)) fail("nn_ratio must be in (0, 1]");
-  if (!(pair_nn_ratio > 0 && pair_nn_ratio <= 1)) fail("pair_nn_ratio must be in (0, 1]");
-  if (!(rotation_secondary_ratio >= 0 && rotation_secondary_ratio <= 1)) {
-    fail("rotation_secondary_ratio must be in [0, 1]");
-  }
-  if (!(max_viewing_angle_deg > 0 && max_viewing_angle_deg <= 180)) fail("max_viewing_angle_deg must be in (0, 180]");
-  if (!(min_distance_margin > 0 && min_distance_margin <= 1)) fail("min_distance_margin must be in (0, 1]");
-  if (!(max_distance_margin >= 1)) fail("max_distance_margin must be >= 1");
-  if (!(frontal_view_cos > 0 && frontal_view_cos <= 1)) fail("frontal_view_cos must be in (0, 1]");
-  if (!(frontal_radius_px > 0 && oblique_radius_px > 0)) fail("search radii must be positive");
-  if (!(fuse_chi2 > 0 && epipolar_chi2 > 0)) fail("chi-square bounds must be positive");
-  if (!(epipole_min_distance_px >= 0)) fail("epipole_min_distance_px must be >= 0");
-  if (!(triangulation_keypoints_per_cell > 0)) fail("triangulation_keypoints_per_cell must be > 0");
+OptionProblems ORBmatcherOptions::Problems() const {
+  OptionChecker c;
+  c.RequireIn(low_threshold, 0, 256, "ORBmatcher.lowThreshold");  // Bits of a 256-bit descriptor.
+  c.RequireIn(high_threshold, 0, 256, "ORBmatcher.highThreshold");
+  c.Require(high_threshold >= low_threshold, "ORBmatcher.highThreshold",
+            "must be >= ORBmatcher.lowThreshold (" + std::to_string(low_threshold) + ")");
+  c.RequireRatio(nn_ratio, "ORBmatcher.nnRatio");
+  c.RequireRatio(pair_nn_ratio, "ORBmatcher.pairNnRatio");
+  c.RequireIn(rotation_secondary_ratio, 0, 1, "ORBmatcher.rotationSecondaryRatio");
+  c.Require(max_viewing_angle_deg > 0 && max_viewing_angle_deg <= 180, "ORBmatcher.maxViewingAngleDeg",
+            "must be in (0, 180]");
+  c.RequireRatio(min_distance_margin, "ORBmatcher.minDistanceMargin");
+  c.RequireAtLeast(max_distance_margin, 1, "ORBmatcher.maxDistanceMargin");
+  c.RequireRatio(frontal_view_cos, "ORBmatcher.frontalViewCos");
+  c.RequirePositive(frontal_radius_px, "ORBmatcher.frontalRadiusPx");
+  c.RequirePositive(oblique_radius_px, "ORBmatcher.obliqueRadiusPx");
+  c.RequirePositive(fuse_chi2, "ORBmatcher.fuseChi2");
+  c.RequirePositive(epipolar_chi2, "ORBmatcher.epipolarChi2");
+  c.RequireAtLeast(epipole_min_distance_px, 0, "ORBmatcher.epipoleMinDistancePx");
+  c.RequirePositive(triangulation_keypoints_per_cell, "ORBmatcher.triangulationKeypointsPerCell");
+  return c.Problems();
 }
+
+void ORBmatcherOptions::Check() const { ThrowIfProblems(Problems()); }
 
 ORBmatcher::ORBmatcher(const ORBmatcherOptions& options) : options_(options) { options_.Check(); }
 

@@ -3,104 +3,118 @@
 #include <string>
 
 #include "fwslam/core/error.h"
+#include "fwslam/core/option_problems.h"
 
 namespace fwslam {
 namespace {
 
-void Require(bool condition, const char* what) {
-  if (!condition) throw Error(std::string(what));
-}
-
 // Linux nice values go up to 19.
 constexpr int kMaxThreadNice = 19;
+// Counts in the LoopClosing section: bounds that only reject nonsense.
+constexpr int kMaxCount = 100000;
 
 }  // namespace
 
-void TrackingOptions::Check() const {
-  Require(init_min_features > 0, "TrackingOptions: init_min_features must be > 0");
-  Require(init_min_matches > 0, "TrackingOptions: init_min_matches must be > 0");
-  Require(init_window_px > 0, "TrackingOptions: init_window_px must be > 0");
-  Require(init_max_frames > 0, "TrackingOptions: init_max_frames must be > 0");
-  Require(init_min_map_points > 0, "TrackingOptions: init_min_map_points must be > 0");
-  Require(init_ba_iterations > 0, "TrackingOptions: init_ba_iterations must be > 0");
-  Require(motion_model_radius_px > 0, "TrackingOptions: motion_model_radius_px must be > 0");
-  Require(min_pose_inliers > 0, "TrackingOptions: min_pose_inliers must be > 0");
-  Require(reference_radius_factor > 0 && recovery_reference_radius_factor > 0 &&
-              local_map_radius_factor > 0 && recovered_radius_factor > 0,
-          "TrackingOptions: search radius factors must be > 0");
-  Require(local_map_min_inliers > 0, "TrackingOptions: local_map_min_inliers must be > 0");
-  Require(max_local_keyframes > 0, "TrackingOptions: max_local_keyframes must be > 0");
-  Require(recently_lost_seconds >= 0, "TrackingOptions: recently_lost_seconds must be >= 0");
-  Require(max_keyframe_interval_s > 0, "TrackingOptions: max_keyframe_interval_s must be > 0");
-  Require(ref_ratio > 0 && ref_ratio <= 1, "TrackingOptions: ref_ratio must be in (0, 1]");
-  Require(pose_sigma_rotation_prior_rad > 0, "TrackingOptions: pose_sigma_rotation_prior_rad must be > 0");
-  Require(bow_reference_nn_ratio > 0 && bow_reference_nn_ratio <= 1 && reloc_nn_ratio > 0 && reloc_nn_ratio <= 1,
-          "TrackingOptions: bow_reference_nn_ratio and reloc_nn_ratio must be in (0, 1]");
-  Require(bow_reference_min_matches > 0, "TrackingOptions: bow_reference_min_matches must be > 0");
-  Require(reloc_min_bow_matches >= 4, "TrackingOptions: reloc_min_bow_matches must be >= 4 (PnP)");
-  Require(reloc_max_candidates > 0, "TrackingOptions: reloc_max_candidates must be > 0");
-  Require(reloc_pnp_iterations > 0, "TrackingOptions: reloc_pnp_iterations must be > 0");
-  Require(reloc_pnp_confidence > 0 && reloc_pnp_confidence < 1,
-          "TrackingOptions: reloc_pnp_confidence must be in (0, 1)");
-  Require(reloc_pnp_reprojection_px > 0, "TrackingOptions: reloc_pnp_reprojection_px must be > 0");
-  Require(reloc_pnp_min_inliers >= 4, "TrackingOptions: reloc_pnp_min_inliers must be >= 4");
-  Require(reloc_min_optimized_inliers > 0 && reloc_min_optimized_inliers <= reloc_min_inliers,
-          "TrackingOptions: reloc_min_optimized_inliers must be in (0, reloc_min_inliers]");
-  Require(reloc_refine_min_inliers <= reloc_min_inliers,
-          "TrackingOptions: reloc_refine_min_inliers must be <= reloc_min_inliers");
-  Require(reloc_search_radius_factor > 0 && reloc_refine_radius_factor > 0,
-          "TrackingOptions: reloc search radius factors must be > 0");
+OptionProblems TrackingOptions::Problems() const {
+  OptionChecker c;
+  c.RequirePositive(init_min_features, "Tracking.initMinFeatures");
+  c.RequirePositive(init_min_matches, "Tracking.initMinMatches");
+  c.RequireAtLeast(init_max_match_failures, 0, "Tracking.initMaxMatchFailures");
+  c.RequirePositive(init_window_px, "Tracking.initWindowPx");
+  c.RequirePositive(init_max_frames, "Tracking.initMaxFrames");
+  c.RequirePositive(init_min_map_points, "Tracking.initMinMapPoints");
+  c.RequirePositive(init_ba_iterations, "Tracking.initBaIterations");
+  c.RequirePositive(motion_model_radius_px, "Tracking.motionModelRadiusPx");
+  c.RequireAtLeast(motion_model_min_matches, 0, "Tracking.motionModelMinMatches");
+  c.RequirePositive(min_pose_inliers, "Tracking.minPoseInliers");
+  c.RequirePositive(reference_radius_factor, "Tracking.referenceRadiusFactor");
+  c.RequirePositive(recovery_reference_radius_factor, "Tracking.recoveryReferenceRadiusFactor");
+  c.RequirePositive(local_map_radius_factor, "Tracking.localMapRadiusFactor");
+  c.RequirePositive(recovered_radius_factor, "Tracking.recoveredRadiusFactor");
+  c.RequirePositive(local_map_min_inliers, "Tracking.localMapMinInliers");
+  c.RequirePositive(static_cast<double>(max_local_keyframes), "Tracking.maxLocalKeyframes");
+  c.RequireAtLeast(recently_lost_seconds, 0, "Tracking.recentlyLostSeconds");
+  c.RequireAtLeast(reset_max_keyframes, 0, "Tracking.resetMaxKeyframes");
+  c.RequirePositive(max_keyframe_interval_s, "Tracking.maxKeyframeIntervalS");
+  c.RequireRatio(ref_ratio, "Tracking.refRatio");
+  c.RequireRatio(behind_camera_ref_ratio, "Tracking.behindCameraRefRatio");
+  c.RequireAtLeast(keyframe_min_inliers, 0, "Tracking.keyframeMinInliers");
+  c.RequirePositive(pose_sigma_rotation_prior_rad, "Tracking.poseSigmaRotationPriorRad");
+  c.RequireRatio(bow_reference_nn_ratio, "Tracking.bowReferenceNnRatio");
+  c.RequirePositive(bow_reference_min_matches, "Tracking.bowReferenceMinMatches");
+  c.RequireRatio(reloc_nn_ratio, "Tracking.relocNnRatio");
+  c.Require(reloc_min_bow_matches >= 4, "Tracking.relocMinBowMatches", "must be >= 4 (PnP)");
+  c.RequirePositive(reloc_max_candidates, "Tracking.relocMaxCandidates");
+  c.RequirePositive(reloc_pnp_iterations, "Tracking.relocPnpIterations");
+  c.Require(reloc_pnp_confidence > 0 && reloc_pnp_confidence < 1, "Tracking.relocPnpConfidence",
+            "must be in (0, 1)");
+  c.RequirePositive(reloc_pnp_reprojection_px, "Tracking.relocPnpReprojectionPx");
+  c.RequireAtLeast(reloc_pnp_min_inliers, 4, "Tracking.relocPnpMinInliers");
+  c.Require(reloc_min_optimized_inliers > 0 && reloc_min_optimized_inliers <= reloc_min_inliers,
+            "Tracking.relocMinOptimizedInliers", "must be in (0, Tracking.relocMinInliers]");
+  c.Require(reloc_refine_min_inliers <= reloc_min_inliers, "Tracking.relocRefineMinInliers",
+            "must be <= Tracking.relocMinInliers");
+  c.RequirePositive(reloc_search_radius_factor, "Tracking.relocSearchRadiusFactor");
+  c.RequirePositive(reloc_refine_radius_factor, "Tracking.relocRefineRadiusFactor");
+  return c.Problems();
 }
 
-void LocalMappingOptions::Check() const {
-  Require(covisibility_min_weight > 0, "LocalMappingOptions: covisibility_min_weight must be > 0");
-  Require(triangulation_neighbours > 0, "LocalMappingOptions: triangulation_neighbours must be > 0");
-  Require(max_parallax_cos > 0 && max_parallax_cos < 1,
-          "LocalMappingOptions: max_parallax_cos must be in (0, 1)");
-  Require(reprojection_chi2 > 0, "LocalMappingOptions: reprojection_chi2 must be > 0");
-  Require(scale_consistency_factor >= 1, "LocalMappingOptions: scale_consistency_factor must be >= 1");
-  Require(culling_found_ratio >= 0 && culling_found_ratio <= 1,
-          "LocalMappingOptions: culling_found_ratio must be in [0, 1]");
-  Require(culling_check_age < culling_watch_age,
-          "LocalMappingOptions: culling_check_age must be < culling_watch_age");
-  Require(fuse_radius_factor > 0, "LocalMappingOptions: fuse_radius_factor must be > 0");
-  Require(local_ba_max_keyframes > 0, "LocalMappingOptions: local_ba_max_keyframes must be > 0");
-  Require(local_ba_iterations > 0, "LocalMappingOptions: local_ba_iterations must be > 0");
-  Require(local_ba_function_tolerance >= 0, "LocalMappingOptions: local_ba_function_tolerance must be >= 0");
-  Require(local_ba_refine_iterations >= 0, "LocalMappingOptions: local_ba_refine_iterations must be >= 0");
-  Require(local_ba_refine_min_outlier_fraction >= 0 && local_ba_refine_min_outlier_fraction < 1,
-          "LocalMappingOptions: local_ba_refine_min_outlier_fraction must be in [0, 1)");
-  Require(redundant_ratio > 0 && redundant_ratio <= 1,
-          "LocalMappingOptions: redundant_ratio must be in (0, 1]");
-  Require(redundant_observers > 0, "LocalMappingOptions: redundant_observers must be > 0");
-  Require(queue_capacity > 0, "LocalMappingOptions: queue_capacity must be > 0");
-  Require(ceres_threads > 0, "LocalMappingOptions: ceres_threads must be > 0");
-  Require(thread_nice >= 0 && thread_nice <= kMaxThreadNice, "LocalMappingOptions: thread_nice must be in [0, 19]");
+OptionProblems LocalMappingOptions::Problems() const {
+  OptionChecker c;
+  c.RequirePositive(covisibility_min_weight, "LocalMapping.covisibilityMinWeight");
+  c.RequirePositive(static_cast<double>(triangulation_neighbours), "LocalMapping.triangulationNeighbours");
+  c.RequireAtLeast(min_baseline_depth_ratio, 0, "LocalMapping.minBaselineDepthRatio");
+  c.Require(max_parallax_cos > 0 && max_parallax_cos < 1, "LocalMapping.maxParallaxCos", "must be in (0, 1)");
+  c.RequirePositive(reprojection_chi2, "LocalMapping.reprojectionChi2");
+  c.RequireAtLeast(scale_consistency_factor, 1, "LocalMapping.scaleConsistencyFactor");
+  c.RequireIn(culling_found_ratio, 0, 1, "LocalMapping.cullingFoundRatio");
+  c.RequireAtLeast(culling_min_observations, 0, "LocalMapping.cullingMinObservations");
+  c.Require(culling_check_age < culling_watch_age, "LocalMapping.cullingCheckAge",
+            "must be < LocalMapping.cullingWatchAge");
+  c.RequirePositive(fuse_radius_factor, "LocalMapping.fuseRadiusFactor");
+  c.RequirePositive(static_cast<double>(local_ba_max_keyframes), "LocalMapping.localBaMaxKeyframes");
+  c.RequirePositive(local_ba_iterations, "LocalMapping.localBaIterations");
+  c.RequireAtLeast(local_ba_function_tolerance, 0, "LocalMapping.localBaFunctionTolerance");
+  c.RequireAtLeast(local_ba_refine_iterations, 0, "LocalMapping.localBaRefineIterations");
+  c.Require(local_ba_refine_min_outlier_fraction >= 0 && local_ba_refine_min_outlier_fraction < 1,
+            "LocalMapping.localBaRefineMinOutlierFraction", "must be in [0, 1)");
+  c.RequireRatio(redundant_ratio, "LocalMapping.redundantRatio");
+  c.RequirePositive(redundant_observers, "LocalMapping.redundantObservers");
+  c.RequirePositive(static_cast<double>(queue_capacity), "LocalMapping.queueCapacity");
+  c.RequirePositive(ceres_threads, "LocalMapping.ceresThreads");
+  c.RequireIn(thread_nice, 0, kMaxThreadNice, "System.backgroundThreadNice");
+  return c.Problems();
 }
 
-void LoopClosingOptions::Check() const {
-  Require(min_map_keyframes >= 3, "LoopClosing.min_map_keyframes must be >= 3");
-  Require(min_keyframes_since_loop >= 0, "LoopClosing.min_keyframes_since_loop must be >= 0");
-  Require(consistent_keyframes >= 1, "LoopClosing.consistent_keyframes must be >= 1");
-  Require(verify_covisibles >= 0, "LoopClosing.verifyCovisibles must be >= 0");
-  Require(bow_nn_ratio > 0 && bow_nn_ratio <= 1, "LoopClosing.bow_nn_ratio must be in (0, 1]");
-  Require(min_bow_matches >= 3, "LoopClosing.min_bow_matches must be >= 3");
-  Require(ransac_iterations > 0, "LoopClosing.ransac_iterations must be > 0");
-  Require(chi2_threshold > 0, "LoopClosing.chi2_threshold must be > 0");
-  Require(min_pnp_inliers >= 4 && min_pnp_inliers <= min_bow_matches,
-          "LoopClosing.min_pnp_inliers must be in [4, LoopClosing.min_bow_matches]");
-  Require(min_scale_pairs >= 1, "LoopClosing.min_scale_pairs must be >= 1");
-  Require(covisible_checks >= 0, "LoopClosing.covisible_checks must be >= 0");
-  Require(covisible_min_matches >= 1, "LoopClosing.covisible_min_matches must be >= 1");
-  Require(max_drift_ratio > 0, "LoopClosing.max_drift_ratio must be > 0");
-  Require(search_radius_factor > 0, "LoopClosing.search_radius_factor must be > 0");
-  Require(min_total_matches >= min_pnp_inliers,
-          "LoopClosing.min_total_matches must be >= LoopClosing.min_pnp_inliers");
-  Require(fuse_radius_factor > 0, "LoopClosing.fuse_radius_factor must be > 0");
-  Require(essential_min_weight > 0, "LoopClosing.essential_min_weight must be > 0");
-  Require(pose_graph_iterations > 0, "LoopClosing.pose_graph_iterations must be > 0");
-  Require(global_ba_iterations > 0, "LoopClosing.global_ba_iterations must be > 0");
-  Require(thread_nice >= 0 && thread_nice <= kMaxThreadNice, "LoopClosingOptions: thread_nice must be in [0, 19]");
+OptionProblems LoopClosingOptions::Problems() const {
+  OptionChecker c;
+  c.RequireIn(min_map_keyframes, 3, kMaxCount, "LoopClosing.minMapKeyFrames");
+  c.RequireIn(min_keyframes_since_loop, 0, kMaxCount, "LoopClosing.minKeyFramesSinceLoop");
+  c.RequireIn(consistent_keyframes, 1, 100, "LoopClosing.consistentKeyFrames");
+  c.RequireIn(verify_covisibles, 0, 1000, "LoopClosing.verifyCovisibles");
+  c.RequireRatio(bow_nn_ratio, "LoopClosing.bowNNRatio");
+  c.RequireIn(min_bow_matches, 3, kMaxCount, "LoopClosing.minBowMatches");
+  c.RequireIn(ransac_iterations, 1, kMaxCount, "LoopClosing.ransacIterations");
+  c.RequireIn(chi2_threshold, 1e-6, 1e6, "LoopClosing.chi2Threshold");
+  c.RequireIn(min_pnp_inliers, 4, kMaxCount, "LoopClosing.minPnPInliers");
+  c.Require(min_pnp_inliers <= min_bow_matches, "LoopClosing.minPnPInliers",
+            "must be <= LoopClosing.minBowMatches (" + std::to_string(min_bow_matches) + ")");
+  c.RequireIn(min_scale_pairs, 1, kMaxCount, "LoopClosing.minScalePairs");
+  c.RequireIn(search_radius_factor, 1e-3, 1e3, "LoopClosing.searchRadiusFactor");
+  c.RequireIn(min_total_matches, 3, kMaxCount, "LoopClosing.minTotalMatches");
+  c.Require(min_total_matches >= min_pnp_inliers, "LoopClosing.minTotalMatches",
+            "must be >= LoopClosing.minPnPInliers (" + std::to_string(min_pnp_inliers) + ")");
+  c.RequireIn(covisible_checks, 0, 1000, "LoopClosing.covisibleChecks");
+  c.RequireIn(covisible_min_matches, 1, kMaxCount, "LoopClosing.covisibleMinMatches");
+  c.RequireIn(max_drift_ratio, 1e-6, 1e6, "LoopClosing.maxDriftRatio");
+  c.RequireIn(fuse_radius_factor, 1e-3, 1e3, "LoopClosing.fuseRadiusFactor");
+  c.RequireIn(essential_min_weight, 1, kMaxCount, "LoopClosing.essentialMinWeight");
+  c.RequireIn(pose_graph_iterations, 1, 1000, "LoopClosing.poseGraphIterations");
+  c.RequireIn(global_ba_iterations, 1, 1000, "LoopClosing.globalBAIterations");
+  c.RequirePositive(static_cast<double>(queue_capacity), "LoopClosing.queueCapacity");
+  c.RequirePositive(covisibility_min_weight, "LocalMapping.covisibilityMinWeight");
+  c.RequireIn(thread_nice, 0, kMaxThreadNice, "System.backgroundThreadNice");
+  return c.Problems();
 }
 
 void SystemSettings::Check() const {
@@ -113,6 +127,7 @@ void SystemSettings::Check() const {
   tracking.Check();
   mapping.Check();
   loop_closing.Check();
+  matcher.Check();
 }
 
 }  // namespace fwslam

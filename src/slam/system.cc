@@ -1,9 +1,6 @@
 #include "fwslam/slam/system.h"
 
-#include <cstdio>
 #include <exception>
-#include <fstream>
-#include <iomanip>
 
 #include "fwslam/core/error.h"
 
@@ -19,19 +16,6 @@ SE3 RealFromVirtual(const SE3& T_virtual_w, const Mat3& R_virtual_real) {
 
 }  // namespace
 
-void WriteTrajectoryTUM(const std::string& path, const std::vector<StampedPoseTUM>& poses) {
-  std::ofstream out(path);
-  if (!out) throw Error(path + ": cannot open for writing");
-  out << std::setprecision(17);
-  for (const StampedPoseTUM& pose : poses) {
-    const Vec3 t = pose.T_w_c.translation();
-    const Quat q(pose.T_w_c.rotation());
-    out << pose.timestamp << ' ' << t.x() << ' ' << t.y() << ' ' << t.z() << ' ' << q.x() << ' ' << q.y()
-        << ' ' << q.z() << ' ' << q.w() << '\n';
-  }
-  if (!out) throw Error(path + ": write failed");
-}
-
 System::System(const std::string& vocabulary_path, const SystemSettings& settings) : settings_(settings) {
   settings_.Check();
   if (!vocabulary_path.empty()) {
@@ -40,14 +24,13 @@ System::System(const std::string& vocabulary_path, const SystemSettings& setting
   }
   const bool threaded = !settings_.system.deterministic;
   atlas_ = std::make_shared<Atlas>();
-  LoopClosingOptions loop = settings_.loop_closing;
-  loop.thread_nice = settings_.system.background_thread_nice;
-  loop_closing_ = std::make_unique<LoopClosing>(threaded, settings_.mapping.queue_capacity, loop,
-                                                database_, settings_.mapping.covisibility_min_weight);
-  LocalMappingOptions mapping = settings_.mapping;
-  if (settings_.system.deterministic) mapping.ceres_threads = 1;
-  mapping.thread_nice = settings_.system.background_thread_nice;
-  local_mapping_ = std::make_unique<LocalMapping>(mapping, threaded, *loop_closing_, database_);
+  // The options arrive complete: the values derived from other sections
+  // (thread nice, Ceres threads, LoopClosing's covisibility weight) are set by
+  // the settings loader (config/system_settings.h, ApplyDerivedOptions).
+  const LoopClosingOptions& loop = settings_.loop_closing;
+  loop_closing_ = std::make_unique<LoopClosing>(threaded, loop.queue_capacity, loop, database_,
+                                                loop.covisibility_min_weight);
+  local_mapping_ = std::make_unique<LocalMapping>(settings_.mapping, threaded, *loop_closing_, database_);
   loop_closing_->SetLocalMapping(local_mapping_.get());
   tracking_ = std::make_unique<Tracking>(settings_, atlas_, *local_mapping_, database_);
 }
@@ -89,8 +72,8 @@ void System::Shutdown() {
   if (flush_error) std::rethrow_exception(flush_error);
 }
 
-std::vector<StampedPoseTUM> System::GetTrajectory() const {
-  std::vector<StampedPoseTUM> poses;
+std::vector<StampedPose> System::GetTrajectory() const {
+  std::vector<StampedPose> poses;
   const MapId active = atlas_->ActiveMap()->Id();
   for (const FrameRecord& record : tracking_->Records()) {
     if (!record.tracked || record.map != active || !record.reference) continue;
@@ -100,8 +83,8 @@ std::vector<StampedPoseTUM> System::GetTrajectory() const {
   return poses;
 }
 
-std::vector<StampedPoseTUM> System::GetKeyFrameTrajectory() const {
-  std::vector<StampedPoseTUM> poses;
+std::vector<StampedPose> System::GetKeyFrameTrajectory() const {
+  std::vector<StampedPose> poses;
   const auto& corrections = tracking_->KeyFrameCorrections();
   for (const std::shared_ptr<KeyFrame>& keyframe : atlas_->ActiveMap()->GetAllKeyFrames()) {
     const auto it = corrections.find(keyframe->Id());
@@ -111,10 +94,10 @@ std::vector<StampedPoseTUM> System::GetKeyFrameTrajectory() const {
   return poses;
 }
 
-void System::SaveTrajectoryTUM(const std::string& path) const { WriteTrajectoryTUM(path, GetTrajectory()); }
+void System::SaveTrajectoryTUM(const std::string& path) const { WriteTumTrajectory(path, GetTrajectory()); }
 
 void System::SaveKeyFrameTrajectoryTUM(const std::string& path) const {
-  WriteTrajectoryTUM(path, GetKeyFrameTrajectory());
+  WriteTumTrajectory(path, GetKeyFrameTrajectory());
 }
 
 }  // namespace fwslam

@@ -1,13 +1,11 @@
 # app: mono_fw end to end (fixture seq_straight_flap8 from tests/sequences),
 # mono_fw on bad input, and the writers behind its outputs (io/json_writer,
-# io/ply_writer).
+# io/ply_writer; stats.json comes from app/run_stats).
 fwslam_add_gtest(test_app_writers SOURCES test_writers.cc LIBS fwslam_io TIMEOUT 60)
 
-if(TARGET mono_fw)
-  fwslam_add_gtest(test_app_mono_fw_inputs SOURCES test_mono_fw_inputs.cc LIBS fwslam_io TIMEOUT 120)
-  add_dependencies(test_app_mono_fw_inputs mono_fw)
+fwslam_add_gtest(test_app_mono_fw_inputs SOURCES test_mono_fw_inputs.cc LIBS fwslam_io TIMEOUT 120)
+add_dependencies(test_app_mono_fw_inputs mono_fw)
 
-  fwslam_add_gtest(test_app_mono_fw SOURCES test_mono_fw.cc LIBS fwslam_io LABELS e2e TIMEOUT 300)
-  add_dependencies(test_app_mono_fw mono_fw fw_geodetic)
-  set_tests_properties(test_app_mono_fw PROPERTIES FIXTURES_REQUIRED seq_straight_flap8)
-endif()
+fwslam_add_gtest(test_app_mono_fw SOURCES test_mono_fw.cc LIBS fwslam_io LABELS e2e TIMEOUT 300)
+add_dependencies(test_app_mono_fw mono_fw fw_geodetic)
+set_tests_properties(test_app_mono_fw PROPERTIES FIXTURES_REQUIRED seq_straight_flap8)

@@ -32,7 +32,7 @@ def write(path, text):
 
 
 def stats_json(frames, tracked, maps=1, inits=1, wall=10.0, times=None, skipped=0):
-    """A stats.json in the layout src/io/run_stats.cc writes; `times` (one
+    """A stats.json in the layout src/app/run_stats.cc writes; `times` (one
     times_ms per frame) defaults to FRAME_TIMES repeated."""
     times = times or [FRAME_TIMES[i % len(FRAME_TIMES)] for i in range(frames)]
     per_frame = [{"index": i, "timestamp": i / 30, "state": "OK" if i < tracked else "LOST",

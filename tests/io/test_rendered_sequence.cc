@@ -12,7 +12,7 @@
 
 #include "fwslam/core/error.h"
 #include "fwslam/io/image_sequence.h"
-#include "fwslam/io/settings.h"
+#include "fwslam/config/settings.h"
 
 namespace fwslam {
 namespace {

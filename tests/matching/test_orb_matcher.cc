@@ -437,7 +437,7 @@ TEST(ORBmatcherOptionsTest, CheckNamesTheProblem) {
     options.Check();
     FAIL();
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "ORBmatcherOptions: need 0 <= low_threshold <= high_threshold <= 256");
+    EXPECT_STREQ(e.what(), "ORBmatcher.highThreshold must be >= ORBmatcher.lowThreshold (120)");
   }
 }
 

@@ -169,7 +169,7 @@ TEST(BucketedTriangulationSearch, RejectsANonPositiveBucketSide) {
     ORBmatcher matcher(options);
     FAIL() << "expected Error";
   } catch (const Error& error) {
-    EXPECT_STREQ(error.what(), "ORBmatcherOptions: triangulation_keypoints_per_cell must be > 0");
+    EXPECT_STREQ(error.what(), "ORBmatcher.triangulationKeypointsPerCell must be > 0");
   }
 }
 

@@ -7,11 +7,6 @@ fwslam_add_gtest(test_preprocess_stabilizer
   LIBS fwslam_preprocess fwslam_preprocess_testing
   LABELS preprocess)
 
-fwslam_add_gtest(test_preprocess_settings
-  SOURCES test_preprocess_settings.cc
-  LIBS fwslam_io fwslam_preprocess
-  LABELS preprocess)
-
 fwslam_add_gtest(test_preprocess_enhance
   SOURCES test_enhance_colour.cc test_preprocessor.cc test_preprocessing_stage.cc test_frame_buffer_pool.cc
   LIBS fwslam_preprocess fwslam_preprocess_testing opencv_features2d opencv_ximgproc

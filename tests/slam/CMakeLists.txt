@@ -1,34 +1,34 @@
 # slam: System unit tests, and end-to-end runs on sequences rendered by fw_synth
 # (fixtures from tests/sequences/CMakeLists.txt).
-fwslam_add_gtest(test_slam_system SOURCES test_system.cc LIBS fwslam_slam fwslam_io TIMEOUT 120)
+fwslam_add_gtest(test_slam_system SOURCES test_system.cc LIBS fwslam_config fwslam_slam fwslam_io TIMEOUT 120)
 
-fwslam_add_gtest(test_slam_straight_clean SOURCES test_straight_clean.cc LIBS fwslam_slam fwslam_io
+fwslam_add_gtest(test_slam_straight_clean SOURCES test_straight_clean.cc LIBS fwslam_config fwslam_slam fwslam_io
                  LABELS e2e TIMEOUT 600)
 set_tests_properties(test_slam_straight_clean PROPERTIES FIXTURES_REQUIRED seq_straight_clean)
 
-fwslam_add_gtest(test_slam_jitter SOURCES test_jitter.cc LIBS fwslam_slam fwslam_io LABELS e2e TIMEOUT 900)
+fwslam_add_gtest(test_slam_jitter SOURCES test_jitter.cc LIBS fwslam_config fwslam_slam fwslam_io LABELS e2e TIMEOUT 900)
 set_tests_properties(test_slam_jitter PROPERTIES FIXTURES_REQUIRED seq_straight_flap8)
 
-fwslam_add_gtest(test_slam_deterministic SOURCES test_deterministic.cc LIBS fwslam_slam fwslam_io
+fwslam_add_gtest(test_slam_deterministic SOURCES test_deterministic.cc LIBS fwslam_config fwslam_slam fwslam_io
                  LABELS e2e TIMEOUT 600)
 set_tests_properties(test_slam_deterministic PROPERTIES FIXTURES_REQUIRED seq_straight_clean)
 
-fwslam_add_gtest(test_slam_relocalization SOURCES test_relocalization.cc LIBS fwslam_slam fwslam_io
+fwslam_add_gtest(test_slam_relocalization SOURCES test_relocalization.cc LIBS fwslam_config fwslam_slam fwslam_io
                  LABELS e2e TIMEOUT 600)
 set_tests_properties(test_slam_relocalization PROPERTIES FIXTURES_REQUIRED "seq_straight_flap8;seq_straight_clean")
 
-fwslam_add_gtest(test_slam_rotation_prior SOURCES test_rotation_prior.cc LIBS fwslam_slam fwslam_io
+fwslam_add_gtest(test_slam_rotation_prior SOURCES test_rotation_prior.cc LIBS fwslam_config fwslam_slam fwslam_io
                  LABELS e2e TIMEOUT 600)
 set_tests_properties(test_slam_rotation_prior PROPERTIES FIXTURES_REQUIRED seq_straight_flap8)
 
-fwslam_add_gtest(test_slam_initialization SOURCES test_initialization.cc LIBS fwslam_slam fwslam_io
+fwslam_add_gtest(test_slam_initialization SOURCES test_initialization.cc LIBS fwslam_config fwslam_slam fwslam_io
                  LABELS e2e TIMEOUT 600)
 set_tests_properties(test_slam_initialization PROPERTIES FIXTURES_REQUIRED seq_circle_jitter_720)
 
 # Loop closing: four runs of a few hundred frames each; one CTest entry per
 # test so that ctest -j2 runs them side by side and each stays near a minute.
 add_executable(test_slam_loop_closing test_loop_closing.cc)
-target_link_libraries(test_slam_loop_closing PRIVATE fwslam_slam fwslam_io fwslam_test_main)
+target_link_libraries(test_slam_loop_closing PRIVATE fwslam_config fwslam_slam fwslam_io fwslam_test_main)
 target_compile_definitions(test_slam_loop_closing PRIVATE FWSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            FWSLAM_TEST_DATA_DIR="${CMAKE_BINARY_DIR}/test_data")
 math(EXPR loop_timeout "600 * ${FWSLAM_TEST_TIMEOUT_SCALE}")

@@ -16,15 +16,15 @@
 
 #include "fwslam/core/error.h"
 #include "fwslam/io/image_sequence.h"
-#include "fwslam/io/settings.h"
-#include "fwslam/io/system_settings.h"
+#include "fwslam/config/settings.h"
+#include "fwslam/config/system_settings.h"
 #include "fwslam/slam/system.h"
 
 namespace fwslam::test {
 
 struct RunOutcome {
   int frames = 0;
-  std::vector<StampedPoseTUM> trajectory;
+  std::vector<StampedPose> trajectory;
   int first_tracked_index = -1;
   int initializations = 0;
   size_t maps = 0;
@@ -45,6 +45,7 @@ inline SystemSettings SequenceSettings(const std::string& dir, bool frontend, bo
   const Settings settings = LoadSettings(dir + "/camera.yaml");
   SystemSettings out = ToSystemSettings(settings);
   out.system.deterministic = deterministic;
+  ApplyDerivedOptions(&out);  // deterministic sets LocalMapping's Ceres threads.
   out.preprocess.stabilizer_enable = frontend;
   out.preprocess.enhancer_enable = frontend;
   return out;
@@ -133,13 +134,13 @@ const T* TruthAt(const std::map<double, T>& truth, double t) {
 /// frame: angle of (R_gt_0^T R_gt_i)^T (R_est_0^T R_est_i). Independent of the
 /// Sim(3) alignment, whose rotation a straight path leaves ill-determined. The
 /// REAL camera's flapping rotations must be in the estimate for this to be small.
-inline double RelativeRotationErrorDeg(const std::vector<StampedPoseTUM>& estimate,
+inline double RelativeRotationErrorDeg(const std::vector<StampedPose>& estimate,
                                        const std::map<double, Quat>& truth) {
   bool have_first = false;
   Mat3 R_est0, R_gt0;
   double sum = 0.0;
   int n = 0;
-  for (const StampedPoseTUM& pose : estimate) {
+  for (const StampedPose& pose : estimate) {
     const Quat* q_gt = TruthAt(truth, pose.timestamp);
     if (!q_gt) continue;
     const Mat3 R_est = pose.T_w_c.rotation();
@@ -171,10 +172,10 @@ inline double PathLength(const std::string& meta_json) {
 
 /// RMS of the camera-centre error after the Sim(3) alignment (Umeyama) of the
 /// estimate onto the ground truth; timestamps matched within 1 ms.
-inline double AbsoluteTrajectoryError(const std::vector<StampedPoseTUM>& estimate,
+inline double AbsoluteTrajectoryError(const std::vector<StampedPose>& estimate,
                                       const std::map<double, Vec3>& truth) {
   std::vector<Vec3> est, gt;
-  for (const StampedPoseTUM& pose : estimate) {
+  for (const StampedPose& pose : estimate) {
     const Vec3* c_gt = TruthAt(truth, pose.timestamp);
     if (!c_gt) continue;
     est.push_back(pose.T_w_c.translation());

@@ -29,8 +29,8 @@ TEST(SlamDeterministic, TwoRunsAreBitIdentical) {
     const RunOutcome second = RunSequence(dir, with_pipeline ? pipelined : settings, kFrames);
     ASSERT_EQ(first.trajectory.size(), second.trajectory.size()) << "pipelined " << with_pipeline;
     for (size_t i = 0; i < first.trajectory.size(); ++i) {
-      const StampedPoseTUM& a = first.trajectory[i];
-      const StampedPoseTUM& b = second.trajectory[i];
+      const StampedPose& a = first.trajectory[i];
+      const StampedPose& b = second.trajectory[i];
       ASSERT_EQ(a.timestamp, b.timestamp) << "pose " << i << ", pipelined " << with_pipeline;
       ASSERT_EQ(0, std::memcmp(a.T_w_c.matrix().data(), b.T_w_c.matrix().data(), sizeof(double) * 16))
           << "pose " << i << " differs, pipelined " << with_pipeline;

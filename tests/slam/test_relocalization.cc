@@ -37,7 +37,7 @@ constexpr int kMinRecoveredFrames = 5;  ///< ... at least this many while the st
 
 struct GapRun {
   std::vector<TrackedFrame> frames;
-  std::vector<StampedPoseTUM> trajectory;
+  std::vector<StampedPose> trajectory;
   int relocalizations = 0;
   int initializations = 0;
   size_t maps = 0;
@@ -70,10 +70,10 @@ GapRun RunWithGap(const std::string& dir, const SystemSettings& settings, const 
 }
 
 /// Estimated and true camera centres of the poses with a ground-truth match.
-void Pair(const std::vector<StampedPoseTUM>& poses, const std::map<double, Vec3>& truth, Eigen::Matrix3Xd* est,
+void Pair(const std::vector<StampedPose>& poses, const std::map<double, Vec3>& truth, Eigen::Matrix3Xd* est,
           Eigen::Matrix3Xd* gt) {
   std::vector<std::pair<Vec3, Vec3>> pairs;
-  for (const StampedPoseTUM& pose : poses) {
+  for (const StampedPose& pose : poses) {
     const Vec3* c_gt = TruthAt(truth, pose.timestamp);
     if (c_gt) pairs.emplace_back(pose.T_w_c.translation(), *c_gt);
   }
@@ -86,7 +86,7 @@ void Pair(const std::vector<StampedPoseTUM>& poses, const std::map<double, Vec3>
 }
 
 /// RMS camera-centre error of `poses` under the Sim(3) (4x4) `S`.
-double RmsUnder(const std::vector<StampedPoseTUM>& poses, const std::map<double, Vec3>& truth,
+double RmsUnder(const std::vector<StampedPose>& poses, const std::map<double, Vec3>& truth,
                 const Eigen::Matrix4d& S) {
   Eigen::Matrix3Xd est, gt;
   Pair(poses, truth, &est, &gt);
@@ -133,15 +133,15 @@ void CheckRecovery(const GapRun& run, const std::string& dir, const char* mode, 
     }
   }
   // The poses as output while tracking (later local BA may still move the final trajectory's).
-  std::vector<StampedPoseTUM> before, recovered;
+  std::vector<StampedPose> before, recovered;
   for (const TrackedFrame& frame : run.frames) {
     if (!frame.T_c_w) continue;
-    const StampedPoseTUM pose{frame.timestamp, frame.T_c_w->inverse()};
+    const StampedPose pose{frame.timestamp, frame.T_c_w->inverse()};
     if (frame.index < kGapStart) before.push_back(pose);
     if (frame.index >= gap_end && frame.index < recovered_end) recovered.push_back(pose);
   }
-  std::vector<StampedPoseTUM> after;
-  for (const StampedPoseTUM& pose : run.trajectory) {
+  std::vector<StampedPose> after;
+  for (const StampedPose& pose : run.trajectory) {
     if (pose.timestamp >= time_of[gap_end]) after.push_back(pose);
   }
   Eigen::Matrix3Xd est, gt;
@@ -207,7 +207,7 @@ TEST(SlamRelocalization, RejectsBadRelocalizationOptions) {
     options.Check();
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "TrackingOptions: reloc_min_optimized_inliers must be in (0, reloc_min_inliers]");
+    EXPECT_STREQ(e.what(), "Tracking.relocMinOptimizedInliers must be in (0, Tracking.relocMinInliers]");
   }
 }
 

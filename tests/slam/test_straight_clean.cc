@@ -43,7 +43,7 @@ TEST(SlamStraightClean, ALiveCameraFallingBehindGetsFewerKeyframesAndStillTracks
   const RunOutcome every = RunSequence(dir, settings, -1, "", kFastCamera);
   settings.system.live_camera = true;
   RunOutcome shed = RunSequence(dir, settings, -1, "", kFastCamera);
-  for (StampedPoseTUM& pose : shed.trajectory) pose.timestamp /= kFastCamera;
+  for (StampedPose& pose : shed.trajectory) pose.timestamp /= kFastCamera;
   const double path_length = PathLength(dir + "/meta.json");
   const double ate = AbsoluteTrajectoryError(shed.trajectory, ReadGroundTruth(dir + "/groundtruth.txt"));
   const double tracked = static_cast<double>(shed.trajectory.size()) / shed.frames;

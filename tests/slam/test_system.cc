@@ -1,6 +1,7 @@
 // System-level contracts that need no rendered sequence: settings and
 // vocabulary errors, the life cycle (Shutdown joins, is idempotent, forbids
-// further frames), the LoopClosing hand-off, featureless input and the TUM writer.
+// further frames), the LoopClosing hand-off and featureless input (the TUM writer is io's:
+// tests/io/test_trajectory_io.cc).
 
 #include <gtest/gtest.h>
 
@@ -47,10 +48,10 @@ TEST(SlamSystem, RejectsMissingCameraAndBadOptions) {
   EXPECT_EQ(ErrorOf([&] { System system("", settings); }), "SystemSettings: no camera model");
   settings = TestSettings(true);
   settings.tracking.ref_ratio = 1.5;
-  EXPECT_EQ(ErrorOf([&] { System system("", settings); }), "TrackingOptions: ref_ratio must be in (0, 1]");
+  EXPECT_EQ(ErrorOf([&] { System system("", settings); }), "Tracking.refRatio must be in (0, 1]");
   settings = TestSettings(true);
   settings.mapping.queue_capacity = 0;
-  EXPECT_EQ(ErrorOf([&] { System system("", settings); }), "LocalMappingOptions: queue_capacity must be > 0");
+  EXPECT_EQ(ErrorOf([&] { System system("", settings); }), "LocalMapping.queueCapacity must be > 0");
 }
 
 TEST(SlamSystem, RejectsUnreadableVocabulary) {
@@ -129,25 +130,6 @@ TEST(SlamSystem, LoopClosingDrainsItsQueueBeforeShutdownReturns) {
   for (int i = 0; i < 25; ++i) loop_closing.InsertKeyFrame({});
   loop_closing.Shutdown();
   EXPECT_EQ(loop_closing.NumProcessed(), 25u);
-}
-
-TEST(SlamSystem, WritesTumLinesAndNamesAnUnwritableFile) {
-  const std::string path = std::string(FWSLAM_TEST_DATA_DIR) + "/slam_system_tum.txt";
-  SE3 T = MakeSE3(Quat(Eigen::AngleAxisd(0.5, Vec3::UnitZ())), Vec3(1, -2, 3.5));
-  WriteTrajectoryTUM(path, {{0.25, T}});
-  std::ifstream in(path);
-  double t, x, y, z, qx, qy, qz, qw;
-  in >> t >> x >> y >> z >> qx >> qy >> qz >> qw;
-  EXPECT_EQ(t, 0.25);
-  EXPECT_EQ(x, 1.0);
-  EXPECT_EQ(y, -2.0);
-  EXPECT_EQ(z, 3.5);
-  EXPECT_NEAR(qz, std::sin(0.25), 1e-15);
-  EXPECT_NEAR(qw, std::cos(0.25), 1e-15);
-  EXPECT_EQ(qx, 0.0);
-  EXPECT_EQ(qy, 0.0);
-  EXPECT_EQ(ErrorOf([&] { WriteTrajectoryTUM("/nonexistent/dir/t.txt", {}); }),
-            "/nonexistent/dir/t.txt: cannot open for writing");
 }
 
 TEST(SlamSystem, StateNames) {

@@ -27,7 +27,7 @@
 
 #include "fwslam/core/error.h"
 #include "fwslam/core/timer.h"
-#include "fwslam/io/settings.h"
+#include "fwslam/config/settings.h"
 #include "fwslam/preprocess/preprocessor.h"
 
 namespace {

@@ -22,8 +22,8 @@
 
 #include "fwslam/core/error.h"
 #include "fwslam/io/image_sequence.h"
-#include "fwslam/io/settings.h"
-#include "fwslam/io/system_settings.h"
+#include "fwslam/config/settings.h"
+#include "fwslam/config/system_settings.h"
 #include "fwslam/slam/system.h"
 
 namespace {
@@ -81,6 +81,7 @@ int main(int argc, char** argv) {
     system_settings.system.deterministic = deterministic;
     system_settings.preprocess.stabilizer_enable = frontend;
     system_settings.preprocess.enhancer_enable = frontend;
+    fwslam::ApplyDerivedOptions(&system_settings);  // After System.deterministic changed.
 
     const std::unique_ptr<fwslam::ImageSequence> sequence = fwslam::ImageSequence::Open(dir, settings.fps);
     fwslam::System system(positional[0], system_settings);

@@ -52,8 +52,8 @@
 #include "fwslam/core/realtime_pacer.h"
 #include "fwslam/io/image_sequence.h"
 #include "fwslam/io/json_writer.h"
-#include "fwslam/io/settings.h"
-#include "fwslam/io/system_settings.h"
+#include "fwslam/config/settings.h"
+#include "fwslam/config/system_settings.h"
 #include "fwslam/slam/system.h"
 #include "thread_cpu.h"
 
@@ -278,6 +278,7 @@ int main(int argc, char** argv) {
     system_settings.system.background_thread_nice = background_nice;
     system_settings.preprocess.stabilizer_enable = frontend;
     system_settings.preprocess.enhancer_enable = frontend;
+    fwslam::ApplyDerivedOptions(&system_settings);  // After the System.* edits above.
 
     const std::unique_ptr<fwslam::ImageSequence> sequence = fwslam::ImageSequence::Open(dir, settings.fps);
     // Decoding is not part of the pipeline: read every frame first.

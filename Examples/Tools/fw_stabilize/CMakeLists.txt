@@ -1,7 +1,5 @@
-# Needs the settings loader and sequence reader of the io module.
-if(NOT EXISTS ${PROJECT_SOURCE_DIR}/include/fwslam/io/image_sequence.h)
-  return()
-endif()
+# fw_stabilize: the preprocessing front-end alone over a sequence (settings
+# from config, frames from io).
 fwslam_add_tool(fw_stabilize
   SOURCES fw_stabilize.cc stabilization_report.cc
-  LIBS fwslam_io fwslam_preprocess opencv_imgcodecs)
+  LIBS fwslam_config fwslam_io fwslam_preprocess opencv_imgcodecs)

@@ -16,8 +16,8 @@
 
 #include "fwslam/core/error.h"
 #include "fwslam/io/image_sequence.h"
-#include "fwslam/io/preprocess_settings.h"
-#include "fwslam/io/settings.h"
+#include "fwslam/config/preprocess_settings.h"
+#include "fwslam/config/settings.h"
 #include "fwslam/preprocess/preprocessor.h"
 #include "stabilization_report.h"
 

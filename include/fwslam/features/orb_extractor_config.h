@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "fwslam/core/error.h"
+#include "fwslam/core/option_problems.h"
 
 namespace fwslam {
 
@@ -14,14 +14,23 @@ struct ORBextractorConfig {
   int initial_fast_threshold = 20;   ///< ORBextractor.iniThFAST: FAST threshold tried first.
   int min_fast_threshold = 7;        ///< ORBextractor.minThFAST: fallback in low-contrast cells.
 
-  /// Throws Error describing the first inconsistent option.
-  void Check() const {
-    if (num_features < 1) throw Error("ORBextractor.nFeatures must be >= 1");
-    if (!(scale_factor > 1.0 && scale_factor <= 2.0)) throw Error("ORBextractor.scaleFactor must be in (1, 2]");
-    if (num_levels < 1 || num_levels > 16) throw Error("ORBextractor.nLevels must be in [1, 16]");
-    if (min_fast_threshold < 1 || initial_fast_threshold < min_fast_threshold)
-      throw Error("ORBextractor thresholds need 1 <= minThFAST <= iniThFAST");
+  /// Ranges and the threshold order, named by their ORBextractor.* keys.
+  OptionProblems Problems() const {
+    OptionChecker c;
+    // FAST thresholds are 8-bit intensity differences; more than 16 levels at
+    // scale 1.2 shrink a 1080p image below 100 px.
+    c.RequireIn(num_features, 1, 1000000, "ORBextractor.nFeatures");
+    c.Require(scale_factor > 1.0, "ORBextractor.scaleFactor", "must be > 1");
+    c.Require(!(scale_factor > 2.0), "ORBextractor.scaleFactor", "must be <= 2");
+    c.RequireIn(num_levels, 1, 16, "ORBextractor.nLevels");
+    c.RequireIn(initial_fast_threshold, 1, 255, "ORBextractor.iniThFAST");
+    c.RequireIn(min_fast_threshold, 1, 255, "ORBextractor.minThFAST");
+    c.Require(min_fast_threshold <= initial_fast_threshold, "ORBextractor.minThFAST",
+              "must be <= ORBextractor.iniThFAST (" + std::to_string(initial_fast_threshold) + ")");
+    return c.Problems();
   }
+  /// Throws Error listing every problem.
+  void Check() const { ThrowIfProblems(Problems()); }
 };
 
 }  // namespace fwslam

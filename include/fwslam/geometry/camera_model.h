@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "fwslam/core/types.h"
+#include "fwslam/geometry/camera_keys.h"
 
 namespace fwslam {
 
@@ -25,11 +26,16 @@ struct PinholeIntrinsics {
   Vec3 Unproject(const Vec2& px) const { return {(px.x() - cx) / fx, (px.y() - cy) / fy, 1.0}; }
 };
 
-/// Interface of a lens model.
+/// Interface of a lens model. Settings files name a model by its Name() (ORB-SLAM3's
+/// Camera.type); geometry/camera_factory.h builds it from its keys.
 class CameraModel {
  public:
   virtual ~CameraModel() = default;
   virtual std::string Name() const = 0;
+  /// The lens beyond the pinhole part, e.g. "k1=-0.1 k2=0.01 ..." (empty when none).
+  virtual std::string DescribeLens() const = 0;
+  /// "<Name> <width>x<height> fx=.. fy=.. cx=.. cy=.. <DescribeLens>", for logs.
+  std::string Describe() const;
   /// The pinhole part (focal lengths and principal point).
   virtual const PinholeIntrinsics& Intrinsics() const = 0;
   /// Distorted pixel of a point in the camera frame (z > 0).
@@ -58,7 +64,11 @@ class PinholeRadTanCamera final : public CameraModel {
   PinholeRadTanCamera(const PinholeIntrinsics& intrinsics, const Distortion& distortion,
                       int width, int height);
 
+  /// Reads Camera.k1, k2, p1, p2 (all or none) and the optional k3 (or Camera1.*).
+  static CameraBuilder Parse(CameraKeys& keys);
+
   std::string Name() const override { return "PinHole"; }
+  std::string DescribeLens() const override;
   const PinholeIntrinsics& Intrinsics() const override { return intrinsics_; }
   const Distortion& Coefficients() const { return distortion_; }
   /// 1x5 CV_64F (k1, k2, p1, p2, k3), OpenCV's order.

@@ -25,7 +25,11 @@ class KannalaBrandt8Camera final : public CameraModel {
   KannalaBrandt8Camera(const PinholeIntrinsics& intrinsics, const Distortion& distortion,
                        int width, int height);
 
+  /// Reads Camera.k1..k4 (all or none; or Camera1.*).
+  static CameraBuilder Parse(CameraKeys& keys);
+
   std::string Name() const override { return "KannalaBrandt8"; }
+  std::string DescribeLens() const override;
   const PinholeIntrinsics& Intrinsics() const override { return intrinsics_; }
   const Distortion& Coefficients() const { return distortion_; }
   /// 1x4 CV_64F (k1, k2, k3, k4), cv::fisheye's order.

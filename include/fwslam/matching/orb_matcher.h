@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "fwslam/core/option_problems.h"
 #include "fwslam/core/types.h"
 #include "fwslam/map/frame.h"
 #include "fwslam/map/key_frame.h"
@@ -72,7 +73,10 @@ struct ORBmatcherOptions {
   /// empty buckets walked against the spare candidates compared.
   double triangulation_keypoints_per_cell = 2.0;
 
-  /// Throws Error naming the first inconsistent option.
+  /// Ranges and cross-field rules, named by the settings keys
+  /// ORBmatcher.<field in camelCase> (config/reference.yaml).
+  OptionProblems Problems() const;
+  /// Throws Error listing every problem.
   void Check() const;
 };
 

@@ -1,12 +1,19 @@
 #pragma once
 // Options of the SLAM threads (Tracking, LocalMapping) and the settings a
 // System is built from. Defaults follow ORB-SLAM3's monocular values; each
-// has its unit and origin. The settings loader (io) fills SystemSettings.
+// has its unit and origin. The settings loader (config) fills SystemSettings:
+// every field is the settings key <Section>.<field in camelCase>
+// (Tracking.refRatio, LocalMapping.localBaMaxKeyframes; config/reference.yaml).
+// Each struct's Problems() holds its ranges and cross-field rules, named by
+// those keys; Check() throws them.
 
 #include <memory>
 
+#include "fwslam/core/option_problems.h"
+
 #include "fwslam/features/orb_extractor_config.h"
 #include "fwslam/geometry/camera_model.h"
+#include "fwslam/matching/orb_matcher.h"
 #include "fwslam/preprocess/preprocessor.h"
 #include "fwslam/slam/system_config.h"
 
@@ -84,7 +91,8 @@ struct TrackingOptions {
   double reloc_search_radius_factor = 3.0;
   double reloc_refine_radius_factor = 1.0;
   int reloc_refine_min_inliers = 30;
-  void Check() const;
+  OptionProblems Problems() const;
+  void Check() const { ThrowIfProblems(Problems()); }
 };
 
 struct LocalMappingOptions {
@@ -127,9 +135,12 @@ struct LocalMappingOptions {
   double redundant_ratio = 0.9;         ///< Keyframe culled when this fraction of its points ...
   int redundant_observers = 3;          ///< ... is seen by this many other keyframes at similar scale.
   size_t queue_capacity = 8;            ///< Keyframes waiting for mapping (threaded mode).
-  int ceres_threads = 1;                ///< Threads of local BA (1 in deterministic mode).
-  int thread_nice = 0;  ///< Nice increment of the mapping thread (System sets it: System.backgroundThreadNice).
-  void Check() const;
+  /// Threads of local BA (the loader sets 1 in deterministic mode: ApplyDerivedOptions).
+  int ceres_threads = 1;
+  /// Nice increment of the mapping thread: derived, the loader copies System.backgroundThreadNice.
+  int thread_nice = 0;
+  OptionProblems Problems() const;
+  void Check() const { ThrowIfProblems(Problems()); }
 };
 
 /// LoopClosing.* (config/reference.yaml). Defaults follow ORB-SLAM's
@@ -204,8 +215,14 @@ struct LoopClosingOptions {
   /// 0.037 / 0.078 / 0.097 m against 0.049-0.110 m.
   bool global_ba = true;
   int global_ba_iterations = 10;
-  int thread_nice = 0;  ///< Nice increment of the loop thread (System sets it: System.backgroundThreadNice).
-  void Check() const;
+  size_t queue_capacity = 8;  ///< Keyframes waiting for loop closing (threaded mode).
+  /// Derived: LocalMapping's covisibility_min_weight (the loader copies it), so
+  /// that connections refreshed after a correction match the mapper's.
+  int covisibility_min_weight = 15;
+  /// Nice increment of the loop thread: derived, the loader copies System.backgroundThreadNice.
+  int thread_nice = 0;
+  OptionProblems Problems() const;
+  void Check() const { ThrowIfProblems(Problems()); }
 };
 
 /// Everything a System needs, built by the settings loader from the YAML file.
@@ -218,6 +235,8 @@ struct SystemSettings {
   TrackingOptions tracking;
   LocalMappingOptions mapping;
   LoopClosingOptions loop_closing;
+  /// ORBmatcher.*: the descriptor matcher's thresholds (to be handed to the threads' matchers).
+  ORBmatcherOptions matcher;
   void Check() const;
 };
 

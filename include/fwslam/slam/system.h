@@ -7,7 +7,7 @@
 // LoopClosing (own threads, fw_mapping and fw_loop, or run synchronously in
 // deterministic mode, System.deterministic).
 //
-// The settings come from the io module's loader (SystemSettings). The
+// The settings come from the config module's loader (SystemSettings). The
 // vocabulary (Vocabulary/fw_orb_vocab.bin) enables place recognition: System
 // then creates one KeyFrameDatabase shared by LocalMapping (adds every
 // processed keyframe, erases culled ones), Tracking (BoW reference tracking,
@@ -22,6 +22,7 @@
 
 #include "fwslam/core/realtime_pacer.h"
 #include "fwslam/core/timer.h"
+#include "fwslam/io/trajectory_io.h"
 #include "fwslam/map/atlas.h"
 #include "fwslam/place_recognition/key_frame_database.h"
 #include "fwslam/place_recognition/orb_vocabulary.h"
@@ -31,16 +32,6 @@
 #include "fwslam/slam/tracking.h"
 
 namespace fwslam {
-
-struct StampedPoseTUM {
-  double timestamp = 0.0;
-  SE3 T_w_c = SE3::Identity();  ///< Camera-to-world, as TUM files store it.
-};
-
-/// Writes `t tx ty tz qx qy qz qw` lines (17 significant digits). Throws Error
-/// naming the file when it cannot be written. To be replaced by
-/// io/trajectory_io.h's writer once slam may use it (io sits above slam).
-void WriteTrajectoryTUM(const std::string& path, const std::vector<StampedPoseTUM>& poses);
 
 class System {
  public:
@@ -63,8 +54,9 @@ class System {
   void Shutdown();
 
   /// Every tracked frame of the active map (T_w_c of the real camera).
-  std::vector<StampedPoseTUM> GetTrajectory() const;
-  std::vector<StampedPoseTUM> GetKeyFrameTrajectory() const;
+  std::vector<StampedPose> GetTrajectory() const;
+  std::vector<StampedPose> GetKeyFrameTrajectory() const;
+  /// io/trajectory_io.h's TUM writer (17 significant digits).
   void SaveTrajectoryTUM(const std::string& path) const;
   void SaveKeyFrameTrajectoryTUM(const std::string& path) const;
 

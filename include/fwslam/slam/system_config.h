@@ -1,11 +1,12 @@
 #pragma once
 // Options of the SLAM system as a whole, read from our own "System.*" keys
 // (ORB-SLAM3's System.LoadAtlasFromFile / SaveAtlasToFile are ignored). The
-// SLAM engineers extend this struct; io/settings.cc reads it.
+// SLAM engineers extend this struct; config/settings.cc reads it.
 
+#include <limits>
 #include <string>
 
-#include "fwslam/core/error.h"
+#include "fwslam/core/option_problems.h"
 
 namespace fwslam {
 
@@ -58,12 +59,14 @@ struct SystemConfig {
   /// default, see pipelinePreprocessing.
   bool pipeline_extraction = true;
 
-  /// Throws Error naming the first inconsistent option.
-  void Check() const {
-    if (seed < 0) throw Error("System.seed must be >= 0");
-    if (background_thread_nice < 0 || background_thread_nice > 19)
-      throw Error("System.backgroundThreadNice must be in [0, 19]");
+  OptionProblems Problems() const {
+    OptionChecker c;
+    c.RequireIn(seed, 0, std::numeric_limits<int>::max(), "System.seed");
+    c.RequireIn(background_thread_nice, 0, 19, "System.backgroundThreadNice");  // Linux nice values.
+    return c.Problems();
   }
+  /// Throws Error listing every problem.
+  void Check() const { ThrowIfProblems(Problems()); }
 };
 
 }  // namespace fwslam

@@ -9,13 +9,15 @@
 // - File.version: "1.0": Camera1.fx/fy/cx/cy, Camera1.k1.., required
 //   Camera.type.
 // Common to both: Camera.width/height, Camera.fps, Camera.RGB, ORBextractor.*,
-// and a resize by Camera.newWidth/newHeight or Camera.imageScale.
-// Our own sections: System.* (SystemConfig), LoopClosing.* (LoopClosingOptions),
-// Stabilizer.* and Enhancer.*
-// (PreprocessorConfig, read by io/preprocess_settings.h).
+// and a resize by Camera.newWidth/newHeight or Camera.imageScale. The camera
+// models and their keys come from a CameraFactory (geometry/camera_factory.h).
+// Our own sections: System.*, Tracking.*, LocalMapping.*, LoopClosing.*,
+// ORBmatcher.* (config/slam_settings.h), Stabilizer.* and Enhancer.*
+// (PreprocessorConfig, read by config/preprocess_settings.h).
 //
 // Every missing required key, wrong type or out-of-range value is collected
-// and thrown as one Error naming the file and each key. Keys nobody reads are
+// and thrown as one Error naming the file and each key (ranges: each Options
+// struct's Problems(), config/section_reader.h). Keys nobody reads are
 // returned as warnings, except the ORB-SLAM3 keys FW-ORB-SLAM knowingly does
 // not use (viewer, stereo, IMU, atlas files: see KnownUnusedKeys()).
 
@@ -23,9 +25,12 @@
 #include <string>
 #include <vector>
 
+#include "fwslam/config/settings_reader.h"
+#include "fwslam/config/slam_settings.h"
 #include "fwslam/features/orb_extractor_config.h"
+#include "fwslam/geometry/camera_factory.h"
 #include "fwslam/geometry/camera_model.h"
-#include "fwslam/io/settings_reader.h"
+#include "fwslam/matching/orb_matcher.h"
 #include "fwslam/preprocess/preprocessor.h"
 #include "fwslam/slam/slam_options.h"
 #include "fwslam/slam/system_config.h"
@@ -53,7 +58,10 @@ struct Settings {
   ORBextractorConfig orb;           ///< ORBextractor.*
   SystemConfig system;              ///< System.*
   PreprocessorConfig preprocess;    ///< Stabilizer.*, Enhancer.*
-  LoopClosingOptions loop_closing;  ///< LoopClosing.*
+  TrackingOptions tracking;         ///< Tracking.*
+  LocalMappingOptions mapping;      ///< LocalMapping.* (thread_nice: see ToSystemSettings)
+  LoopClosingOptions loop_closing;  ///< LoopClosing.* (derived fields: see ToSystemSettings)
+  ORBmatcherOptions matcher;        ///< ORBmatcher.*
 
   /// Unknown keys and defaults worth knowing about, one line each, naming the file.
   std::vector<std::string> warnings;
@@ -73,7 +81,8 @@ struct Settings {
 };
 
 /// Reads and validates a settings file; throws Error listing every problem.
-Settings LoadSettings(const std::string& path);
+/// Camera.type names one of `cameras`' models.
+Settings LoadSettings(const std::string& path, const CameraFactory& cameras = CameraFactory::BuiltIn());
 
 /// Multi-line human-readable effective values (to log at start-up).
 std::string DescribeSettings(const Settings& settings);
@@ -81,15 +90,11 @@ std::string DescribeSettings(const Settings& settings);
 // Section readers, usable alone (tests, tools). Each reads its keys from
 // `reader`, records problems in it and leaves defaults where keys are absent.
 
-/// Camera.* / Camera1.*: fills camera, sizes, fps, rgb and version_1_0;
-/// appends warnings (missing fps).
-void ReadCameraSettings(SettingsReader& reader, Settings* settings);
+/// Camera.* / Camera1.*: fills camera (a model of `cameras`, which reads its
+/// own keys), sizes, fps, rgb and version_1_0; appends warnings (missing fps).
+void ReadCameraSettings(SettingsReader& reader, Settings* settings, const CameraFactory& cameras);
 /// ORBextractor.*
 void ReadORBextractorConfig(SettingsReader& reader, ORBextractorConfig* config);
-/// System.*
-void ReadSystemConfig(SettingsReader& reader, SystemConfig* config);
-/// LoopClosing.*
-void ReadLoopClosingOptions(SettingsReader& reader, LoopClosingOptions* options);
 
 /// ORB-SLAM3 keys read by nobody on purpose (monocular-only system, no viewer,
 /// no atlas files): exact keys and prefixes ending in '.'.

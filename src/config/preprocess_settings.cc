@@ -1,4 +1,4 @@
-#include "fwslam/io/preprocess_settings.h"
+#include "fwslam/config/preprocess_settings.h"
 
 #include <limits>
 #include <sstream>

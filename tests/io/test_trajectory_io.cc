@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "fwslam/core/error.h"
 #include "fwslam/io/trajectory_io.h"
@@ -66,6 +68,35 @@ TEST(TrajectoryIo, MalformedInputNamesFileAndLine) {
   EXPECT_EQ(ErrorOf(path), path + ":1: quaternion has zero norm");
   EXPECT_EQ(ErrorOf(TempPath("missing.txt")), TempPath("missing.txt") + ": cannot open trajectory file");
   EXPECT_THROW(WriteTumTrajectory("/nonexistent_dir/x.txt", {}), Error);
+}
+
+TEST(TrajectoryIo, WritesTumLinesAndNamesAnUnwritableFile) {
+  const std::string path = TempPath("tum_lines.txt");
+  SE3 T = MakeSE3(Quat(Eigen::AngleAxisd(0.5, Vec3::UnitZ())), Vec3(1, -2, 3.5));
+  WriteTumTrajectory(path, {{0.25, T}});
+  std::ifstream in(path);
+  double t, x, y, z, qx, qy, qz, qw;
+  in >> t >> x >> y >> z >> qx >> qy >> qz >> qw;
+  EXPECT_EQ(t, 0.25);
+  EXPECT_EQ(x, 1.0);
+  EXPECT_EQ(y, -2.0);
+  EXPECT_EQ(z, 3.5);
+  EXPECT_NEAR(qz, std::sin(0.25), 1e-15);
+  EXPECT_NEAR(qw, std::cos(0.25), 1e-15);
+  EXPECT_EQ(qx, 0.0);
+  EXPECT_EQ(qy, 0.0);
+  EXPECT_EQ(test::ErrorMessage([&] { WriteTumTrajectory("/nonexistent/dir/t.txt", {}); }),
+            "/nonexistent/dir/t.txt: cannot open for writing");
+}
+
+// The line layout System's trajectories have always had (its own writer
+// until it moved here): no comment line, the shortest %.17g text, one space.
+TEST(TrajectoryIo, LineLayoutIsByteExact) {
+  const std::string path = TempPath("layout.txt");
+  WriteTumTrajectory(path, {{1.5, MakeSE3(Quat::Identity(), Vec3(0.1, -0.0, 2))}});
+  std::ifstream in(path);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  EXPECT_EQ(text, "1.5 0.10000000000000001 -0 2 0 0 0 1\n");
 }
 
 }  // namespace

@@ -28,3 +28,4 @@ LoopClosing.essentialMinWeight: 90
 LoopClosing.poseGraphIterations: 15
 LoopClosing.globalBA: 0
 LoopClosing.globalBAIterations: 7
+LoopClosing.queueCapacity: 5

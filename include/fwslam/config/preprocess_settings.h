@@ -39,7 +39,7 @@
 
 #include <string>
 
-#include "fwslam/io/settings_reader.h"
+#include "fwslam/config/settings_reader.h"
 #include "fwslam/preprocess/preprocessor.h"
 
 namespace fwslam {

@@ -4,7 +4,7 @@
 #include <fstream>
 
 #include "fwslam/core/error.h"
-#include "fwslam/io/settings_reader.h"
+#include "fwslam/config/settings_reader.h"
 
 namespace fwslam {
 namespace {

@@ -7,14 +7,14 @@
 
 #include "fwslam/core/error.h"
 #include "fwslam/geometry/kannala_brandt_camera.h"
-#include "fwslam/io/settings.h"
+#include "fwslam/config/settings.h"
 
 #include "../testing/error_message.h"
 
 namespace fwslam {
 namespace {
 
-const std::string kData = std::string(FWSLAM_SOURCE_DIR) + "/tests/io/data/";
+const std::string kData = std::string(FWSLAM_SOURCE_DIR) + "/tests/config/data/";
 const std::string kOrbSlam3 = kData + "orbslam3/";
 
 std::string WriteTemp(const std::string& name, const std::string& text) {
@@ -170,6 +170,7 @@ TEST(Settings, LoopClosingSectionEveryField) {
   EXPECT_EQ(l.pose_graph_iterations, 15);
   EXPECT_FALSE(l.global_ba);
   EXPECT_EQ(l.global_ba_iterations, 7);
+  EXPECT_EQ(l.queue_capacity, 5u);
   EXPECT_TRUE(s.warnings.empty());
 }
 

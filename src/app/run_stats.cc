@@ -1,4 +1,4 @@
-#include "fwslam/io/run_stats.h"
+#include "fwslam/app/run_stats.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "fwslam/core/error.h"
-#include "fwslam/io/preprocess_settings.h"
+#include "fwslam/config/preprocess_settings.h"
 
 namespace fwslam {
 namespace {
@@ -18,7 +18,7 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 }
 
 TEST(PreprocessSettings, ReadsEveryField) {
-  SettingsReader reader(std::string(FWSLAM_SOURCE_DIR) + "/tests/preprocess/data/preprocess_settings.yaml");
+  SettingsReader reader(std::string(FWSLAM_SOURCE_DIR) + "/tests/config/data/preprocess_settings.yaml");
   PreprocessorConfig c;
   ReadPreprocessorConfig(reader, &c);
   ASSERT_FALSE(reader.HasErrors()) << reader.Errors().front();

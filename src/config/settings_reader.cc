@@ -1,9 +1,11 @@
-#include "fwslam/io/settings_reader.h"
+#include "fwslam/config/settings_reader.h"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstddef>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "fwslam/core/error.h"
@@ -78,6 +80,30 @@ bool SettingsReader::Read(const std::string& key, int* value, int min, int max) 
     return false;
   }
   *value = static_cast<int>(read);
+  return true;
+}
+
+bool SettingsReader::Read(const std::string& key, size_t* value) {
+  if (!Has(key)) return false;
+  const cv::FileNode node = Node(key);
+  double read = -1;
+  if (node.isInt()) {
+    read = static_cast<int>(node);
+  } else if (node.isReal() && std::floor(node.real()) == node.real()) {
+    read = node.real();
+  }
+  if (!(read >= 0 && read <= static_cast<double>(std::numeric_limits<int>::max()))) {
+    AddError(key, "expected a non-negative integer");
+    return false;
+  }
+  *value = static_cast<size_t>(read);
+  return true;
+}
+
+bool SettingsReader::Read(const std::string& key, float* value) {
+  double read = 0;
+  if (!Read(key, &read)) return false;
+  *value = static_cast<float>(read);
   return true;
 }
 
@@ -163,6 +189,11 @@ void SettingsReader::IgnorePrefix(const std::string& prefix) {
 
 void SettingsReader::AddError(const std::string& key, const std::string& problem) {
   errors_.push_back("key '" + key + "': " + problem);
+}
+
+void SettingsReader::InsertError(size_t index, const std::string& key, const std::string& problem) {
+  const size_t at = index < errors_.size() ? index : errors_.size();
+  errors_.insert(errors_.begin() + static_cast<std::ptrdiff_t>(at), "key '" + key + "': " + problem);
 }
 
 void SettingsReader::ThrowIfErrors() const {

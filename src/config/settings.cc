@@ -1,40 +1,14 @@
-#include "fwslam/io/settings.h"
+#include "fwslam/config/settings.h"
 
-#include <limits>
 #include <sstream>
 
 #include <opencv2/imgproc.hpp>
 
+#include "fwslam/config/preprocess_settings.h"
+#include "fwslam/config/section_reader.h"
 #include "fwslam/core/error.h"
-#include "fwslam/geometry/kannala_brandt_camera.h"
-#include "fwslam/io/preprocess_settings.h"
 
 namespace fwslam {
-namespace {
-
-// ORBextractor bounds: FAST thresholds are 8-bit intensity differences; more
-// than 16 pyramid levels at scale 1.2 shrink a 1080p image below 100 px.
-constexpr int kMaxFeatures = 1000000;
-constexpr double kMaxScaleFactor = 2.0;
-constexpr int kMaxLevels = 16;
-constexpr int kMaxFastThreshold = 255;
-
-std::string Describe(const CameraModel& camera) {
-  std::ostringstream out;
-  const PinholeIntrinsics& k = camera.Intrinsics();
-  out << camera.Name() << " " << camera.width << "x" << camera.height << " fx=" << k.fx
-      << " fy=" << k.fy << " cx=" << k.cx << " cy=" << k.cy;
-  if (const auto* radtan = dynamic_cast<const PinholeRadTanCamera*>(&camera)) {
-    const auto& d = radtan->Coefficients();
-    out << " k1=" << d.k1 << " k2=" << d.k2 << " p1=" << d.p1 << " p2=" << d.p2 << " k3=" << d.k3;
-  } else if (const auto* fisheye = dynamic_cast<const KannalaBrandt8Camera*>(&camera)) {
-    const auto& d = fisheye->Coefficients();
-    out << " k1=" << d.k1 << " k2=" << d.k2 << " k3=" << d.k3 << " k4=" << d.k4;
-  }
-  return out.str();
-}
-
-}  // namespace
 
 const std::vector<std::string>& KnownUnusedKeys() {
   static const std::vector<std::string> keys = {
@@ -80,7 +54,10 @@ void Settings::Check() const {
   try {
     orb.Check();
     system.Check();
+    tracking.Check();
+    mapping.Check();
     loop_closing.Check();
+    matcher.Check();
     preprocess.Check();
   } catch (const Error& e) {
     ThrowInputError(where, e.what());
@@ -100,87 +77,27 @@ cv::Mat Settings::ToWorkingSize(const cv::Mat& image) const {
   return resized;
 }
 
-void ReadORBextractorConfig(SettingsReader& reader, ORBextractorConfig* config) {
-  reader.Read("ORBextractor.nFeatures", &config->num_features, 1, kMaxFeatures);
-  double scale_factor = config->scale_factor;
-  if (reader.Read("ORBextractor.scaleFactor", &scale_factor, 1.0, kMaxScaleFactor)) {
-    if (scale_factor > 1.0) {
-      config->scale_factor = scale_factor;
-    } else {
-      reader.AddError("ORBextractor.scaleFactor", "value 1 must be > 1");
-    }
-  }
-  reader.Read("ORBextractor.nLevels", &config->num_levels, 1, kMaxLevels);
-  const bool has_initial =
-      reader.Read("ORBextractor.iniThFAST", &config->initial_fast_threshold, 1, kMaxFastThreshold);
-  const bool has_min =
-      reader.Read("ORBextractor.minThFAST", &config->min_fast_threshold, 1, kMaxFastThreshold);
-  if ((has_initial || has_min) && config->min_fast_threshold > config->initial_fast_threshold) {
-    reader.AddError("ORBextractor.minThFAST",
-                    "value " + std::to_string(config->min_fast_threshold) +
-                        " must be <= ORBextractor.iniThFAST (" +
-                        std::to_string(config->initial_fast_threshold) + ")");
-  }
+void ReadORBextractorConfig(SettingsReader& reader, ORBextractorConfig* o) {
+  SectionReader(reader, o)
+      .Read("ORBextractor.nFeatures", &o->num_features)
+      .Read("ORBextractor.scaleFactor", &o->scale_factor)
+      .Read("ORBextractor.nLevels", &o->num_levels)
+      .Read("ORBextractor.iniThFAST", &o->initial_fast_threshold)
+      .Read("ORBextractor.minThFAST", &o->min_fast_threshold)
+      .Finish();
 }
 
-void ReadSystemConfig(SettingsReader& reader, SystemConfig* config) {
-  reader.Read("System.deterministic", &config->deterministic);
-  reader.Read("System.seed", &config->seed, 0, std::numeric_limits<int>::max());
-  reader.Read("System.useStabilizerRotationPrior", &config->use_stabilizer_rotation_prior);
-  reader.Read("System.pipelinePreprocessing", &config->pipeline_preprocessing);
-  reader.Read("System.liveCamera", &config->live_camera);
-  reader.Read("System.backgroundThreadNice", &config->background_thread_nice, 0, 19);
-  reader.Read("System.pipelineExtraction", &config->pipeline_extraction);
-}
-
-void ReadLoopClosingOptions(SettingsReader& reader, LoopClosingOptions* options) {
-  constexpr int kMaxCount = 100000;
-  reader.Read("LoopClosing.enable", &options->enable);
-  reader.Read("LoopClosing.minMapKeyFrames", &options->min_map_keyframes, 3, kMaxCount);
-  reader.Read("LoopClosing.minKeyFramesSinceLoop", &options->min_keyframes_since_loop, 0, kMaxCount);
-  reader.Read("LoopClosing.consistentKeyFrames", &options->consistent_keyframes, 1, 100);
-  double ratio = options->bow_nn_ratio;
-  if (reader.Read("LoopClosing.bowNNRatio", &ratio, 0.0, 1.0)) {
-    if (ratio > 0) {
-      options->bow_nn_ratio = ratio;
-    } else {
-      reader.AddError("LoopClosing.bowNNRatio", "value 0 must be in (0, 1]");
-    }
-  }
-  reader.Read("LoopClosing.minBowMatches", &options->min_bow_matches, 3, kMaxCount);
-  reader.Read("LoopClosing.verifyCovisibles", &options->verify_covisibles, 0, 1000);
-  reader.Read("LoopClosing.ransacIterations", &options->ransac_iterations, 1, kMaxCount);
-  reader.Read("LoopClosing.chi2Threshold", &options->chi2_threshold, 1e-6, 1e6);
-  reader.Read("LoopClosing.minPnPInliers", &options->min_pnp_inliers, 4, kMaxCount);
-  if (options->min_pnp_inliers > options->min_bow_matches) {
-    reader.AddError("LoopClosing.minPnPInliers", "must be <= LoopClosing.minBowMatches (" +
-                                                     std::to_string(options->min_bow_matches) + ")");
-  }
-  reader.Read("LoopClosing.minScalePairs", &options->min_scale_pairs, 1, kMaxCount);
-  reader.Read("LoopClosing.searchRadiusFactor", &options->search_radius_factor, 1e-3, 1e3);
-  reader.Read("LoopClosing.minTotalMatches", &options->min_total_matches, 3, kMaxCount);
-  if (options->min_total_matches < options->min_pnp_inliers) {
-    reader.AddError("LoopClosing.minTotalMatches", "must be >= LoopClosing.minPnPInliers (" +
-                                                       std::to_string(options->min_pnp_inliers) + ")");
-  }
-  reader.Read("LoopClosing.covisibleChecks", &options->covisible_checks, 0, 1000);
-  reader.Read("LoopClosing.covisibleMinMatches", &options->covisible_min_matches, 1, kMaxCount);
-  reader.Read("LoopClosing.maxDriftRatio", &options->max_drift_ratio, 1e-6, 1e6);
-  reader.Read("LoopClosing.fuseRadiusFactor", &options->fuse_radius_factor, 1e-3, 1e3);
-  reader.Read("LoopClosing.essentialMinWeight", &options->essential_min_weight, 1, kMaxCount);
-  reader.Read("LoopClosing.poseGraphIterations", &options->pose_graph_iterations, 1, 1000);
-  reader.Read("LoopClosing.globalBA", &options->global_ba);
-  reader.Read("LoopClosing.globalBAIterations", &options->global_ba_iterations, 1, 1000);
-}
-
-Settings LoadSettings(const std::string& path) {
+Settings LoadSettings(const std::string& path, const CameraFactory& cameras) {
   SettingsReader reader(path);
   Settings settings;
   settings.path = path;
-  ReadCameraSettings(reader, &settings);
+  ReadCameraSettings(reader, &settings, cameras);
   ReadORBextractorConfig(reader, &settings.orb);
   ReadSystemConfig(reader, &settings.system);
   ReadLoopClosingOptions(reader, &settings.loop_closing);
+  ReadTrackingOptions(reader, &settings.tracking);
+  ReadLocalMappingOptions(reader, &settings.mapping);
+  ReadORBmatcherOptions(reader, &settings.matcher);
   ReadPreprocessorConfig(reader, &settings.preprocess);
 
   for (const auto& key : KnownUnusedKeys()) {
@@ -194,7 +111,8 @@ Settings LoadSettings(const std::string& path) {
   for (const auto& key : reader.UnknownKeys()) {
     settings.warnings.push_back(path + ": unknown key '" + key + "' is ignored");
   }
-  // The readers enforce the same bounds as Check(); this guards their agreement.
+  // The section readers judged each value by the same Problems() as Check();
+  // this catches what only the whole shows (the camera's size).
   settings.Check();
   return settings;
 }
@@ -203,7 +121,7 @@ std::string DescribeSettings(const Settings& settings) {
   std::ostringstream out;
   out << "settings " << settings.path << " ("
       << (settings.version_1_0 ? "File.version 1.0" : "old key style") << ")\n";
-  out << "  camera: " << (settings.camera ? Describe(*settings.camera) : "none") << "\n";
+  out << "  camera: " << (settings.camera ? settings.camera->Describe() : "none") << "\n";
   if (settings.NeedsResize()) {
     out << "  resize: " << settings.input_width << "x" << settings.input_height << " -> "
         << settings.width << "x" << settings.height << "\n";

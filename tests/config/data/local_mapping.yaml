@@ -1,0 +1,31 @@
+%YAML:1.0
+# LocalMapping section, every value deliberately non-default (tests/config/test_slam_settings.cc).
+Camera.fx: 500
+Camera.fy: 500
+Camera.cx: 320
+Camera.cy: 240
+Camera.width: 640
+Camera.height: 480
+Camera.fps: 30
+LocalMapping.covisibilityMinWeight: 17
+LocalMapping.triangulationNeighbours: 18
+LocalMapping.minBaselineDepthRatio: 0.02
+LocalMapping.maxParallaxCos: 0.9997
+LocalMapping.reprojectionChi2: 6.5
+LocalMapping.scaleConsistencyFactor: 1.75
+LocalMapping.cullingFoundRatio: 0.3
+LocalMapping.cullingMinObservations: 4
+LocalMapping.cullingCheckAge: 3
+LocalMapping.cullingWatchAge: 4
+LocalMapping.fuseNeighbours: 15
+LocalMapping.fuseSecondNeighbours: 4
+LocalMapping.fuseRadiusFactor: 2.5
+LocalMapping.localBaMaxKeyframes: 25
+LocalMapping.localBaIterations: 6
+LocalMapping.localBaFunctionTolerance: 0.0002
+LocalMapping.localBaRefineIterations: 8
+LocalMapping.localBaRefineMinOutlierFraction: 0.02
+LocalMapping.redundantRatio: 0.85
+LocalMapping.redundantObservers: 4
+LocalMapping.queueCapacity: 9
+LocalMapping.ceresThreads: 2
