@@ -152,6 +152,8 @@ std::string DescribeSettings(const Settings& settings) {
       << " essentialMinWeight=" << loop.essential_min_weight
       << " poseGraphIterations=" << loop.pose_graph_iterations << " globalBA=" << loop.global_ba
       << " globalBAIterations=" << loop.global_ba_iterations << "\n";
+  out << DescribeTrackingOptions(settings.tracking) << DescribeLocalMappingOptions(settings.mapping)
+      << DescribeORBmatcherOptions(settings.matcher);
   out << DescribePreprocessorConfig(settings.preprocess);
   for (const auto& warning : settings.warnings) out << "  warning: " << warning << "\n";
   return out.str();

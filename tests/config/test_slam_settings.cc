@@ -283,6 +283,17 @@ TEST(SlamSettings, BadValuesOfEverySectionInOneErrorAndDefaultsKept) {
   EXPECT_EQ(mapping.culling_check_age, LocalMappingOptions().culling_check_age);
 }
 
+TEST(SlamSettings, DescribeListsTheValuesThatDifferFromTheDefaults) {
+  const std::string text = DescribeSettings(LoadSettings(kData + "orb_matcher.yaml"));
+  EXPECT_NE(text.find("  Tracking: defaults\n  LocalMapping: defaults\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("  ORBmatcher: highThreshold=90 lowThreshold=45 nnRatio=0.75 pairNnRatio=0.85 "
+                      "checkOrientation=0 rotationSecondaryRatio=0.2 maxViewingAngleDeg=55 minDistanceMargin=0.75 "
+                      "maxDistanceMargin=1.25 frontalViewCos=0.997 frontalRadiusPx=3 obliqueRadiusPx=5 fuseChi2=6.5 "
+                      "epipolarChi2=4.5 epipoleMinDistancePx=12 triangulationKeypointsPerCell=3\n"),
+            std::string::npos)
+      << text;
+}
+
 TEST(SlamSettings, CheckNamesTheYamlKeys) {
   LoopClosingOptions loop;
   loop.min_map_keyframes = 1;

@@ -1,5 +1,5 @@
 // Reads a sequence rendered by fw_synth (the CTest fixture seq_straight_clean)
-// through the io module, as mono_fw does: its camera.yaml loads cleanly and
+// through config and io, as mono_fw does: its camera.yaml loads cleanly and
 // matches config/fw_synth_640x360.yaml, and ImageSequence finds every frame
 // with times.txt timestamps that agree with rgb.txt.
 

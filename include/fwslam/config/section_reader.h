@@ -20,6 +20,13 @@
 
 namespace fwslam {
 
+/// A settings value as messages and logs show it.
+inline std::string OptionText(double value) { return OptionNumber(value); }
+inline std::string OptionText(float value) { return OptionNumber(value); }
+inline std::string OptionText(int value) { return std::to_string(value); }
+inline std::string OptionText(size_t value) { return std::to_string(value); }
+inline std::string OptionText(bool value) { return value ? "1" : "0"; }
+
 template <typename Options>
 class SectionReader {
  public:
@@ -32,7 +39,7 @@ class SectionReader {
     const T previous = *field;
     const size_t errors_before = reader_.Errors().size();
     if (reader_.Read(key, field)) {
-      read_.push_back({key, errors_before, Text(*field), [field, previous] { *field = previous; }});
+      read_.push_back({key, errors_before, OptionText(*field), [field, previous] { *field = previous; }});
     } else if (reader_.Errors().size() != errors_before) {
       type_errors_.insert(key);
     }
@@ -67,12 +74,6 @@ class SectionReader {
     std::string value;             ///< As read, for the message.
     std::function<void()> restore; ///< Puts the field's previous value back.
   };
-
-  static std::string Text(double value) { return OptionNumber(value); }
-  static std::string Text(float value) { return OptionNumber(value); }
-  static std::string Text(int value) { return std::to_string(value); }
-  static std::string Text(size_t value) { return std::to_string(value); }
-  static std::string Text(bool value) { return value ? "1" : "0"; }
 
   SettingsReader& reader_;
   Options* options_;

@@ -8,6 +8,8 @@
 // Each reader leaves the defaults where keys are absent and records every
 // wrong type or rejected value in `reader` (ranges: the struct's Problems()).
 
+#include <string>
+
 #include "fwslam/config/settings_reader.h"
 #include "fwslam/matching/orb_matcher.h"
 #include "fwslam/slam/slam_options.h"
@@ -25,5 +27,11 @@ void ReadLocalMappingOptions(SettingsReader& reader, LocalMappingOptions* option
 void ReadLoopClosingOptions(SettingsReader& reader, LoopClosingOptions* options);
 /// ORBmatcher.*: every field.
 void ReadORBmatcherOptions(SettingsReader& reader, ORBmatcherOptions* options);
+
+/// One indented log line per section, "  Tracking: refRatio=0.85 ..." with the
+/// values that differ from the defaults ("  Tracking: defaults" when none).
+std::string DescribeTrackingOptions(const TrackingOptions& options);
+std::string DescribeLocalMappingOptions(const LocalMappingOptions& options);
+std::string DescribeORBmatcherOptions(const ORBmatcherOptions& options);
 
 }  // namespace fwslam
