@@ -74,8 +74,10 @@ endif()
 add_subdirectory(Thirdparty/bow)
 
 # Modules, in dependency order: a module links only modules listed before it.
-# Each one is src/<module>/CMakeLists.txt declaring fwslam_<module>; a missing
-# one fails the configure (add_subdirectory of a folder without a CMakeLists).
+# io holds file formats only, so slam can use it; config (settings files into
+# every module's options) sits above slam; app (what the executables share:
+# run reporting) on top. Each one is src/<module>/CMakeLists.txt declaring
+# fwslam_<module>; a missing one fails the configure.
 set(FWSLAM_MODULES
     core
     geometry
@@ -85,9 +87,11 @@ set(FWSLAM_MODULES
     matching
     optimization
     place_recognition
-    slam
     io
-    synth)
+    slam
+    config
+    synth
+    app)
 foreach(module ${FWSLAM_MODULES})
   add_subdirectory(src/${module})
 endforeach()

@@ -8,8 +8,8 @@ target_link_libraries(fwslam_test_main PUBLIC GTest::gtest PRIVATE opencv_core)
 
 # Each module owns tests/<module>/CMakeLists.txt; every test folder is listed
 # here, so a missing one fails the configure instead of dropping its tests.
-# sequences/ renders the fixtures the end-to-end tests read; docs/ checks the
-# README; testing/ (the shared main) and sanitizers/ (suppressions) hold no tests.
+# sequences/ renders the fixtures the end-to-end tests read; module_direction/
+# checks the layering; docs/ checks the README; testing/ (the shared main) and sanitizers/ (suppressions) hold no tests.
 set(FWSLAM_TEST_DIRS
     sequences
     core
@@ -20,12 +20,14 @@ set(FWSLAM_TEST_DIRS
     matching
     optimization
     place_recognition
-    slam
     io
+    slam
+    config
     synth
     app
     evaluation
     vocabulary
+    module_direction
     docs)
 foreach(dir ${FWSLAM_TEST_DIRS})
   add_subdirectory(${dir})

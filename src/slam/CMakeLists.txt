@@ -19,4 +19,4 @@ fwslam_add_module(slam
     tracking.cc
     trajectory_recorder.cc
   PUBLIC_LIBS fwslam_core fwslam_geometry fwslam_preprocess fwslam_features fwslam_map
-              fwslam_matching fwslam_optimization fwslam_place_recognition Threads::Threads)
+              fwslam_matching fwslam_optimization fwslam_place_recognition fwslam_io Threads::Threads)

@@ -1,36 +1,10 @@
 #include "fwslam/slam/system.h"
 
-#include <cstdio>
 #include <exception>
-#include <fstream>
-#include <iomanip>
 
 #include "fwslam/core/error.h"
 
 namespace fwslam {
-namespace {
-
-std::vector<StampedPoseTUM> ToTUM(const std::vector<StampedPose>& poses) {
-  std::vector<StampedPoseTUM> out;
-  out.reserve(poses.size());
-  for (const StampedPose& pose : poses) out.push_back({pose.timestamp, pose.T_w_c});
-  return out;
-}
-
-}  // namespace
-
-void WriteTrajectoryTUM(const std::string& path, const std::vector<StampedPoseTUM>& poses) {
-  std::ofstream out(path);
-  if (!out) throw Error(path + ": cannot open for writing");
-  out << std::setprecision(17);
-  for (const StampedPoseTUM& pose : poses) {
-    const Vec3 t = pose.T_w_c.translation();
-    const Quat q(pose.T_w_c.rotation());
-    out << pose.timestamp << ' ' << t.x() << ' ' << t.y() << ' ' << t.z() << ' ' << q.x() << ' ' << q.y()
-        << ' ' << q.z() << ' ' << q.w() << '\n';
-  }
-  if (!out) throw Error(path + ": write failed");
-}
 
 System::System(const std::string& vocabulary_path, const SystemSettings& settings) : settings_(settings) {
   settings_.Check();
@@ -40,16 +14,15 @@ System::System(const std::string& vocabulary_path, const SystemSettings& setting
   }
   const bool threaded = !settings_.system.deterministic;
   atlas_ = std::make_shared<Atlas>();
-  LocalMappingOptions mapping = settings_.mapping;
-  if (settings_.system.deterministic) mapping.ceres_threads = 1;
-  mapping.thread_nice = settings_.system.background_thread_nice;
+  // The options arrive complete: the values derived from other sections
+  // (thread nice, Ceres threads, LoopClosing's covisibility weight) are set by
+  // the settings loader (config/system_settings.h, ApplyDerivedOptions).
   local_mapping_ = std::make_unique<LocalMapping>(
-      mapping, threaded, [this](MappedKeyFrame keyframe) { loop_closing_->InsertKeyFrame(std::move(keyframe)); },
-      database_);
-  LoopClosingOptions loop = settings_.loop_closing;
-  loop.thread_nice = settings_.system.background_thread_nice;
-  loop_closing_ = std::make_unique<LoopClosing>(threaded, settings_.mapping.queue_capacity, loop, database_,
-                                                settings_.mapping.covisibility_min_weight, local_mapping_.get());
+      settings_.mapping, threaded,
+      [this](MappedKeyFrame keyframe) { loop_closing_->InsertKeyFrame(std::move(keyframe)); }, database_);
+  const LoopClosingOptions& loop = settings_.loop_closing;
+  loop_closing_ = std::make_unique<LoopClosing>(threaded, loop.queue_capacity, loop, database_,
+                                                loop.covisibility_min_weight, local_mapping_.get());
   tracking_ = std::make_unique<Tracking>(settings_, atlas_, *local_mapping_, database_);
   front_end_ = std::make_unique<FrontEnd>(settings_.preprocess, *settings_.camera, settings_.fps, settings_.orb,
                                           settings_.system.pipeline_preprocessing,
@@ -98,12 +71,12 @@ void System::Shutdown() {
   if (flush_error) std::rethrow_exception(flush_error);
 }
 
-std::vector<StampedPoseTUM> System::GetTrajectory() const {
-  return ToTUM(tracking_->Trajectory().CameraTrajectory(*atlas_->ActiveMap()));
+std::vector<StampedPose> System::GetTrajectory() const {
+  return tracking_->Trajectory().CameraTrajectory(*atlas_->ActiveMap());
 }
 
-std::vector<StampedPoseTUM> System::GetKeyFrameTrajectory() const {
-  return ToTUM(tracking_->Trajectory().KeyFrameTrajectory(*atlas_->ActiveMap()));
+std::vector<StampedPose> System::GetKeyFrameTrajectory() const {
+  return tracking_->Trajectory().KeyFrameTrajectory(*atlas_->ActiveMap());
 }
 
 SystemSummary System::Summary() const {
@@ -140,10 +113,10 @@ MapSnapshot System::ActiveMapSnapshot() const {
   return snapshot;
 }
 
-void System::SaveTrajectoryTUM(const std::string& path) const { WriteTrajectoryTUM(path, GetTrajectory()); }
+void System::SaveTrajectoryTUM(const std::string& path) const { WriteTumTrajectory(path, GetTrajectory()); }
 
 void System::SaveKeyFrameTrajectoryTUM(const std::string& path) const {
-  WriteTrajectoryTUM(path, GetKeyFrameTrajectory());
+  WriteTumTrajectory(path, GetKeyFrameTrajectory());
 }
 
 }  // namespace fwslam

@@ -20,7 +20,7 @@ fwslam_add_gtest(test_map_concurrency
 # flight, rebuilt from its snapshot, must equal it field by field.
 fwslam_add_gtest(test_map_from_tracking
   SOURCES test_map_from_tracking.cc
-  LIBS fwslam_map fwslam_slam fwslam_io
+  LIBS fwslam_map fwslam_slam fwslam_config fwslam_io
   LABELS e2e
   TIMEOUT 600)
 set_tests_properties(test_map_from_tracking PROPERTIES FIXTURES_REQUIRED seq_straight_clean)
