@@ -45,7 +45,7 @@ struct KeyFramePoseAndScale {
 };
 
 /// What is left of an erased keyframe: its pose relative to its spanning-tree
-/// parent and the two map scales, frozen when it was erased (a few doubles, no
+/// parent and the two map scales, frozen when it was erased (~160 bytes, no
 /// features). Never re-parented afterwards (KeyFrame::ChangeParent refuses an
 /// erased keyframe), so a record is immutable once written.
 struct ErasedKeyFrame {

@@ -17,7 +17,7 @@
 //
 // Erased keyframes: EraseKeyFrame keeps a record of each (ErasedKeyFrame: its
 // parent's id, its pose relative to the parent and the map scales, frozen at
-// erasure; ~150 bytes, no features), so that ResolveKeyFrame gives the current
+// erasure; ~160 bytes, no features), so that ResolveKeyFrame gives the current
 // pose of any keyframe this map ever held, live or erased, and a pose kept
 // relative to it (KeyFrameOffset) follows later corrections, while the erased
 // KeyFrame itself is freed once callers let go.

@@ -48,7 +48,7 @@ struct MapPointData {
   double max_distance = 0;
   /// None before the first ComputeDistinctiveDescriptor().
   std::optional<std::array<uint8_t, kDescriptorBytes>> descriptor;
-  /// MapPoint::ReferenceKeyFrame(); none once every candidate is gone.
+  /// MapPoint::ReferenceKeyFrame() while live; none once every candidate is gone.
   std::optional<KeyFrameId> reference_keyframe;
   int visible = 1;  ///< MapPoint::Visible().
   int found = 1;    ///< MapPoint::Found().
