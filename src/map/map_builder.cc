@@ -143,6 +143,8 @@ class MapBuilder::Assembler {
   }
 
   void LinkSpanningTree() {
+    // Validated whole before any link is made: parents are held strongly, so
+    // linking a cycle and then throwing would leak it.
     std::map<KeyFrameId, KeyFrameId> parent_of;
     for (const SpanningTreeData& edge : data_.spanning_tree) {
       const std::string where = "spanning-tree edge " + Name(edge.child) + " -> " + Name(edge.parent);
@@ -151,11 +153,15 @@ class MapBuilder::Assembler {
       if (child == parent) Fail("a " + where + " to itself");
       if (child == map_->root_) Fail("the root has a parent (" + where + ")");
       if (!parent_of.emplace(edge.child, edge.parent).second) Fail(Name(edge.child) + " has two parents");
-      child->parent_ = parent;
-      child->first_connection_ = false;  // As UpdateConnections leaves a keyframe it attached.
-      parent->children_[edge.child] = child;
     }
     CheckAcyclic(parent_of, [&](KeyFrameId id) { Fail("the spanning tree has a cycle through " + Name(id)); });
+    for (const auto& [child_id, parent_id] : parent_of) {
+      const std::shared_ptr<KeyFrame>& child = map_->keyframes_.at(child_id);
+      const std::shared_ptr<KeyFrame>& parent = map_->keyframes_.at(parent_id);
+      child->parent_ = parent;
+      child->first_connection_ = false;  // As UpdateConnections leaves a keyframe it attached.
+      parent->children_[child_id] = child;
+    }
   }
 
   void LinkLoopEdges() {

@@ -209,13 +209,19 @@ TEST_F(MapBuilderTest, BadDataIsRejectedNamingTheProblem) {
                    prefix + "the root has a parent (spanning-tree edge keyframe " + n0 + " -> keyframe " + n1 + ")");
   ExpectBuildError(with([&](MapData& d) { d.spanning_tree.push_back({k3, k0}); }),
                    prefix + "keyframe " + std::to_string(k3.value()) + " has two parents");
-  ExpectBuildError(with([&](MapData& d) {
-                     // k1 <-> k3 under each other, cut off from the root.
-                     d.spanning_tree.clear();
-                     d.spanning_tree.push_back({k1, k3});
-                     d.spanning_tree.push_back({k3, k1});
-                   }),
-                   prefix + "the spanning tree has a cycle through keyframe " + n1);
+  {
+    // k1 <-> k3 under each other, cut off from the root.
+    MapData cycle = with([&](MapData& d) {
+      d.spanning_tree.clear();
+      d.spanning_tree.push_back({k1, k3});
+      d.spanning_tree.push_back({k3, k1});
+    });
+    const long holders = good.keyframes[1].features.use_count();
+    ExpectBuildError(cycle, prefix + "the spanning tree has a cycle through keyframe " + n1);
+    // Nothing of the failed build survives (parents are held strongly: a
+    // linked cycle would keep both keyframes, and their features, alive).
+    EXPECT_EQ(good.keyframes[1].features.use_count(), holders);
+  }
   ExpectBuildError(with([&](MapData& d) { d.loop_edges.push_back({k1, k1}); }),
                    prefix + "a loop edge keyframe " + n1 + " -> keyframe " + n1 + " to itself");
 
