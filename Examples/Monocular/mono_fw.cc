@@ -363,7 +363,7 @@ int Run(const Arguments& args) {
   const fs::path out(args.out);
   system.SaveTrajectoryTUM((out / "CameraTrajectory.txt").string());
   system.SaveKeyFrameTrajectoryTUM((out / "KeyFrameTrajectory.txt").string());
-  fwslam::WritePointCloudPly((out / "MapPoints.ply").string(), fwslam::ActiveMapPoints(system),
+  fwslam::WritePointCloudPly((out / "MapPoints.ply").string(), system.ActiveMapSnapshot().points,
                              "FW-ORB-SLAM map points of the active map, world frame");
   const fwslam::RunSummary summary = fwslam::SummarizeRun(system, info);
   fwslam::WriteRunStatsJson((out / "stats.json").string(), system, info, summary);

@@ -106,14 +106,6 @@ std::vector<std::pair<std::string, double>> OrderedMedians(const StageStatistics
 
 }  // namespace
 
-std::vector<Vec3> ActiveMapPoints(const System& system) {
-  std::vector<Vec3> points;
-  for (const std::shared_ptr<MapPoint>& point : system.GetAtlas().ActiveMap()->GetAllMapPoints()) {
-    if (point && !point->IsBad()) points.push_back(point->Position());
-  }
-  return points;
-}
-
 RunSummary SummarizeRun(const System& system, const RunInfo& info) {
   RunSummary s;
   const std::vector<TrackedFrame>& frames = system.GetTrackedFrames();
@@ -131,15 +123,16 @@ RunSummary SummarizeRun(const System& system, const RunInfo& info) {
   // frame the stabilizer releases).
   s.median_ms = OrderedMedians(stages, {"preprocess", "extract", "track"});
   s.median_ms.emplace_back("total", Median(totals));
-  const StageStatistics mapping_stats = system.GetLocalMapping().Statistics();
+  const SystemSummary summary = system.Summary();
+  const StageStatistics& mapping_stats = summary.mapping;
   s.mapping_median_ms = OrderedMedians(mapping_stats, {});
   for (const auto& [stage, ms] : s.mapping_median_ms) {
     s.mapping_keyframes.emplace_back(stage, static_cast<double>(mapping_stats.Count(stage)));
   }
-  s.loops = system.GetLoopClosing().Loops().size();
-  const StageStatistics loop_stats = system.GetLoopClosing().Statistics();
+  s.loops = summary.loops.size();
+  const StageStatistics& loop_stats = summary.loop_closing;
   for (const std::string& stage : loop_stats.Stages()) s.loop_mean_ms.emplace_back(stage, loop_stats.Mean(stage));
-  const StageStatistics correction_stats = system.GetLoopClosing().CorrectionStatistics();
+  const StageStatistics& correction_stats = summary.loop_corrections;
   for (const std::string& stage : correction_stats.Stages())
     s.loop_correction_mean_ms.emplace_back(stage, correction_stats.Mean(stage));
 
@@ -147,12 +140,12 @@ RunSummary SummarizeRun(const System& system, const RunInfo& info) {
   s.tracked_fraction = info.pushed.empty() ? 0.0
                                            : static_cast<double>(s.trajectory_poses) /
                                                  static_cast<double>(info.pushed.size());
-  const int first = system.GetTracking().FirstTrackedIndex();
+  const int first = summary.first_tracked_index;
   s.initialization_frame = first < 0 ? -1 : static_cast<long>(SequenceIndex(info, first));
-  s.initializations = system.GetTracking().NumInitializations();
-  s.maps = system.GetAtlas().NumMaps();
-  s.keyframes = system.GetAtlas().ActiveMap()->NumKeyFrames();
-  s.map_points = ActiveMapPoints(system).size();
+  s.initializations = summary.initializations;
+  s.maps = summary.maps;
+  s.keyframes = summary.active_keyframes;
+  s.map_points = system.ActiveMapSnapshot().points.size();
   s.wall_s = info.wall_s;
   s.fps = info.wall_s > 0 ? static_cast<double>(info.pushed.size()) / info.wall_s : 0.0;
   s.realtime = info.realtime;

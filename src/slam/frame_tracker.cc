@@ -9,8 +9,9 @@
 
 namespace fwslam {
 
-FrameTracker::FrameTracker(const TrackingOptions& options, std::shared_ptr<KeyFrameDatabase> database)
-    : options_(options), database_(std::move(database)) {}
+FrameTracker::FrameTracker(const TrackingOptions& options, const ORBmatcherOptions& matcher,
+                           std::shared_ptr<KeyFrameDatabase> database)
+    : options_(options), database_(std::move(database)), matcher_(matcher) {}
 
 void FrameTracker::ClearAssociations(Frame& frame) {
   for (size_t i = 0; i < frame.NumFeatures(); ++i) {

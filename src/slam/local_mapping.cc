@@ -12,11 +12,12 @@
 
 namespace fwslam {
 
-LocalMapping::LocalMapping(const LocalMappingOptions& options, bool threaded, KeyFrameSink next,
-                           std::shared_ptr<KeyFrameDatabase> database)
+LocalMapping::LocalMapping(const LocalMappingOptions& options, const ORBmatcherOptions& matcher, bool threaded,
+                           KeyFrameSink next, std::shared_ptr<KeyFrameDatabase> database)
     : options_(options),
       threaded_(threaded),
       next_(std::move(next)),
+      matcher_(matcher),
       database_(std::move(database)),
       queue_(options.queue_capacity) {
   options_.Check();

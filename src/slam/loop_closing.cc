@@ -12,14 +12,13 @@
 
 namespace fwslam {
 
-LoopClosing::LoopClosing(bool threaded, size_t queue_capacity, const LoopClosingOptions& options,
-                         std::shared_ptr<KeyFrameDatabase> database, int covisibility_min_weight,
-                         MapperControl* mapper)
+LoopClosing::LoopClosing(const LoopClosingOptions& options, const ORBmatcherOptions& matcher, bool threaded,
+                         std::shared_ptr<KeyFrameDatabase> database, MapperControl* mapper)
     : options_(options),
       database_(std::move(database)),
-      covisibility_min_weight_(covisibility_min_weight),
+      matcher_(matcher),
       mapper_(mapper),
-      queue_(queue_capacity) {
+      queue_(options.queue_capacity) {
   options_.Check();
   if (threaded) thread_ = std::thread([this] { Run(); });
 }

@@ -112,7 +112,7 @@ StageTimes LoopClosing::CorrectLoop(Map& map, const std::shared_ptr<KeyFrame>& k
     }
   }
 
-  keyframe->UpdateConnections(covisibility_min_weight_);
+  keyframe->UpdateConnections(options_.covisibility_min_weight);
   std::vector<std::shared_ptr<KeyFrame>> neighbourhood = keyframe->GetCovisibles();
   neighbourhood.insert(neighbourhood.begin(), keyframe);
   std::unordered_map<KeyFrameId, std::unordered_set<KeyFrameId>> connected_before;
@@ -171,7 +171,7 @@ StageTimes LoopClosing::CorrectLoop(Map& map, const std::shared_ptr<KeyFrame>& k
   for (const std::shared_ptr<KeyFrame>& member : neighbourhood) {
     if (member->IsBad()) continue;
     for (const std::shared_ptr<MapPoint>& point : member->GetMapPoints()) point->UpdateNormalAndDepth();
-    member->UpdateConnections(covisibility_min_weight_);
+    member->UpdateConnections(options_.covisibility_min_weight);
     const auto& before = connected_before[member->Id()];
     for (const std::shared_ptr<KeyFrame>& other : member->GetCovisibles()) {
       if (before.count(other->Id()) == 0 && corrected.count(other->Id()) == 0)

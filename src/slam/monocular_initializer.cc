@@ -18,7 +18,7 @@ constexpr double kNeverHomography = 0.999999;
 
 MonocularInitializer::MonocularInitializer(const Options& options, std::shared_ptr<Atlas> atlas,
                                            TrajectoryRecorder& recorder)
-    : options_(options), atlas_(std::move(atlas)), recorder_(recorder) {
+    : options_(options), atlas_(std::move(atlas)), recorder_(recorder), matcher_(options.matcher) {
   if (!atlas_) throw Error("MonocularInitializer: null Atlas");
 }
 

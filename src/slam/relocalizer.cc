@@ -31,8 +31,9 @@ std::vector<std::shared_ptr<MapPoint>> CandidateLocalPoints(const KeyFrame& cand
 
 }  // namespace
 
-Relocalizer::Relocalizer(const TrackingOptions& options, std::shared_ptr<KeyFrameDatabase> database)
-    : options_(options), database_(std::move(database)) {
+Relocalizer::Relocalizer(const TrackingOptions& options, const ORBmatcherOptions& matcher,
+                         std::shared_ptr<KeyFrameDatabase> database)
+    : options_(options), database_(std::move(database)), matcher_(matcher) {
   if (!database_) throw Error("Relocalizer: null KeyFrameDatabase");
 }
 

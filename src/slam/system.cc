@@ -18,11 +18,10 @@ System::System(const std::string& vocabulary_path, const SystemSettings& setting
   // (thread nice, Ceres threads, LoopClosing's covisibility weight) are set by
   // the settings loader (config/system_settings.h, ApplyDerivedOptions).
   local_mapping_ = std::make_unique<LocalMapping>(
-      settings_.mapping, threaded,
+      settings_.mapping, settings_.matcher, threaded,
       [this](MappedKeyFrame keyframe) { loop_closing_->InsertKeyFrame(std::move(keyframe)); }, database_);
-  const LoopClosingOptions& loop = settings_.loop_closing;
-  loop_closing_ = std::make_unique<LoopClosing>(threaded, loop.queue_capacity, loop, database_,
-                                                loop.covisibility_min_weight, local_mapping_.get());
+  loop_closing_ = std::make_unique<LoopClosing>(settings_.loop_closing, settings_.matcher, threaded, database_,
+                                                local_mapping_.get());
   tracking_ = std::make_unique<Tracking>(settings_, atlas_, *local_mapping_, database_);
   front_end_ = std::make_unique<FrontEnd>(settings_.preprocess, *settings_.camera, settings_.fps, settings_.orb,
                                           settings_.system.pipeline_preprocessing,

@@ -11,6 +11,7 @@ namespace {
 MonocularInitializer::Options InitializerOptions(const SystemSettings& settings) {
   MonocularInitializer::Options options;
   options.tracking = settings.tracking;
+  options.matcher = settings.matcher;
   options.seed = settings.system.seed;
   options.covisibility_min_weight = settings.mapping.covisibility_min_weight;
   options.ba_threads = settings.system.deterministic ? 1 : settings.mapping.ceres_threads;
@@ -42,12 +43,12 @@ Tracking::Tracking(const SystemSettings& settings, std::shared_ptr<Atlas> atlas,
       atlas_(std::move(atlas)),
       database_(std::move(database)),
       initializer_(InitializerOptions(settings), atlas_, recorder_),
-      frame_tracker_(settings.tracking, database_),
+      frame_tracker_(settings.tracking, settings.matcher, database_),
       keyframe_inserter_(settings.tracking, mapper) {
   settings.Check();
   if (!atlas_) throw Error("Tracking: null Atlas");
   if (database_) {
-    relocalizer_.emplace(options_, database_);
+    relocalizer_.emplace(options_, settings.matcher, database_);
     frame_bow_.emplace(database_->Vocabulary());
   }
 }

@@ -45,7 +45,7 @@ TEST(MapFromTracking, RebuiltFromItsSnapshotTheMapEqualsTheTrackedOne) {
   // Tracking's records name their reference keyframe by id: every tracked
   // frame's resolves through the map, erased (culled) ones included.
   size_t frames_on_erased = 0;
-  const TrajectoryRecorder& trajectory = system.GetTracking().Trajectory();
+  const TrajectoryRecorder& trajectory = system.GetTrajectoryRecorder();
   for (size_t i = 0; i < trajectory.Size(); ++i) {
     const FrameRecord& record = trajectory.At(i);
     if (!record.tracked || record.map != map->Id()) continue;

@@ -21,6 +21,10 @@ fwslam_add_gtest(test_slam_rotation_prior SOURCES test_rotation_prior.cc LIBS fw
                  LABELS e2e TIMEOUT 600)
 set_tests_properties(test_slam_rotation_prior PROPERTIES FIXTURES_REQUIRED seq_straight_flap8)
 
+fwslam_add_gtest(test_slam_keyframe_lifetime SOURCES test_keyframe_lifetime.cc
+                 LIBS fwslam_config fwslam_slam fwslam_io LABELS e2e TIMEOUT 600)
+set_tests_properties(test_slam_keyframe_lifetime PROPERTIES FIXTURES_REQUIRED seq_straight_clean)
+
 fwslam_add_gtest(test_slam_initialization SOURCES test_initialization.cc LIBS fwslam_config fwslam_slam fwslam_io
                  LABELS e2e TIMEOUT 600)
 set_tests_properties(test_slam_initialization PROPERTIES FIXTURES_REQUIRED seq_circle_jitter_720)

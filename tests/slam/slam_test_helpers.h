@@ -75,15 +75,16 @@ inline RunOutcome RunSequence(const std::string& dir, const SystemSettings& sett
   for (const TrackedFrame& frame : system.GetTrackedFrames()) {
     if (frame.T_c_w && frame.rotation_prior_used) ++outcome.rotation_prior_frames;
   }
-  outcome.first_tracked_index = system.GetTracking().FirstTrackedIndex();
-  outcome.initializations = system.GetTracking().NumInitializations();
-  outcome.maps = system.GetAtlas().NumMaps();
-  outcome.keyframes = system.GetAtlas().ActiveMap()->NumKeyFrames();
-  const StageStatistics& stats = system.GetTracking().Statistics();
+  const SystemSummary summary = system.Summary();
+  outcome.first_tracked_index = summary.first_tracked_index;
+  outcome.initializations = summary.initializations;
+  outcome.maps = summary.maps;
+  outcome.keyframes = summary.active_keyframes;
+  const StageStatistics& stats = summary.tracking;
   outcome.median_track_ms = stats.Median("preprocess") + stats.Median("extract") + stats.Median("track");
-  outcome.median_mapping_ms = system.GetLocalMapping().Statistics().Median("total");
-  outcome.loops = system.GetLoopClosing().Loops();
-  outcome.median_loop_ms = system.GetLoopClosing().Statistics().Median("total");
+  outcome.median_mapping_ms = summary.mapping.Median("total");
+  outcome.loops = summary.loops;
+  outcome.median_loop_ms = summary.loop_closing.Median("total");
   return outcome;
 }
 

@@ -60,12 +60,13 @@ GapRun RunWithGap(const std::string& dir, const SystemSettings& settings, const 
   GapRun run;
   run.frames = system.GetTrackedFrames();
   run.trajectory = system.GetTrajectory();
-  run.relocalizations = system.GetTracking().NumRelocalizations();
-  run.initializations = system.GetTracking().NumInitializations();
+  const SystemSummary summary = system.Summary();
+  run.relocalizations = summary.relocalizations;
+  run.initializations = summary.initializations;
   run.maps = system.GetAtlas().NumMaps();
   run.keyframes = system.GetAtlas().ActiveMap()->NumKeyFrames();
   if (system.GetKeyFrameDatabase()) run.database_size = system.GetKeyFrameDatabase()->Size();
-  run.reloc_median_ms = system.GetTracking().RelocalizationStatistics().Median("total");
+  run.reloc_median_ms = summary.relocalization_successes.Median("total");
   return run;
 }
 

@@ -89,7 +89,7 @@ TEST(SlamSystem, FeaturelessFramesNeverInitializeAndShutdownJoins) {
     EXPECT_TRUE(system.GetTrajectory().empty());
     EXPECT_TRUE(system.GetKeyFrameTrajectory().empty());
     // Every pushed frame left the stabilizer (Flush at Shutdown) and got a record.
-    EXPECT_EQ(system.GetTracking().Trajectory().Size(), 10u);
+    EXPECT_EQ(system.GetTrajectoryRecorder().Size(), 10u);
     ASSERT_EQ(system.GetTrackedFrames().size(), 10u);
     for (size_t i = 0; i < 10; ++i) {
       const TrackedFrame& frame = system.GetTrackedFrames()[i];
@@ -126,7 +126,9 @@ TEST(SlamSystem, WrongSizeFrameThrowsInItsOwnCallAndTheRunGoesOn) {
 }
 
 TEST(SlamSystem, LoopClosingDrainsItsQueueBeforeShutdownReturns) {
-  LoopClosing loop_closing(/*threaded=*/true, /*queue_capacity=*/2);
+  LoopClosingOptions options;
+  options.queue_capacity = 2;
+  LoopClosing loop_closing(options, ORBmatcherOptions{}, /*threaded=*/true);
   for (int i = 0; i < 25; ++i) loop_closing.InsertKeyFrame({});
   loop_closing.Shutdown();
   EXPECT_EQ(loop_closing.NumProcessed(), 25u);

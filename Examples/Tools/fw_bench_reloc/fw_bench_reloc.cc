@@ -98,11 +98,11 @@ int main(int argc, char** argv) {
     }
     system.Shutdown();
 
-    const fwslam::Tracking& tracking = system.GetTracking();
+    const fwslam::SystemSummary summary = system.Summary();
     const std::vector<fwslam::TrackedFrame>& frames = system.GetTrackedFrames();
     std::printf("%s: %zu frames, %zu gaps of %d black frames, %d relocalizations, %d initializations, %zu maps\n",
-                dir.c_str(), frames.size(), gap_ends.size(), gap_frames, tracking.NumRelocalizations(),
-                tracking.NumInitializations(), system.GetAtlas().NumMaps());
+                dir.c_str(), frames.size(), gap_ends.size(), gap_frames, summary.relocalizations,
+                summary.initializations, summary.maps);
     for (const int end : gap_ends) {
       int back = -1;
       for (const fwslam::TrackedFrame& frame : frames) {
@@ -113,8 +113,8 @@ int main(int argc, char** argv) {
       }
       std::printf("  gap ending at frame %d: tracked again %d frames later\n", end, back);
     }
-    PrintStages("successful relocalizations", tracking.RelocalizationStatistics());
-    PrintStages("all relocalization attempts", tracking.RelocalizationAttemptStatistics());
+    PrintStages("successful relocalizations", summary.relocalization_successes);
+    PrintStages("all relocalization attempts", summary.relocalization_attempts);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << e.what() << '\n';

@@ -95,7 +95,4 @@ void WriteRunStatsJson(const std::string& path, const System& system, const RunI
 /// The end-of-run summary, a few lines for stdout.
 std::string FormatRunSummary(const RunSummary& summary);
 
-/// World positions of the active map's valid (not bad) points.
-std::vector<Vec3> ActiveMapPoints(const System& system);
-
 }  // namespace fwslam

@@ -28,7 +28,8 @@ namespace fwslam {
 class FrameTracker {
  public:
   /// `database` null: no BoW reference tracking.
-  FrameTracker(const TrackingOptions& options, std::shared_ptr<KeyFrameDatabase> database);
+  FrameTracker(const TrackingOptions& options, const ORBmatcherOptions& matcher,
+               std::shared_ptr<KeyFrameDatabase> database);
 
   /// From the pose predicted_motion * last_frame.T_c_w().
   bool TrackWithMotionModel(Frame& frame, const Frame& last_frame, const SE3& predicted_motion,
@@ -47,7 +48,6 @@ class FrameTracker {
   /// The window after initialization: the two keyframes and all points.
   void SetLocalMap(std::vector<std::shared_ptr<KeyFrame>> keyframes, std::vector<std::shared_ptr<MapPoint>> points);
   void ClearLocalMap();
-  const ORBmatcher& Matcher() const { return matcher_; }
 
   /// Motion-only BA of the frame on its matches, outliers dropped; returns inliers.
   static int OptimizePose(Frame& frame, int min_inliers, const RotationPrior& prior);

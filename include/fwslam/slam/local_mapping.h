@@ -35,8 +35,8 @@ class LocalMapping final : public KeyFrameMapper, public MapperControl {
   /// `next` receives every processed keyframe (System connects it to
   /// LoopClosing); it may be empty. `database` (null without vocabulary) gets
   /// every processed keyframe and loses every culled one.
-  LocalMapping(const LocalMappingOptions& options, bool threaded, KeyFrameSink next,
-               std::shared_ptr<KeyFrameDatabase> database = nullptr);
+  LocalMapping(const LocalMappingOptions& options, const ORBmatcherOptions& matcher, bool threaded,
+               KeyFrameSink next, std::shared_ptr<KeyFrameDatabase> database = nullptr);
   ~LocalMapping() override;
   LocalMapping(const LocalMapping&) = delete;
   LocalMapping& operator=(const LocalMapping&) = delete;

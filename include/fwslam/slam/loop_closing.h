@@ -55,16 +55,14 @@ struct LoopRecord {
 
 class LoopClosing {
  public:
-  /// threaded: run a thread draining the queue; otherwise InsertKeyFrame calls
-  /// ProcessOne in the caller's thread (deterministic mode). Without a
-  /// database (no vocabulary) or with options.enable off it only counts.
-  /// `covisibility_min_weight` is LocalMapping's (connections are refreshed
-  /// the same way). Its only RANSAC (cv::solvePnPRansac) is deterministic.
-  /// `mapper` (null: none, e.g. in unit tests) is paused during a correction;
-  /// it must outlive this.
-  LoopClosing(bool threaded, size_t queue_capacity, const LoopClosingOptions& options = {},
-              std::shared_ptr<KeyFrameDatabase> database = nullptr, int covisibility_min_weight = 15,
-              MapperControl* mapper = nullptr);
+  /// threaded: run a thread draining the queue (options.queue_capacity);
+  /// otherwise InsertKeyFrame calls ProcessOne in the caller's thread
+  /// (deterministic mode). Without a database (no vocabulary) or with
+  /// options.enable off it only counts. Its only RANSAC (cv::solvePnPRansac)
+  /// is deterministic. `mapper` (null: none, e.g. in unit tests) is paused
+  /// during a correction; it must outlive this.
+  LoopClosing(const LoopClosingOptions& options, const ORBmatcherOptions& matcher, bool threaded,
+              std::shared_ptr<KeyFrameDatabase> database = nullptr, MapperControl* mapper = nullptr);
   ~LoopClosing();
   LoopClosing(const LoopClosing&) = delete;
   LoopClosing& operator=(const LoopClosing&) = delete;
@@ -123,7 +121,6 @@ class LoopClosing {
 
   const LoopClosingOptions options_;
   const std::shared_ptr<KeyFrameDatabase> database_;  ///< Thread-safe on its own (its mutex_).
-  const int covisibility_min_weight_;
   ORBmatcher matcher_;
   MapperControl* const mapper_;  ///< Not owned; null without a mapper.
 

@@ -35,6 +35,7 @@ class MonocularInitializer {
  public:
   struct Options {
     TrackingOptions tracking;
+    ORBmatcherOptions matcher;
     int seed = 0;                     ///< System.seed (the reconstruction's RANSAC).
     int covisibility_min_weight = 15; ///< LocalMapping's, for the two keyframes' connections.
     int ba_threads = 1;               ///< Threads of the initial full BA.

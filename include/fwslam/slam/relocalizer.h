@@ -27,7 +27,8 @@ namespace fwslam {
 class Relocalizer {
  public:
   /// `database` must not be null.
-  Relocalizer(const TrackingOptions& options, std::shared_ptr<KeyFrameDatabase> database);
+  Relocalizer(const TrackingOptions& options, const ORBmatcherOptions& matcher,
+              std::shared_ptr<KeyFrameDatabase> database);
 
   /// The keyframe of `map` the frame was relocalized against (the frame then
   /// holds its pose and matches), or null (the frame is left as it came).

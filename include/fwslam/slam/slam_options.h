@@ -235,7 +235,7 @@ struct SystemSettings {
   TrackingOptions tracking;
   LocalMappingOptions mapping;
   LoopClosingOptions loop_closing;
-  /// ORBmatcher.*: the descriptor matcher's thresholds (to be handed to the threads' matchers).
+  /// ORBmatcher.*: the descriptor matcher's thresholds (every thread's ORBmatcher).
   ORBmatcherOptions matcher;
   void Check() const;
 };

@@ -90,9 +90,10 @@ class System {
   const std::shared_ptr<const OrbVocabulary>& GetVocabulary() const { return vocabulary_; }
   /// Null when constructed without a vocabulary.
   const std::shared_ptr<KeyFrameDatabase>& GetKeyFrameDatabase() const { return database_; }
-  const Tracking& GetTracking() const { return *tracking_; }
-  const LocalMapping& GetLocalMapping() const { return *local_mapping_; }
-  const LoopClosing& GetLoopClosing() const { return *loop_closing_; }
+  /// Every frame's record (its reference keyframe by id and its offset).
+  const TrajectoryRecorder& GetTrajectoryRecorder() const { return tracking_->Trajectory(); }
+  /// The maps themselves, for tests and tools that inspect them; reporting
+  /// uses Summary() and ActiveMapSnapshot(). Guarded by the maps' own mutexes.
   const Atlas& GetAtlas() const { return *atlas_; }
 
  private:
