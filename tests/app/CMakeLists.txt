@@ -1,7 +1,5 @@
-# app: mono_fw end to end (fixture seq_straight_flap8 from tests/sequences),
-# mono_fw on bad input, and the writers behind its outputs (io/json_writer,
-# io/ply_writer; stats.json comes from app/run_stats).
-fwslam_add_gtest(test_app_writers SOURCES test_writers.cc LIBS fwslam_io TIMEOUT 60)
+# app: mono_fw end to end (fixture seq_straight_flap8 from tests/sequences;
+# its stats.json comes from app/run_stats) and mono_fw on bad input.
 
 fwslam_add_gtest(test_app_mono_fw_inputs SOURCES test_mono_fw_inputs.cc LIBS fwslam_io TIMEOUT 120)
 add_dependencies(test_app_mono_fw_inputs mono_fw)

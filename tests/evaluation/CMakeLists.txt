@@ -1,6 +1,6 @@
 # Tests of the trajectory evaluation: scripts/evaluate_ate.py (Python
-# unittest, one CTest test per module) and fw_geodetic's readers (GoogleTest).
-# The Python tests call fw_geodetic (Examples/Tools/fw_geodetic).
+# unittest, one CTest test per module). The Python tests call fw_geodetic
+# (Examples/Tools/fw_geodetic); its GPS CSV reader is tested in tests/io.
 
 set(FWSLAM_EVAL_PYTHON /usr/bin/python3)  # the interpreter with numpy and matplotlib
 set(FWSLAM_EVAL_PYTHON_TESTS test_alignment test_association test_benchmark test_evaluate_ate test_gps
@@ -15,9 +15,3 @@ foreach(module ${FWSLAM_EVAL_PYTHON_TESTS})
       ENVIRONMENT "FWSLAM_BIN_DIR=$<TARGET_FILE_DIR:fw_geodetic>;\
 FWSLAM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endforeach()
-
-fwslam_add_gtest(test_gps_csv
-  SOURCES test_gps_csv.cc
-  LIBS fwslam_io GeographicLib::GeographicLib
-  LABELS evaluation
-  TIMEOUT 60)

@@ -9,7 +9,7 @@
 #include <limits>
 #include <sstream>
 
-#include "app_test_helpers.h"
+#include "../app/app_test_helpers.h"
 #include "fwslam/io/json_writer.h"
 #include "fwslam/io/ply_writer.h"
 
