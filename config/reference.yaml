@@ -243,8 +243,10 @@ Stabilizer.map_grid_step: 16
 Stabilizer.mask_erosion: 3
 # Enhancer (local adaptive contrast enhancement, Eqs. 9-12): on/off (0/1).
 Enhancer.enable: 1
-# Local block size, px, [3, 1001]; working downscale of the statistics, [1, 16].
-Enhancer.block_size: 33
+# Local block size, px, [3, 1001] (129 covers ORB's coarsest descriptor patch,
+# 31 * 1.2^7 px, so that the gain is nearly constant over each descriptor);
+# working downscale of the statistics, [1, 16].
+Enhancer.block_size: 129
 Enhancer.downscale: 4
 # Gain scale of alpha (0, 100] and its cutoff beta [1, 100] (Eq. 11).
 Enhancer.gain: 1.5

@@ -124,7 +124,7 @@ SequenceSummary RenderSequence(const SynthOptions& options, const std::string& o
   summary.num_frames = n;
   summary.scene_seconds = scene_seconds;
   summary.path_length_m = trajectory.PathLength();
-  std::vector<double> flap_hz(n, 0.0), gains(n, 1.0);
+  std::vector<double> flap_hz(n, 0.0), gains(n, 1.0), camera_gains(n, 1.0);
   std::vector<int> subexposures(n, 1);
   std::vector<StampedPose> truth(n), smooth(n);
   File times = OpenForWriting(dir + "times.txt");
@@ -148,6 +148,7 @@ SequenceSummary RenderSequence(const SynthOptions& options, const std::string& o
     smooth[i] = {t, trajectory.SmoothPose(t)};
     flap_hz[i] = options.jitter ? trajectory.FlapFrequency(t) : 0.0;
     gains[i] = renderer.ExposureGain(t);
+    camera_gains[i] = renderer.AutoExposureGain(t);
     summary.mean_flap_hz += flap_hz[i] / n;
     summary.mean_subexposures += static_cast<double>(subexposures[i]) / n;
   }
@@ -189,6 +190,11 @@ SequenceSummary RenderSequence(const SynthOptions& options, const std::string& o
        << "subexposures" << subexposures << "illumination" << options.illumination << "exposure_gain" << gains
        << "noise_read_dn" << options.noise_read_dn << "noise_shot_gain" << options.noise_shot_gain << "vignetting"
        << options.vignetting << "visibility_m" << options.visibility_m;
+  if (options.illumination == "dark-alternating")
+    meta << "dark_light" << options.dark_light << "dark_stretch_s" << options.dark_stretch_s;
+  if (options.auto_exposure_tau_s > 0)
+    meta << "auto_exposure_tau_s" << options.auto_exposure_tau_s << "auto_exposure_max_gain"
+         << options.auto_exposure_max_gain << "auto_exposure_gain" << camera_gains;
   meta << "textures" << "[";
   for (const std::string& texture : options.textures) meta << texture;
   meta << "]";

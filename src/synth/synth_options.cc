@@ -83,6 +83,10 @@ void SynthOptions::Check() const {
   Require(max_subexposures >= 1 && max_subexposures <= 64, "max_subexposures must be in [1, 64]");
   Require(illumination == "none" || illumination == "outdoor" || illumination == "dark-alternating",
           "unknown illumination '" + illumination + "' (expected none, outdoor or dark-alternating)");
+  Require(dark_light > 0 && dark_light <= 1, "dark_light must be in (0, 1]");
+  Require(dark_stretch_s > 0, "dark_stretch_s must be positive");
+  Require(auto_exposure_tau_s >= 0, "auto_exposure_tau_s must be >= 0");
+  Require(auto_exposure_max_gain >= 1, "auto_exposure_max_gain must be >= 1");
   Require(noise_read_dn >= 0 && noise_shot_gain >= 0, "noise parameters must be >= 0");
   Require(vignetting >= 0 && vignetting < 1, "vignetting must be in [0, 1)");
   Require(visibility_m > 0, "visibility_m must be positive");

@@ -165,14 +165,29 @@ double SynthRenderer::ExposureGain(double t) const {
     return gain;
   }
   if (options_.illumination == "dark-alternating") {
-    // Bright and dark stretches of 2 s each with 0.3 s transitions.
-    constexpr double kPeriodS = 4.0, kRampS = 0.3, kDarkGain = 0.3;
+    // Bright and dark stretches of dark_stretch_s each with 0.3 s transitions.
+    constexpr double kRampS = 0.3;
+    const double kPeriodS = 2.0 * options_.dark_stretch_s, kDarkGain = options_.dark_light;
     const double phase = std::fmod(t + illumination_phase_ / (2 * kPi) * kPeriodS, kPeriodS);
     const double into_dark = SmoothStep01((phase - 0.5 * kPeriodS) / kRampS) - SmoothStep01((phase - kPeriodS + kRampS) / kRampS);
     return (1.0 - (1.0 - kDarkGain) * into_dark) *
            (1.0 + 0.5 * kExposureDrift * std::sin(2 * kPi * t / kExposureDriftPeriodS));
   }
   return 1.0;
+}
+
+double SynthRenderer::AutoExposureGain(double t) const {
+  if (options_.auto_exposure_tau_s <= 0) return 1.0;
+  // Integrates d(gain)/dt = (target - gain) / tau from gain 1 at t = 0 with
+  // steps much shorter than tau (explicit Euler is then accurate enough).
+  constexpr double kStepsPerTau = 20.0;
+  const double tau = options_.auto_exposure_tau_s, dt = tau / kStepsPerTau;
+  double gain = 1.0;
+  for (double s = 0; s < t; s += dt) {
+    const double target = std::min(1.0 / ExposureGain(s), options_.auto_exposure_max_gain);
+    gain += std::min(dt, t - s) / tau * (target - gain);
+  }
+  return gain;
 }
 
 void SynthRenderer::ComputeGroundMaps(const SE3& T_w_c, double t, GroundMaps* maps) const {
@@ -454,6 +469,7 @@ cv::Mat SynthRenderer::RenderFrame(int index, int* subexposures) const {
   cv::Mat noise(image.size(), CV_32FC3);
   rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
   const float gain = static_cast<float>(ExposureGain(t));
+  const float camera_gain = static_cast<float>(AutoExposureGain(t));
   const float read2 = static_cast<float>(options_.noise_read_dn * options_.noise_read_dn);
   const float shot = static_cast<float>(options_.noise_shot_gain);
   cv::Mat out(image.size(), CV_8UC3);
@@ -465,7 +481,8 @@ cv::Mat SynthRenderer::RenderFrame(int index, int* subexposures) const {
     for (int x = 0; x < image.cols; ++x) {
       for (int ch = 0; ch < 3; ++ch) {
         const float signal = src[x][ch] * gain * vig[x];
-        dst[x][ch] = cv::saturate_cast<uchar>(signal + std::sqrt(read2 + shot * std::max(signal, 0.0f)) * nz[x][ch]);
+        dst[x][ch] = cv::saturate_cast<uchar>(
+            camera_gain * (signal + std::sqrt(read2 + shot * std::max(signal, 0.0f)) * nz[x][ch]));
       }
     }
   }

@@ -15,8 +15,10 @@ fwslam_add_gtest(test_preprocess_settings
   LABELS preprocess)
 
 fwslam_add_gtest(test_preprocess_enhance
-  SOURCES test_enhance_colour.cc test_preprocessor.cc test_preprocessing_stage.cc test_frame_buffer_pool.cc
-  LIBS fwslam_preprocess fwslam_preprocess_testing opencv_imgproc opencv_features2d opencv_ximgproc
+  SOURCES test_enhance_colour.cc test_enhancer_consistency.cc test_preprocessor.cc test_preprocessing_stage.cc
+          test_frame_buffer_pool.cc
+  LIBS fwslam_preprocess fwslam_preprocess_testing fwslam_features opencv_imgproc opencv_features2d
+       opencv_ximgproc
   LABELS preprocess)
 
 fwslam_add_gtest(test_preprocess_parts

@@ -5,6 +5,9 @@ fwslam_add_sequence_fixture(straight_clean  --preset straight --seconds 10 --no-
 fwslam_add_sequence_fixture(straight_flap6  --preset straight --seconds 10 --flap-hz 5.8:6.2 --seed 12)
 fwslam_add_sequence_fixture(straight_flap8  --preset straight --seconds 10 --flap-hz 7.8:8.2 --seed 13)
 fwslam_add_sequence_fixture(straight_flap10 --preset straight --seconds 10 --flap-hz 9.8:10.2 --seed 14)
+# Bright and dark (30 % light) stretches of 2 s, flapping jitter on (issue #18).
+fwslam_add_sequence_fixture(straight_dark_alternating --preset straight --width 640 --height 360 --seconds 12
+                            --illumination dark-alternating --seed 21)
 fwslam_add_sequence_fixture(sharp_flap8     --preset sharp --width 640 --height 360 --seconds 10 --flap-hz 7.8:8.2 --seed 41)
 # The start of the ORB-SLAM3 comparison's jittered circle (1280x720, its speed and bank).
 fwslam_add_sequence_fixture(circle_jitter_720 --preset circle --width 1280 --height 720 --seconds 1.2

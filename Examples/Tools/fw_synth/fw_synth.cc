@@ -1,7 +1,11 @@
 // fw_synth: renders a synthetic flapping-wing sequence folder.
 //   fw_synth --preset straight|slight|sharp|circle --out DIR [--width W --height H
 //            --seconds S --fps F --speed M_PER_S --max-bank DEG --seed N --no-jitter --no-blur
-//            --illumination none|outdoor|dark-alternating --flap-hz A:B --texture IMAGE...]
+//            --illumination none|outdoor|dark-alternating --dark-light F --dark-stretch S
+//            --auto-exposure TAU_S --auto-exposure-max-gain G --flap-hz A:B --texture IMAGE...]
+// --dark-light and --dark-stretch set how dark and how long the dark stretches
+// of dark-alternating are; --auto-exposure adds a camera gain that follows the
+// light with a lag and amplifies the sensor noise with it.
 // --speed and --max-bank set a flight's length and how tight its turns may be
 // (e.g. a full 461 m circle in 17.8 s); without them the preset's Table II
 // speed and a 30 deg bank limit apply.
@@ -18,7 +22,8 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: fw_synth --preset straight|slight|sharp|circle --out DIR [--width W --height H --seconds S "
-    "--fps F --speed M_PER_S --max-bank DEG --seed N --no-jitter --no-blur --illumination none|outdoor|dark-alternating --flap-hz A:B "
+    "--fps F --speed M_PER_S --max-bank DEG --seed N --no-jitter --no-blur --illumination none|outdoor|dark-alternating --dark-light F --dark-stretch S --auto-exposure TAU_S "
+    "--auto-exposure-max-gain G --flap-hz A:B "
     "--texture IMAGE...]";
 
 double ParseNumber(const std::string& flag, const std::string& text) {
@@ -86,6 +91,14 @@ int main(int argc, char** argv) {
         options.blur = false;
       } else if (flag == "--illumination") {
         options.illumination = value();
+      } else if (flag == "--dark-light") {
+        options.dark_light = ParseNumber(flag, value());
+      } else if (flag == "--dark-stretch") {
+        options.dark_stretch_s = ParseNumber(flag, value());
+      } else if (flag == "--auto-exposure") {
+        options.auto_exposure_tau_s = ParseNumber(flag, value());
+      } else if (flag == "--auto-exposure-max-gain") {
+        options.auto_exposure_max_gain = ParseNumber(flag, value());
       } else if (flag == "--flap-hz") {
         const std::string& text = value();
         const size_t colon = text.find(':');

@@ -28,6 +28,14 @@
 // once per low-resolution row, vertically per output row) in one SIMD pass
 // at full resolution. At downscale 1, q is cv::ximgproc::guidedFilter of the
 // Eq. 11 image exactly.
+// Block size: ORB describes a corner by intensity comparisons over a 31 px
+// patch at each pyramid level, up to 31 * 1.2^7 = 111 level-0 pixels at the
+// coarsest (ORB-SLAM's 8 levels, scale 1.2). Eq. 11 is affine, and so keeps
+// those comparisons, only where alpha and u_B are nearly constant over the
+// patch; a block smaller than the patch lets them change inside it, and as
+// the view moves, rotates and scales with the flapping, the same corner gets
+// a different map in consecutive frames and its descriptor bits flip. The
+// default block (129 px) covers the coarsest patch.
 // Grey images directly; colour through the L channel of CIELAB.
 
 #include <opencv2/core.hpp>
@@ -35,7 +43,7 @@
 namespace fwslam {
 
 struct ContrastEnhancerConfig {
-  int block_size_px = 33;           ///< Side of the local block B, full-resolution pixels.
+  int block_size_px = 129;          ///< Side of the local block B, full-resolution pixels (see above).
   int downscale = 4;                ///< Statistics and filter coefficients at 1/this resolution.
   double gain = 1.5;                ///< c in the gain formula (dimensionless).
   double beta = 3.0;                ///< Enhancement cutoff factor beta of Eq. 11 (max gain).

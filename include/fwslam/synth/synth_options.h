@@ -73,6 +73,12 @@ struct SynthOptions {
   double blur_step_px = 1.0;         ///< Max image motion between sub-exposure renders, px.
   int max_subexposures = 10;         ///< Cap on sub-exposure renders per frame.
   std::string illumination = "none"; ///< none | outdoor | dark-alternating.
+  double dark_light = 0.3;           ///< dark-alternating: scene light in the dark stretches, fraction (0, 1] (--dark-light).
+  double dark_stretch_s = 2.0;       ///< dark-alternating: length of each bright and each dark stretch, s (--dark-stretch).
+  double auto_exposure_tau_s = 0.0;  ///< Camera auto-exposure: its gain follows 1 / light with this first-order
+                                     ///< lag, s; 0 = fixed gain (--auto-exposure TAU). The sensor noise is
+                                     ///< amplified by that gain, as a real sensor's analogue gain does.
+  double auto_exposure_max_gain = 8.0;  ///< Cap on the auto-exposure gain, >= 1 (--auto-exposure-max-gain).
   double noise_read_dn = 1.2;        ///< Read-noise standard deviation, grey levels (always on).
   double noise_shot_gain = 0.012;    ///< Shot-noise variance per grey level of signal.
   double vignetting = 0.12;          ///< Brightness loss at the image corners, fraction.

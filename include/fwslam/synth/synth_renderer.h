@@ -49,6 +49,10 @@ class SynthRenderer {
   cv::Mat RenderView(const SE3& T_w_c, double t) const;
   /// Exposure gain of the illumination model at time t (1 for "none").
   double ExposureGain(double t) const;
+  /// Camera auto-exposure gain at time t: follows 1 / ExposureGain with the
+  /// first-order lag auto_exposure_tau_s, capped at auto_exposure_max_gain
+  /// (1 when auto_exposure_tau_s is 0). Multiplies signal and sensor noise.
+  double AutoExposureGain(double t) const;
 
   /// The undistorted pinhole canvas: intrinsics, size, and a render into it.
   const PinholeIntrinsics& CanvasIntrinsics() const { return canvas_; }
