@@ -8,6 +8,13 @@ fwslam_add_sequence_fixture(straight_flap10 --preset straight --seconds 10 --fla
 # Bright and dark (30 % light) stretches of 2 s, flapping jitter on (issue #18).
 fwslam_add_sequence_fixture(straight_dark_alternating --preset straight --width 640 --height 360 --seconds 12
                             --illumination dark-alternating --seed 21)
+# Harder and physically plausible: the light falls to 5 % for 4 s and the
+# camera's auto-exposure gain (up to 4x, lag 0.5 s) brings the image back up
+# with its sensor noise amplified; when the light returns the frames are
+# overexposed until the gain has come down.
+fwslam_add_sequence_fixture(straight_dark_auto_exposure --preset straight --width 640 --height 360 --seconds 12
+                            --illumination dark-alternating --dark-light 0.05 --dark-stretch 4 --auto-exposure 0.5
+                            --auto-exposure-max-gain 4 --seed 21)
 fwslam_add_sequence_fixture(sharp_flap8     --preset sharp --width 640 --height 360 --seconds 10 --flap-hz 7.8:8.2 --seed 41)
 # The start of the ORB-SLAM3 comparison's jittered circle (1280x720, its speed and bank).
 fwslam_add_sequence_fixture(circle_jitter_720 --preset circle --width 1280 --height 720 --seconds 1.2

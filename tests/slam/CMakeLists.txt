@@ -9,10 +9,11 @@ set_tests_properties(test_slam_straight_clean PROPERTIES FIXTURES_REQUIRED seq_s
 fwslam_add_gtest(test_slam_jitter SOURCES test_jitter.cc LIBS fwslam_slam fwslam_io LABELS e2e TIMEOUT 900)
 set_tests_properties(test_slam_jitter PROPERTIES FIXTURES_REQUIRED seq_straight_flap8)
 
-# Issue #18: the enhancer on dark-alternating light (four threaded runs).
+# Issue #18: the enhancer on dark-alternating light (two flights, four threaded runs each).
 fwslam_add_gtest(test_slam_dark_illumination SOURCES test_dark_illumination.cc LIBS fwslam_slam fwslam_io
                  LABELS e2e TIMEOUT 900)
-set_tests_properties(test_slam_dark_illumination PROPERTIES FIXTURES_REQUIRED seq_straight_dark_alternating)
+set_tests_properties(test_slam_dark_illumination PROPERTIES
+  FIXTURES_REQUIRED "seq_straight_dark_alternating;seq_straight_dark_auto_exposure")
 
 fwslam_add_gtest(test_slam_deterministic SOURCES test_deterministic.cc LIBS fwslam_slam fwslam_io
                  LABELS e2e TIMEOUT 600)
