@@ -167,10 +167,10 @@ double SynthRenderer::ExposureGain(double t) const {
   if (options_.illumination == "dark-alternating") {
     // Bright and dark stretches of dark_stretch_s each with 0.3 s transitions.
     constexpr double kRampS = 0.3;
-    const double kPeriodS = 2.0 * options_.dark_stretch_s, kDarkGain = options_.dark_light;
-    const double phase = std::fmod(t + illumination_phase_ / (2 * kPi) * kPeriodS, kPeriodS);
-    const double into_dark = SmoothStep01((phase - 0.5 * kPeriodS) / kRampS) - SmoothStep01((phase - kPeriodS + kRampS) / kRampS);
-    return (1.0 - (1.0 - kDarkGain) * into_dark) *
+    const double period_s = 2.0 * options_.dark_stretch_s, dark_gain = options_.dark_light;
+    const double phase = std::fmod(t + illumination_phase_ / (2 * kPi) * period_s, period_s);
+    const double into_dark = SmoothStep01((phase - 0.5 * period_s) / kRampS) - SmoothStep01((phase - period_s + kRampS) / kRampS);
+    return (1.0 - (1.0 - dark_gain) * into_dark) *
            (1.0 + 0.5 * kExposureDrift * std::sin(2 * kPi * t / kExposureDriftPeriodS));
   }
   return 1.0;
