@@ -38,7 +38,7 @@ Relocalizer::Relocalizer(const TrackingOptions& options, const ORBmatcherOptions
 }
 
 std::shared_ptr<KeyFrame> Relocalizer::Relocalize(Frame& frame, const Map& map, const RotationPrior& prior,
-                                               FrameBowCache& bow) {
+                                                  FrameBowCache& bow) {
   const TrackingOptions& options = options_;
   FrameTracker::ClearAssociations(frame);
   // A featureless (e.g. black) frame is no attempt: nothing to time either.
