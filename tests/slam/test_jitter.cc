@@ -1,8 +1,9 @@
 // End to end on the jittered straight flight (flapping ~8 Hz, motor
 // vibration, motion blur): with the front-end (stabilizer + enhancer) the
-// system keeps >= 95 % of the frames with ATE <= 1 % of the path; the same
-// run without the front-end is printed beside it (the paper's Table IV
-// ablation), not asserted. The poses must be the REAL camera's: their
+// system keeps >= 95 % of the frames with ATE <= 0.2 % of the path (it
+// reaches 0.05 %: the bound catches regressions, issue #18); the same run
+// without the front-end must track fewer frames or be less accurate (the
+// paper's Table IV ablation, asserted). The poses must be the REAL camera's: their
 // orientation follows the flapping (relative rotation error well below the
 // flapping amplitude).
 
@@ -45,7 +46,12 @@ TEST(SlamJitter, FrontEndKeepsTrackingAccurately) {
         row.rotation_deg, row.run.initializations, row.run.maps, row.run.median_track_ms);
   }
   EXPECT_GE(rows[0].tracked, 0.95);
-  EXPECT_LE(rows[0].ate, 0.01 * path_length);
+  EXPECT_LE(rows[0].ate, 0.002 * path_length);
+  // Table IV: the front-end is what keeps a flapping flight tracked (off:
+  // 16 % tracked, 6 initializations, 2 maps on this flight).
+  EXPECT_TRUE(rows[0].tracked > rows[1].tracked || rows[0].ate < rows[1].ate)
+      << "front-end on: " << rows[0].tracked << " tracked, ATE " << rows[0].ate << " m; off: " << rows[1].tracked
+      << " tracked, ATE " << rows[1].ate << " m";
   // The flapping pitch is 3 deg: poses of the virtual (stabilized) camera
   // would be off by about that much; the real camera's must be well within it.
   EXPECT_LE(rows[0].rotation_deg, 0.5);
