@@ -80,7 +80,6 @@ std::vector<StampedPose> System::GetKeyFrameTrajectory() const {
 
 SystemSummary System::Summary() const {
   SystemSummary s;
-  s.frames_pushed = frames_pushed_;
   s.initializations = tracking_->NumInitializations();
   s.first_tracked_index = tracking_->FirstTrackedIndex();
   s.relocalizations = tracking_->NumRelocalizations();
@@ -96,8 +95,6 @@ SystemSummary System::Summary() const {
   const std::shared_ptr<Map> active = atlas_->ActiveMap();
   s.active_map = active->Id();
   s.active_keyframes = active->NumKeyFrames();
-  s.active_map_points = active->NumMapPoints();
-  if (database_) s.database_keyframes = database_->Size();
   return s;
 }
 

@@ -198,9 +198,7 @@ void Tracking::InsertKeyFrameIfNeeded(Frame& frame) {
 void Tracking::RecordFrame(Frame& frame, size_t record, bool tracked, TrackedFrame* result) {
   if (tracked && reference_keyframe_) {
     recorder_.MarkTracked(record, atlas_->ActiveMap()->Id(), *reference_keyframe_, frame.T_c_w());
-    SE3 T_real_virtual = SE3::Identity();
-    T_real_virtual.linear() = frame.R_virtual_real().transpose();
-    result->T_c_w = T_real_virtual * frame.T_c_w();
+    result->T_c_w = RealFromVirtual(frame.T_c_w(), frame.R_virtual_real());
     if (first_tracked_index_ < 0) first_tracked_index_ = result->index;
     result->num_map_matches = frame.NumTrackedPoints();
   } else if (state_ == TrackingState::kRecentlyLost && last_frame_ && last_frame_->HasPose()) {

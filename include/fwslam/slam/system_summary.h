@@ -17,7 +17,6 @@ namespace fwslam {
 
 /// The figures of a run so far.
 struct SystemSummary {
-  int frames_pushed = 0;
   int initializations = 0;       ///< Maps initialized (1 when tracking was never lost).
   int first_tracked_index = -1;  ///< Push index of the first frame tracked (-1 if none).
   int relocalizations = 0;       ///< Successful relocalizations.
@@ -32,8 +31,6 @@ struct SystemSummary {
   size_t maps = 0;                           ///< Maps in the Atlas.
   MapId active_map;
   size_t active_keyframes = 0;
-  size_t active_map_points = 0;  ///< All points of the active map (valid or not yet culled).
-  size_t database_keyframes = 0; ///< Keyframes in the place-recognition database (0 without one).
 };
 
 /// The active map's geometry at one moment.
