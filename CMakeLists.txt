@@ -63,6 +63,7 @@ if(NOT TARGET GeographicLib::GeographicLib)
       INTERFACE_INCLUDE_DIRECTORIES "${GeographicLib_INCLUDE_DIRS}")
 endif()
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)  # CRC-32 of the binary formats (io/binary_archive.h).
 
 include(cmake/fwslam_helpers.cmake)
 if(FWSLAM_BUILD_TESTS)

@@ -19,7 +19,7 @@
 # nothing reads are reported as warnings ("unknown key 'X' is ignored"),
 # except these ORB-SLAM3 keys, which are ignored quietly because a monocular
 # system without viewer does not use them:
-#   Viewer.*  System.LoadAtlasFromFile  System.SaveAtlasToFile  System.thFarPoints
+#   Viewer.*  System.thFarPoints
 #   Camera2.*  Camera.bf  Camera.lappingBegin  Camera.lappingEnd
 #   Camera.lappingBegin2  Camera.lappingEnd2  Camera1.overlappingBegin
 #   Camera1.overlappingEnd  Stereo.*  ThDepth  DepthMapFactor  RGBD.*  LEFT.*
@@ -137,6 +137,14 @@ System.liveCamera: 0
 # the front-end always has a frame to work on and a niced mapper maps too few
 # keyframes (the 1280x720 bar circles lose track).
 System.backgroundThreadNice: 0
+# ORB-SLAM3's atlas keys, with our own file format (mono_fw --load-map and
+# --save-map win over them): the maps of this atlas file are loaded before the
+# first frame (the first frames relocalize into any of them), and all maps are
+# saved to the other file after the run (also when stopped by Ctrl-C). A path
+# as given; empty: none. ORB-SLAM3 appends ".osa"; we do not, and its files
+# are not ours. Defaults "" (none).
+System.LoadAtlasFromFile: ""
+System.SaveAtlasToFile: ""
 
 #------------------------------------------------------------------------------
 # LoopClosing (FW-ORB-SLAM's own; needs the vocabulary)

@@ -7,7 +7,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 packages=(build-essential cmake ninja-build pkg-config
           libopencv-dev libopencv-contrib-dev libeigen3-dev libceres-dev
-          libsuitesparse-dev libgeographiclib-dev libgtest-dev
+          libsuitesparse-dev libgeographiclib-dev zlib1g-dev libgtest-dev
           python3-numpy python3-matplotlib python3-geographiclib)
 missing=()
 for package in "${packages[@]}"; do

@@ -15,6 +15,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -30,6 +31,7 @@
 #include "fwslam/core/timer.h"
 #include "fwslam/io/image_sequence.h"
 #include "fwslam/io/ply_writer.h"
+#include "fwslam/io/trajectory_io.h"
 #include "fwslam/app/run_stats.h"
 #include "fwslam/io/sequence_prefetcher.h"
 #include "fwslam/config/settings.h"
@@ -42,7 +44,8 @@ namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
     "usage: mono_fw VOCABULARY SETTINGS SEQUENCE [--out DIR] [--no-stabilizer] [--no-enhancer]\n"
-    "               [--max-frames N] [--realtime] [--save-frames] [--quiet]\n"
+    "               [--max-frames N] [--realtime] [--save-frames] [--load-map FILE]\n"
+    "               [--save-map FILE] [--quiet]\n"
     "\n"
     "  VOCABULARY  bag-of-words vocabulary (Vocabulary/fw_orb_vocab.bin)\n"
     "  SETTINGS    ORB-SLAM3 monocular settings file (+ Stabilizer.*, Enhancer.*, System.*;\n"
@@ -59,13 +62,19 @@ constexpr const char* kUsage =
     "                   System.liveCamera: fewer keyframes while the frames fall behind)\n"
     "  --save-frames    write the stabilized+enhanced frames into DIR/frames/NNNNNN.png\n"
     "                   (colour when the input is; NNNNNN is the sequence's frame number)\n"
+    "  --load-map FILE  load the maps of an atlas file before the first frame; the first\n"
+    "                   frames relocalize into any of them (System.LoadAtlasFromFile)\n"
+    "  --save-map FILE  save every map to an atlas file after the run, also when stopped\n"
+    "                   by Ctrl-C or SIGTERM (System.SaveAtlasToFile)\n"
     "  --quiet          no progress line (it is shown only when stderr is a terminal)\n"
     "\n"
-    "Writes DIR/CameraTrajectory.txt (TUM, every tracked frame of the active map, real camera\n"
-    "pose), DIR/KeyFrameTrajectory.txt (TUM), DIR/MapPoints.ply (ASCII, world frame) and\n"
-    "DIR/stats.json (per frame and summary). A frame that cannot be decoded is reported and\n"
-    "skipped. Ctrl-C or SIGTERM stops after the current frame and still writes every output\n"
-    "(a second Ctrl-C, a second or more later, aborts at once, without them).\n"
+    "Writes DIR/CameraTrajectory.txt (TUM, real camera pose of every frame tracked in the map\n"
+    "with the most frames), DIR/KeyFrameTrajectory.txt (TUM), DIR/MapPoints.ply (ASCII, world\n"
+    "frame), DIR/stats.json (per frame and summary) and, for every other map of the run,\n"
+    "DIR/CameraTrajectory_map<ID>.txt and DIR/KeyFrameTrajectory_map<ID>.txt. A frame that\n"
+    "cannot be decoded is reported and skipped. Ctrl-C or SIGTERM stops after the current\n"
+    "frame and still writes every output (a second Ctrl-C, a second or more later, aborts at\n"
+    "once, without them).\n"
     "\n"
     "Exit status: 0 done, 1 bad input or failure (one line on stderr naming the file),\n"
     "2 bad command line, 130 stopped by SIGINT (Ctrl-C), 143 stopped by SIGTERM.\n";
@@ -134,6 +143,8 @@ struct Arguments {
   bool realtime = false;
   bool quiet = false;
   bool help = false;
+  std::optional<std::string> load_map;  ///< Set: wins over System.LoadAtlasFromFile.
+  std::optional<std::string> save_map;  ///< Set: wins over System.SaveAtlasToFile.
 };
 
 long ParseFrameCount(const std::string& text) {
@@ -173,6 +184,12 @@ Arguments Parse(int argc, char** argv) {
       args.realtime = true;
     } else if (arg == "--save-frames") {
       args.save_frames = true;
+    } else if (arg == "--load-map") {
+      args.load_map = value();
+      if (args.load_map->empty()) throw UsageError("--load-map: empty file name");
+    } else if (arg == "--save-map") {
+      args.save_map = value();
+      if (args.save_map->empty()) throw UsageError("--save-map: empty file name");
     } else if (arg == "--quiet") {
       args.quiet = true;
     } else if (arg.size() > 1 && arg[0] == '-') {
@@ -209,6 +226,29 @@ void PrepareOutputFolder(const std::string& dir) {
     }
   }
   fs::remove(probe, error);
+}
+
+/// Proves at start-up that the map file can be written (its folder exists
+/// and takes files), as the output folder is proved writable.
+void PrepareMapFile(const std::string& path) {
+  const std::string probe = path + ".tmp";
+  {
+    std::ofstream out(probe, std::ios::binary);
+    if (!out || !(out << "x") || !out.flush()) fwslam::ThrowInputError(path, "the map file cannot be written");
+  }
+  std::error_code error;
+  fs::remove(probe, error);
+}
+
+/// Removes the per-map trajectories an earlier run left in the output folder,
+/// so that the folder shows this run's maps only.
+void RemoveStaleMapTrajectories(const fs::path& dir) {
+  std::error_code error;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir, error)) {
+    const std::string name = entry.path().filename().string();
+    const bool ours = name.rfind("CameraTrajectory_map", 0) == 0 || name.rfind("KeyFrameTrajectory_map", 0) == 0;
+    if (ours && entry.path().extension() == ".txt") fs::remove(entry.path(), error);
+  }
 }
 
 /// One line rewritten in place on the terminal.
@@ -287,7 +327,18 @@ int Run(const Arguments& args) {
   // Replayed at the camera's pace, as a live camera: keyframes shed while behind.
   system_settings.system.live_camera |= args.realtime;
 
+  const std::string load_map = args.load_map.value_or(system_settings.system.load_atlas_from_file);
+  const std::string save_map = args.save_map.value_or(system_settings.system.save_atlas_to_file);
+  if (!save_map.empty()) PrepareMapFile(save_map);
+
   fwslam::System system(args.vocabulary, system_settings);
+  if (!load_map.empty()) {
+    const fwslam::Timer load_timer;
+    system.LoadAtlas(load_map);
+    std::cerr << "mono_fw: loaded " << system.GetAtlas().NumMaps() - 1 << " map(s), "
+              << system.GetAtlas().NumKeyFrames() << " keyframes from " << load_map << " in "
+              << static_cast<int>(load_timer.ElapsedMs()) << " ms\n";
+  }
   const std::unique_ptr<fwslam::ImageSequence> sequence =
       fwslam::ImageSequence::Open(args.sequence, settings.fps);
   for (const std::string& warning : sequence->warnings()) std::cerr << "mono_fw: warning: " << warning << '\n';
@@ -361,22 +412,55 @@ int Run(const Arguments& args) {
   info.wall_s = wall.ElapsedMs() / kMsPerSecond;
 
   const fs::path out(args.out);
-  system.SaveTrajectoryTUM((out / "CameraTrajectory.txt").string());
-  system.SaveKeyFrameTrajectoryTUM((out / "KeyFrameTrajectory.txt").string());
-  fwslam::WritePointCloudPly((out / "MapPoints.ply").string(), system.ActiveMapSnapshot().points,
-                             "FW-ORB-SLAM map points of the active map, world frame");
+  // Each output is written on its own: one that fails (a full disk, a folder
+  // made read-only) is reported and the others are still written.
+  std::vector<std::string> write_errors;
+  std::vector<std::string> written;
+  const auto write = [&](const fs::path& path, const std::function<void(const std::string&)>& step) {
+    try {
+      step(path.string());
+      written.push_back(path.string());
+    } catch (const std::exception& e) {
+      write_errors.push_back(e.what());
+    }
+  };
+  // The map with the most frames is the main trajectory; every other map
+  // with keyframes gets files of its own (<name>_map<ID>.txt).
+  const fwslam::MapId main_map = system.MainMapId();
+  RemoveStaleMapTrajectories(out);
+  write(out / "CameraTrajectory.txt",
+        [&](const std::string& path) { fwslam::WriteTumTrajectory(path, system.GetTrajectory(main_map)); });
+  write(out / "KeyFrameTrajectory.txt",
+        [&](const std::string& path) { fwslam::WriteTumTrajectory(path, system.GetKeyFrameTrajectory(main_map)); });
+  for (const std::shared_ptr<fwslam::Map>& map : system.GetAtlas().GetAllMaps()) {
+    if (map->Id() == main_map || map->NumKeyFrames() == 0) continue;
+    const std::string suffix = "_map" + std::to_string(map->Id().value()) + ".txt";
+    write(out / ("CameraTrajectory" + suffix),
+          [&](const std::string& path) { fwslam::WriteTumTrajectory(path, system.GetTrajectory(map->Id())); });
+    write(out / ("KeyFrameTrajectory" + suffix),
+          [&](const std::string& path) { fwslam::WriteTumTrajectory(path, system.GetKeyFrameTrajectory(map->Id())); });
+  }
+  write(out / "MapPoints.ply", [&](const std::string& path) {
+    fwslam::WritePointCloudPly(path, system.Snapshot(main_map).points,
+                               "FW-ORB-SLAM map points of the main map (most frames), world frame");
+  });
   const fwslam::RunSummary summary = fwslam::SummarizeRun(system, info);
-  fwslam::WriteRunStatsJson((out / "stats.json").string(), system, info, summary);
+  write(out / "stats.json",
+        [&](const std::string& path) { fwslam::WriteRunStatsJson(path, system, info, summary); });
+  // The map file last (the largest): the other outputs are written even when it fails.
+  if (!save_map.empty()) write(save_map, [&](const std::string& path) { system.SaveAtlas(path); });
 
   std::cout << "sequence    " << info.sequence << '\n' << fwslam::FormatRunSummary(summary);
-  std::cout << "outputs     " << (out / "CameraTrajectory.txt").string() << ' '
-            << (out / "KeyFrameTrajectory.txt").string() << ' ' << (out / "MapPoints.ply").string() << ' '
-            << (out / "stats.json").string() << (saver ? " " + (out / "frames").string() + "/" : "") << '\n';
+  std::cout << "outputs    ";
+  for (const std::string& path : written) std::cout << ' ' << path;
+  std::cout << (saver ? " " + (out / "frames").string() + "/" : "") << '\n';
+  for (const std::string& error : write_errors) std::cerr << "mono_fw: " << error << '\n';
   if (!run_error.empty()) {
     std::cerr << "mono_fw: " << run_error << "; stopped after " << info.pushed.size()
               << " frames, their outputs are written\n";
     return kExitFailure;
   }
+  if (!write_errors.empty()) return kExitFailure;
   const int signal = stop_signal;
   return signal != 0 ? kExitSignalBase + signal : 0;
 }

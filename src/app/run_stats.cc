@@ -46,6 +46,7 @@ void WriteSummary(JsonWriter& json, const RunInfo& info, const RunSummary& s) {
   }
   json.Field("initializations", s.initializations)
       .Field("maps", s.maps)
+      .Field("main_map", s.main_map)
       .Field("keyframes", s.keyframes)
       .Field("map_points", s.map_points);
   WritePairs(json, "median_ms", s.median_ms);
@@ -75,8 +76,14 @@ void WriteFrame(JsonWriter& json, const RunInfo& info, const TrackedFrame& frame
       .Field("index", SequenceIndex(info, frame.index))
       .Field("timestamp", frame.timestamp)
       .Field("state", ToString(frame.state))
-      .Field("tracked", frame.T_c_w.has_value())
-      .Field("features", frame.num_features)
+      .Field("tracked", frame.T_c_w.has_value());
+  json.Key("map");
+  if (frame.map) {
+    json.Value(frame.map->value());
+  } else {
+    json.Null();
+  }
+  json.Field("features", frame.num_features)
       .Field("map_matches", frame.num_map_matches)
       .Field("flapping_hz", frame.flapping_hz)
       .Field("rotation_prior", frame.rotation_prior_used)
@@ -136,7 +143,9 @@ RunSummary SummarizeRun(const System& system, const RunInfo& info) {
   for (const std::string& stage : correction_stats.Stages())
     s.loop_correction_mean_ms.emplace_back(stage, correction_stats.Mean(stage));
 
-  s.trajectory_poses = system.GetTrajectory().size();
+  const MapId main_map = system.MainMapId();
+  s.main_map = main_map.value();
+  s.trajectory_poses = system.GetTrajectory(main_map).size();
   s.tracked_fraction = info.pushed.empty() ? 0.0
                                            : static_cast<double>(s.trajectory_poses) /
                                                  static_cast<double>(info.pushed.size());
@@ -144,8 +153,8 @@ RunSummary SummarizeRun(const System& system, const RunInfo& info) {
   s.initialization_frame = first < 0 ? -1 : static_cast<long>(SequenceIndex(info, first));
   s.initializations = summary.initializations;
   s.maps = summary.maps;
-  s.keyframes = summary.active_keyframes;
-  s.map_points = system.ActiveMapSnapshot().points.size();
+  s.keyframes = system.GetAtlas().GetMap(main_map)->NumKeyFrames();
+  s.map_points = system.Snapshot(main_map).points.size();
   s.wall_s = info.wall_s;
   s.fps = info.wall_s > 0 ? static_cast<double>(info.pushed.size()) / info.wall_s : 0.0;
   s.realtime = info.realtime;

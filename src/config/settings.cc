@@ -13,8 +13,6 @@ namespace fwslam {
 const std::vector<std::string>& KnownUnusedKeys() {
   static const std::vector<std::string> keys = {
       "Viewer.",                   // Pangolin viewer layout: we have no viewer.
-      "System.LoadAtlasFromFile",  // Atlas persistence: not supported.
-      "System.SaveAtlasToFile",
       "System.thFarPoints",        // Far-point culling of stereo/RGB-D tracking.
       "Camera2.",                  // Second camera of stereo rigs.
       "Camera.bf",                 // Stereo baseline times focal length.

@@ -34,6 +34,24 @@ std::shared_ptr<Map> Atlas::RestoreMap(const MapData& data) {
   return map;
 }
 
+void Atlas::LoadMaps(const std::vector<MapData>& maps, const NextIds& next) {
+  if (NumKeyFrames() != 0) throw Error("Atlas: maps can only be loaded before the first keyframe");
+  std::map<MapId, std::shared_ptr<Map>> previous;
+  {
+    std::lock_guard<std::mutex> lock(atlas_mutex_);
+    previous.swap(maps_);
+  }
+  try {
+    for (const MapData& data : maps) RestoreMap(data);
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(atlas_mutex_);
+    maps_.swap(previous);
+    throw;
+  }
+  ids_->EnsureAtLeast(next);
+  CreateNewMap();
+}
+
 std::shared_ptr<Map> Atlas::ActiveMap() const {
   std::lock_guard<std::mutex> lock(atlas_mutex_);
   return active_;

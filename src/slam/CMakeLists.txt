@@ -3,6 +3,7 @@
 # headers expose each of them (options, map entities, matchers, stages).
 fwslam_add_module(slam
   SOURCES
+    atlas_file.cc
     front_end.cc
     frame_tracker.cc
     keyframe_inserter.cc
@@ -10,6 +11,7 @@ fwslam_add_module(slam
     loop_closing.cc
     loop_correction.cc
     loop_verification.cc
+    map_data_codec.cc
     map_optimization.cc
     monocular_initializer.cc
     motion_model.cc
@@ -19,4 +21,5 @@ fwslam_add_module(slam
     tracking.cc
     trajectory_recorder.cc
   PUBLIC_LIBS fwslam_core fwslam_geometry fwslam_preprocess fwslam_features fwslam_map
-              fwslam_matching fwslam_optimization fwslam_place_recognition fwslam_io Threads::Threads)
+              fwslam_matching fwslam_optimization fwslam_place_recognition fwslam_io Threads::Threads
+  PRIVATE_LIBS ZLIB::ZLIB)

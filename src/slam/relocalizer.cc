@@ -39,6 +39,23 @@ Relocalizer::Relocalizer(const TrackingOptions& options, const ORBmatcherOptions
 
 std::shared_ptr<KeyFrame> Relocalizer::Relocalize(Frame& frame, const Map& map, const RotationPrior& prior,
                                                   FrameBowCache& bow) {
+  // Other maps of the Atlas are for map merging, not for this map's trajectory.
+  return RelocalizeIn(frame, [&map](KeyFrameId id) { return map.HasKeyFrame(id); }, prior, bow);
+}
+
+std::shared_ptr<KeyFrame> Relocalizer::Relocalize(Frame& frame, const std::vector<std::shared_ptr<Map>>& maps,
+                                                  const RotationPrior& prior, FrameBowCache& bow) {
+  const auto in_any = [&maps](KeyFrameId id) {
+    for (const std::shared_ptr<Map>& map : maps) {
+      if (map->HasKeyFrame(id)) return true;
+    }
+    return false;
+  };
+  return RelocalizeIn(frame, in_any, prior, bow);
+}
+
+std::shared_ptr<KeyFrame> Relocalizer::RelocalizeIn(Frame& frame, const std::function<bool(KeyFrameId)>& in_scope,
+                                                    const RotationPrior& prior, FrameBowCache& bow) {
   const TrackingOptions& options = options_;
   FrameTracker::ClearAssociations(frame);
   // A featureless (e.g. black) frame is no attempt: nothing to time either.
@@ -61,8 +78,7 @@ std::shared_ptr<KeyFrame> Relocalizer::Relocalize(Frame& frame, const Map& map, 
   for (const RelocalizationCandidate& candidate : candidates) {
     if (tried >= options.reloc_max_candidates) break;
     const std::shared_ptr<KeyFrame>& keyframe = candidate.place.keyframe;
-    // Other maps of the Atlas are for map merging, not for this map's trajectory.
-    if (!keyframe || keyframe->IsBad() || !map.HasKeyFrame(keyframe->Id())) continue;
+    if (!keyframe || keyframe->IsBad() || !in_scope(keyframe->Id())) continue;
     ++tried;
     if (RelocalizeAgainst(frame, *keyframe, candidate.matches, prior, &pnp_ms, &optimize_ms) >=
         options.reloc_min_inliers) {

@@ -3,6 +3,7 @@
 #include <exception>
 
 #include "fwslam/core/error.h"
+#include "fwslam/map/map_builder.h"
 
 namespace fwslam {
 
@@ -70,12 +71,81 @@ void System::Shutdown() {
   if (flush_error) std::rethrow_exception(flush_error);
 }
 
+AtlasFingerprints System::Fingerprints() const {
+  AtlasFingerprints fingerprints;
+  fingerprints.vocabulary = vocabulary_ ? VocabularyFingerprint(*vocabulary_) : 0;
+  fingerprints.camera = CameraFingerprint(*settings_.camera);
+  return fingerprints;
+}
+
+void System::LoadAtlas(const std::string& path) {
+  if (frames_pushed_ > 0 || shut_down_) ThrowInputError(path, "an atlas can only be loaded before the first frame");
+  const AtlasFileContents contents = ReadAtlasFile(path);
+  const AtlasFingerprints expected = Fingerprints();
+  if (contents.fingerprints.vocabulary != expected.vocabulary) {
+    ThrowInputError(path, !vocabulary_ ? "made with a vocabulary; load it with the same vocabulary"
+                                       : "made with another vocabulary");
+  }
+  if (contents.fingerprints.camera != expected.camera) {
+    ThrowInputError(path, "made with other camera intrinsics or lens (" + settings_.camera->Describe() + " here)");
+  }
+  try {
+    atlas_->LoadMaps(contents.maps, contents.next_ids);
+  } catch (const Error& error) {
+    ThrowInputError(path, error.what());
+  }
+  if (database_) {
+    for (const std::shared_ptr<Map>& map : atlas_->GetAllMaps()) {
+      for (const std::shared_ptr<KeyFrame>& keyframe : map->GetAllKeyFrames()) database_->Add(keyframe);
+    }
+    tracking_->UseLoadedMaps();
+  }
+}
+
+void System::SaveAtlas(const std::string& path) const {
+  if (!shut_down_) throw Error(path + ": the atlas is saved after System::Shutdown()");
+  AtlasFileContents contents;
+  contents.fingerprints = Fingerprints();
+  contents.next_ids = atlas_->PeekNextIds();
+  const std::shared_ptr<Map> active = atlas_->ActiveMap();
+  for (const std::shared_ptr<Map>& map : atlas_->GetAllMaps()) {
+    if (map->NumKeyFrames() == 0) continue;
+    std::lock_guard<std::mutex> lock(map->UpdateMutex());
+    contents.maps.push_back(MapBuilder::Snapshot(*map));
+    if (map == active) contents.active_map = map->Id();
+  }
+  WriteAtlasFile(path, contents);
+}
+
 std::vector<StampedPose> System::GetTrajectory() const {
   return tracking_->Trajectory().CameraTrajectory(*atlas_->ActiveMap());
 }
 
 std::vector<StampedPose> System::GetKeyFrameTrajectory() const {
   return tracking_->Trajectory().KeyFrameTrajectory(*atlas_->ActiveMap());
+}
+
+std::vector<StampedPose> System::GetTrajectory(MapId map) const {
+  return tracking_->Trajectory().CameraTrajectory(*atlas_->GetMap(map));
+}
+
+std::vector<StampedPose> System::GetKeyFrameTrajectory(MapId map) const {
+  return tracking_->Trajectory().KeyFrameTrajectory(*atlas_->GetMap(map));
+}
+
+MapId System::MainMapId() const {
+  const TrajectoryRecorder& recorder = tracking_->Trajectory();
+  const MapId active = atlas_->ActiveMap()->Id();
+  MapId main = active;
+  size_t most = recorder.NumTracked(active);
+  for (const std::shared_ptr<Map>& map : atlas_->GetAllMaps()) {
+    const size_t tracked = recorder.NumTracked(map->Id());
+    if (tracked > most) {
+      most = tracked;
+      main = map->Id();
+    }
+  }
+  return main;
 }
 
 SystemSummary System::Summary() const {
@@ -98,12 +168,14 @@ SystemSummary System::Summary() const {
   return s;
 }
 
-MapSnapshot System::ActiveMapSnapshot() const {
+MapSnapshot System::ActiveMapSnapshot() const { return Snapshot(atlas_->ActiveMap()->Id()); }
+
+MapSnapshot System::Snapshot(MapId map) const {
   MapSnapshot snapshot;
-  const std::shared_ptr<Map> active = atlas_->ActiveMap();
-  snapshot.id = active->Id();
-  snapshot.keyframes = tracking_->Trajectory().KeyFrameTrajectory(*active);
-  for (const std::shared_ptr<MapPoint>& point : active->GetAllMapPoints()) {
+  const std::shared_ptr<Map> chosen = atlas_->GetMap(map);
+  snapshot.id = chosen->Id();
+  snapshot.keyframes = tracking_->Trajectory().KeyFrameTrajectory(*chosen);
+  for (const std::shared_ptr<MapPoint>& point : chosen->GetAllMapPoints()) {
     if (!point->IsBad()) snapshot.points.push_back(point->Position());
   }
   return snapshot;

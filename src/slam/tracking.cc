@@ -130,6 +130,13 @@ RotationPrior Tracking::CurrentRotationPrior() const {
 
 Tracking::Step Tracking::Initialize(Frame& frame, size_t record) {
   state_ = TrackingState::kNotInitialized;
+  if (relocalize_into_loaded_maps_) {
+    if (atlas_->ActiveMap()->NumKeyFrames() != 0) {
+      relocalize_into_loaded_maps_ = false;  // A map of this flight exists: joining is merging's job.
+    } else if (std::optional<Step> step = RelocalizeIntoLoadedMaps(frame)) {
+      return *step;
+    }
+  }
   const std::optional<InitialMap> initial = initializer_.Initialize(frame, record);
   if (!initial) return {};
   keyframe_inserter_.InsertInitialKeyFrames(initial->map, initial->first, initial->second);
@@ -142,6 +149,37 @@ Tracking::Step Tracking::Initialize(Frame& frame, size_t record) {
   Step step;
   step.tracked = true;
   step.initialized_now = true;
+  return step;
+}
+
+std::optional<Tracking::Step> Tracking::RelocalizeIntoLoadedMaps(Frame& frame) {
+  const std::shared_ptr<Map> empty = atlas_->ActiveMap();
+  std::vector<std::shared_ptr<Map>> loaded;
+  for (const std::shared_ptr<Map>& map : atlas_->GetAllMaps()) {
+    if (map != empty && map->NumKeyFrames() > 0) loaded.push_back(map);
+  }
+  std::shared_ptr<KeyFrame> found = relocalizer_->Relocalize(frame, loaded, {}, *frame_bow_);
+  if (!found) return std::nullopt;
+  std::shared_ptr<Map> map;
+  for (const std::shared_ptr<Map>& candidate : loaded) {
+    if (candidate->HasKeyFrame(found->Id())) map = candidate;
+  }
+  atlas_->SetActiveMap(map->Id());
+  if (empty->NumKeyFrames() == 0) atlas_->EraseMap(empty->Id());
+  relocalize_into_loaded_maps_ = false;
+  reference_keyframe_ = std::move(found);
+  if (!frame_tracker_.TrackLocalMap(frame, options_.recovered_radius_factor, {}, &reference_keyframe_)) {
+    // Not confirmed by the local map: stay in the loaded map, lost for now.
+    state_ = TrackingState::kRecentlyLost;
+    lost_since_ = frame.Timestamp();
+    return Step{};
+  }
+  motion_model_.Reset();
+  state_ = TrackingState::kOk;
+  ++num_relocalizations_;
+  Step step;
+  step.tracked = true;
+  step.relocalized = true;
   return step;
 }
 
@@ -199,6 +237,7 @@ void Tracking::RecordFrame(Frame& frame, size_t record, bool tracked, TrackedFra
   if (tracked && reference_keyframe_) {
     recorder_.MarkTracked(record, atlas_->ActiveMap()->Id(), *reference_keyframe_, frame.T_c_w());
     result->T_c_w = RealFromVirtual(frame.T_c_w(), frame.R_virtual_real());
+    result->map = atlas_->ActiveMap()->Id();
     if (first_tracked_index_ < 0) first_tracked_index_ = result->index;
     result->num_map_matches = frame.NumTrackedPoints();
   } else if (state_ == TrackingState::kRecentlyLost && last_frame_ && last_frame_->HasPose()) {

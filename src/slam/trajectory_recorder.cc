@@ -30,6 +30,12 @@ void TrajectoryRecorder::ForgetMap(MapId map) {
   }
 }
 
+size_t TrajectoryRecorder::NumTracked(MapId map) const {
+  size_t count = 0;
+  for (const FrameRecord& record : records_) count += record.tracked && record.map == map ? 1 : 0;
+  return count;
+}
+
 std::vector<StampedPose> TrajectoryRecorder::CameraTrajectory(const Map& map) const {
   std::vector<StampedPose> poses;
   for (const FrameRecord& record : records_) {

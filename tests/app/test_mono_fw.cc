@@ -254,6 +254,34 @@ TEST_F(MonoFwRun, SigtermEarlyStillWritesTheOutputs) {
   EXPECT_EQ(JsonQuery(out + "/stats.json", {"summary.stopped_by"}, dir)[0], "\"SIGTERM\"");
 }
 
+// Issue #17: a run saves its map (--save-map); a second run over the same
+// ground loads it (--load-map) and tracks in it from its first frame,
+// without initializing a map of its own.
+TEST_F(MonoFwRun, SavedMapIsLoadedAndTheNextRunTracksInIt) {
+  const std::string dir = FreshDir("map_file");
+  const std::string map_file = dir + "/flight.atlas";
+  const CommandResult save = RunCommand(MonoFwCommand({VocabularyPath(), settings_, FixtureDir(), "--out",
+                                                       dir + "/first", "--quiet", "--max-frames", "120",
+                                                       "--save-map", map_file}),
+                                        dir);
+  ASSERT_EQ(save.exit_code, 0) << save.err;
+  ASSERT_TRUE(fs::exists(map_file));
+  EXPECT_NE(save.out.find(map_file), std::string::npos) << save.out;
+  const CommandResult load = RunCommand(MonoFwCommand({VocabularyPath(), settings_, FixtureDir(), "--out",
+                                                       dir + "/second", "--quiet", "--max-frames", "90",
+                                                       "--load-map", map_file}),
+                                        dir);
+  ASSERT_EQ(load.exit_code, 0) << load.err;
+  EXPECT_EQ(load.err.rfind("mono_fw: loaded 1 map(s), ", 0), 0u) << load.err;
+  const std::vector<std::string> v =
+      JsonQuery(dir + "/second/stats.json",
+                {"summary.initializations", "summary.trajectory_poses", "summary.maps", "frames.0.map"}, dir);
+  EXPECT_EQ(v[0], "0");                // Relocalized into the loaded map: no initialization.
+  EXPECT_GE(std::stoi(v[1]), 85);      // Of the 90 frames.
+  EXPECT_EQ(v[2], "1");                // The empty start map was dropped.
+  EXPECT_NE(v[3], "null");             // Tracked from the first frame on.
+}
+
 TEST_F(MonoFwRun, CorruptImageIsReportedAndSkipped) {
   // The first frames of the fixture as links, one replaced by garbage.
   const std::string dir = FreshDir("corrupt");

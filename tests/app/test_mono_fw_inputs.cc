@@ -166,6 +166,28 @@ TEST_F(MonoFwInputs, SaveFramesFolderCannotBeCreated) {
               out + "/frames: cannot create the frames folder (Not a directory)");
 }
 
+// Issue #17: the map file, by --load-map / --save-map or the settings keys.
+TEST_F(MonoFwInputs, MapFileErrorsComeBeforeAnyFrame) {
+  const std::string out = dir_ + "/out";
+  const std::string missing = dir_ + "/missing.atlas";
+  ExpectError({VocabularyPath(), SettingsPath(), sequence_, "--out", out, "--load-map", missing}, kExitFailure,
+              missing + ": no such file");
+  const std::string garbage = dir_ + "/garbage.atlas";
+  WriteText(garbage, "not a map at all, just some text");
+  ExpectError({VocabularyPath(), SettingsPath(), sequence_, "--out", out, "--load-map", garbage}, kExitFailure,
+              garbage + ": not an atlas file (wrong magic bytes)");
+  const std::string unwritable = dir_ + "/no_such_folder/map.atlas";
+  ExpectError({VocabularyPath(), SettingsPath(), sequence_, "--out", out, "--save-map", unwritable}, kExitFailure,
+              unwritable + ": the map file cannot be written");
+  // The ORB-SLAM3 keys do the same; the command line wins over them.
+  const std::string settings = dir_ + "/with_atlas_keys.yaml";
+  WriteText(settings, ReadText(SettingsPath()) + "\nSystem.LoadAtlasFromFile: \"" + missing + "\"\n");
+  ExpectError({VocabularyPath(), settings, sequence_, "--out", out}, kExitFailure, missing + ": no such file");
+  ExpectError({VocabularyPath(), settings, sequence_, "--out", out, "--load-map", garbage}, kExitFailure,
+              garbage + ": not an atlas file (wrong magic bytes)");
+  EXPECT_FALSE(fs::exists(out + "/CameraTrajectory.txt"));
+}
+
 TEST_F(MonoFwInputs, BadCommandLinePrintsUsage) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{}, "expected VOCABULARY SETTINGS SEQUENCE, got 0 arguments"},

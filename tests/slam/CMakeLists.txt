@@ -48,3 +48,8 @@ foreach(case CircleLoopIsClosedAndRemovesTheDrift ThreadedRunKeepsOneConsistentM
   set_tests_properties(test_slam_loop_closing_${case} PROPERTIES TIMEOUT ${loop_timeout} LABELS e2e
                        FIXTURES_REQUIRED "seq_circle_loop;seq_straight_clean")
 endforeach()
+
+# Issue #17: the atlas file (save, read back, load, relocalize into it, bad files).
+fwslam_add_gtest(test_slam_atlas_file SOURCES test_atlas_file.cc LIBS fwslam_config fwslam_slam fwslam_io
+                 LABELS e2e TIMEOUT 600)
+set_tests_properties(test_slam_atlas_file PROPERTIES FIXTURES_REQUIRED seq_straight_clean)

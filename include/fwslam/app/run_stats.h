@@ -15,6 +15,7 @@
 // that do not exist are null (no initialization: initialization_frame null).
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -56,13 +57,14 @@ struct RunSummary {
   size_t frames_processed = 0;  ///< Frames that left the front-end and were tracked or tried.
   size_t skipped_frames = 0;    ///< Unreadable frames, reported and skipped.
   size_t tracked_frames = 0;    ///< Frames that had a pose when tracked (any map).
-  size_t trajectory_poses = 0;  ///< Poses in CameraTrajectory.txt (the active map's frames).
+  size_t trajectory_poses = 0;  ///< Poses in CameraTrajectory.txt (the main map's frames).
   double tracked_fraction = 0;  ///< trajectory_poses / frames pushed, in [0, 1].
   long initialization_frame = -1;  ///< Sequence index of the first frame tracked, -1 if none.
   int initializations = 0;      ///< Maps initialized (1 when tracking was never lost).
   size_t maps = 0;              ///< Maps in the Atlas.
-  size_t keyframes = 0;         ///< Keyframes of the active map.
-  size_t map_points = 0;        ///< Valid map points of the active map.
+  uint64_t main_map = 0;        ///< System::MainMapId(): the map with the most frames.
+  size_t keyframes = 0;         ///< Keyframes of the main map.
+  size_t map_points = 0;        ///< Valid map points of the main map.
   /// Median ms per processed frame of each tracking stage (preprocess,
   /// extract, track) and of their sum ("total").
   std::vector<std::pair<std::string, double>> median_ms;

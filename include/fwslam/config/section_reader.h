@@ -26,6 +26,7 @@ inline std::string OptionText(float value) { return OptionNumber(value); }
 inline std::string OptionText(int value) { return std::to_string(value); }
 inline std::string OptionText(size_t value) { return std::to_string(value); }
 inline std::string OptionText(bool value) { return value ? "1" : "0"; }
+inline std::string OptionText(const std::string& value) { return "\"" + value + "\""; }
 
 template <typename Options>
 class SectionReader {

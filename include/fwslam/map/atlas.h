@@ -25,6 +25,15 @@ class Atlas {
   /// whose counters then continue after the loaded ones, and options) and adds
   /// it; the active map stays. Throws Error for bad data or a map id in use.
   std::shared_ptr<Map> RestoreMap(const MapData& data);
+  /// Loads stored maps into an Atlas that holds nothing but its empty start
+  /// map: that map is dropped, every map of `maps` is restored (RestoreMap),
+  /// the id counters are raised to at least `next`, and a new empty map (its
+  /// id after the loaded ones) becomes active, where tracking starts. Throws
+  /// Error when the Atlas already holds keyframes, or for bad data (the Atlas
+  /// is then left with its empty start map only).
+  void LoadMaps(const std::vector<MapData>& maps, const NextIds& next);
+  /// The values the next ids will take (to be stored with the maps).
+  NextIds PeekNextIds() const { return ids_->Peek(); }
   std::shared_ptr<Map> ActiveMap() const;
   /// Throws Error for an unknown id.
   void SetActiveMap(MapId id);

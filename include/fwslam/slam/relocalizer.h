@@ -9,6 +9,7 @@
 // reloc_min_inliers inliers or the candidate is dropped. Candidates are tried
 // by decreasing group score; the first accepted one wins. Tracking thread only.
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -33,6 +34,10 @@ class Relocalizer {
   /// The keyframe of `map` the frame was relocalized against (the frame then
   /// holds its pose and matches), or null (the frame is left as it came).
   std::shared_ptr<KeyFrame> Relocalize(Frame& frame, const Map& map, const RotationPrior& prior, FrameBowCache& bow);
+  /// The same over the keyframes of any of `maps` (after loading an atlas, the
+  /// first frames may be in any loaded map).
+  std::shared_ptr<KeyFrame> Relocalize(Frame& frame, const std::vector<std::shared_ptr<Map>>& maps,
+                                       const RotationPrior& prior, FrameBowCache& bow);
 
   /// Times of every attempt on a frame with features (query = BoW +
   /// candidates + BoW matching, pnp, optimize = motion-only BA + projection
@@ -42,6 +47,9 @@ class Relocalizer {
   const StageStatistics& SuccessStatistics() const { return success_stats_; }
 
  private:
+  /// Candidates for which `in_scope` holds are tried.
+  std::shared_ptr<KeyFrame> RelocalizeIn(Frame& frame, const std::function<bool(KeyFrameId)>& in_scope,
+                                         const RotationPrior& prior, FrameBowCache& bow);
   /// Pose and inliers of one candidate (PnP, motion-only BA, projection search).
   int RelocalizeAgainst(Frame& frame, const KeyFrame& candidate, const std::vector<BowMatch>& matches,
                         const RotationPrior& prior, double* pnp_ms, double* optimize_ms);

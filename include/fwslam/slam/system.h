@@ -30,6 +30,7 @@
 #include "fwslam/map/atlas.h"
 #include "fwslam/place_recognition/key_frame_database.h"
 #include "fwslam/place_recognition/orb_vocabulary.h"
+#include "fwslam/slam/atlas_file.h"
 #include "fwslam/slam/front_end.h"
 #include "fwslam/slam/local_mapping.h"
 #include "fwslam/slam/loop_closing.h"
@@ -64,9 +65,29 @@ class System {
   /// which it then rethrows). Idempotent; TrackMonocular throws after it.
   void Shutdown();
 
+  /// Loads the maps of an atlas file (atlas_file.h) before the first frame:
+  /// they join the Atlas with their keyframes in the KeyFrameDatabase, and the
+  /// first frames relocalize into any of them (a flight that starts elsewhere
+  /// starts a new map). Throws Error("<path>: <problem>") for a missing,
+  /// truncated or corrupt file, another format version, a map made with
+  /// another vocabulary or another camera, or a call after the first frame.
+  void LoadAtlas(const std::string& path);
+  /// Writes every map of the Atlas that has keyframes to `path` (atomically).
+  /// After Shutdown(), when the threads have stopped changing the maps;
+  /// throws Error otherwise, or Error("<path>: <problem>") when it cannot write.
+  void SaveAtlas(const std::string& path) const;
+  /// What a map made by this System depends on (its atlas file stores these).
+  AtlasFingerprints Fingerprints() const;
+
   /// Every tracked frame of the active map (T_w_c of the real camera).
   std::vector<StampedPose> GetTrajectory() const;
   std::vector<StampedPose> GetKeyFrameTrajectory() const;
+  /// The same for any map of the Atlas (throws Error for an unknown id).
+  std::vector<StampedPose> GetTrajectory(MapId map) const;
+  std::vector<StampedPose> GetKeyFrameTrajectory(MapId map) const;
+  /// The map with the most tracked frames (the active one on a tie, or when
+  /// no frame was tracked): the one mono_fw writes as CameraTrajectory.txt.
+  MapId MainMapId() const;
   /// io/trajectory_io.h's TUM writer (17 significant digits).
   void SaveTrajectoryTUM(const std::string& path) const;
   void SaveKeyFrameTrajectoryTUM(const std::string& path) const;
@@ -85,6 +106,8 @@ class System {
   SystemSummary Summary() const;
   /// The active map's keyframes and valid points.
   MapSnapshot ActiveMapSnapshot() const;
+  /// The same of any map (throws Error for an unknown id).
+  MapSnapshot Snapshot(MapId map) const;
 
   /// Null when constructed without a vocabulary.
   const std::shared_ptr<const OrbVocabulary>& GetVocabulary() const { return vocabulary_; }

@@ -1,7 +1,7 @@
 #pragma once
 // Options of the SLAM system as a whole, read from our own "System.*" keys
-// (ORB-SLAM3's System.LoadAtlasFromFile / SaveAtlasToFile are ignored). The
-// SLAM engineers extend this struct; config/settings.cc reads it.
+// and ORB-SLAM3's System.LoadAtlasFromFile / SaveAtlasToFile. The SLAM
+// engineers extend this struct; config/settings.cc reads it.
 
 #include <limits>
 #include <string>
@@ -58,6 +58,14 @@ struct SystemConfig {
   /// delay); with pipelinePreprocessing the tracking thread only tracks. On by
   /// default, see pipelinePreprocessing.
   bool pipeline_extraction = true;
+  /// System.LoadAtlasFromFile: an atlas file (slam/atlas_file.h) whose maps
+  /// are loaded before the first frame; empty: none. The path as given
+  /// (ORB-SLAM3 appends ".osa" to a name in the current folder; we do not,
+  /// and its .osa files are not ours). mono_fw --load-map wins over it.
+  std::string load_atlas_from_file;
+  /// System.SaveAtlasToFile: where the maps are saved after the run; empty:
+  /// not saved. mono_fw --save-map wins over it.
+  std::string save_atlas_to_file;
 
   OptionProblems Problems() const {
     OptionChecker c;

@@ -3,7 +3,9 @@
 // machine over named parts, each frame out of the FrontEnd (System owns it)
 // going through:
 //  - NOT_INITIALIZED / LOST: MonocularInitializer (two-view reconstruction,
-//    full BA, median depth 1);
+//    full BA, median depth 1); after an atlas was loaded, while the active
+//    map is still empty, the Relocalizer first tries every loaded map
+//    (UseLoadedMaps) and the map it finds becomes the active one;
 //  - OK: FrameTracker: the MotionModel's prediction with a projection search
 //    (else the reference keyframe: BoW matching when a KeyFrameDatabase is
 //    given, else a projection search from the last pose), then the local map;
@@ -48,6 +50,7 @@ struct TrackedFrame {
   double timestamp = 0.0;  ///< Seconds.
   TrackingState state = TrackingState::kNotInitialized;
   std::optional<SE3> T_c_w;  ///< Real camera pose when tracked.
+  std::optional<MapId> map;  ///< The map it was tracked in, when tracked.
   StageTimes times;          ///< preprocess, extract, track (ms).
   bool relocalized = false;  ///< Tracked by relocalization in this frame.
   int num_features = 0;      ///< ORB keypoints extracted.
@@ -83,6 +86,10 @@ class Tracking {
   /// A live camera's frames are falling behind (System sets it before each
   /// frame): keyframes are then made at TrackingOptions::behind_camera_ref_ratio.
   void SetBehindCamera(bool behind) { keyframe_inserter_.SetBehindCamera(behind); }
+  /// The Atlas holds maps loaded from a file (System::LoadAtlas): until the
+  /// empty active map initializes, each frame first tries to relocalize into
+  /// any of them. Needs a database holding their keyframes.
+  void UseLoadedMaps() { relocalize_into_loaded_maps_ = relocalizer_.has_value(); }
   /// Successful relocalizations so far.
   int NumRelocalizations() const { return num_relocalizations_; }
   /// Relocalizer::AttemptStatistics / SuccessStatistics (empty without a database).
@@ -102,6 +109,10 @@ class Tracking {
   RotationPrior CurrentRotationPrior() const;
   Step Initialize(Frame& frame, size_t record);
   Step TrackAgainstMap(Frame& frame, const RotationPrior& prior);
+  /// UseLoadedMaps: relocalizes the frame into any non-empty map; on success
+  /// that map becomes active (the empty one is dropped) and tracking goes on
+  /// from the frame's pose.
+  std::optional<Step> RelocalizeIntoLoadedMaps(Frame& frame);
   /// Makes a keyframe if the policy asks for one, then follows a loop
   /// correction that landed meanwhile (deterministic mode maps inline).
   void InsertKeyFrameIfNeeded(Frame& frame);
@@ -148,6 +159,7 @@ class Tracking {
   MapId big_change_map_;  ///< The map big_changes_seen_ counts for.
   int big_changes_seen_ = 0;
   double lost_since_ = 0.0;
+  bool relocalize_into_loaded_maps_ = false;
 
   int num_initializations_ = 0;
   int first_tracked_index_ = -1;

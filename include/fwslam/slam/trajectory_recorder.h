@@ -43,6 +43,8 @@ class TrajectoryRecorder {
   /// Every record of `map` becomes untracked (a discarded map).
   void ForgetMap(MapId map);
   size_t Size() const { return records_.size(); }
+  /// Tracked records of `map`.
+  size_t NumTracked(MapId map) const;
   const FrameRecord& At(size_t index) const { return records_.at(index); }
 
   /// Every tracked frame of `map`, real camera, in push order.
