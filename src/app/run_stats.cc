@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 
 #include "fwslam/core/error.h"
 #include "fwslam/core/realtime_pacer.h"
 #include "fwslam/core/timer.h"
+#include "fwslam/io/atomic_file.h"
 #include "fwslam/io/json_writer.h"
 
 namespace fwslam {
@@ -166,8 +166,7 @@ RunSummary SummarizeRun(const System& system, const RunInfo& info) {
 
 void WriteRunStatsJson(const std::string& path, const System& system, const RunInfo& info,
                        const RunSummary& summary) {
-  std::ofstream out(path);
-  if (!out) ThrowInputError(path, "cannot open for writing");
+  std::ostringstream out;
   JsonWriter json(out);
   json.BeginObject()
       .Field("version", kStatsVersion)
@@ -191,8 +190,7 @@ void WriteRunStatsJson(const std::string& path, const System& system, const RunI
   for (const TrackedFrame& frame : system.GetTrackedFrames()) WriteFrame(json, info, frame);
   json.EndArray();
   json.EndObject();
-  out.flush();
-  if (!out) ThrowInputError(path, "write failed");
+  WriteFileAtomically(path, out.str());
 }
 
 std::string FormatRunSummary(const RunSummary& s) {

@@ -1,15 +1,12 @@
 #include "fwslam/io/binary_archive.h"
 
-#include <fcntl.h>
-#include <unistd.h>
 #include <zlib.h>
 
-#include <cerrno>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <system_error>
+
+#include "fwslam/io/atomic_file.h"
 
 namespace fwslam {
 namespace {
@@ -18,22 +15,6 @@ constexpr size_t kHeaderBytes = sizeof(FileMagic) + sizeof(uint32_t) + sizeof(ui
 
 uint32_t Crc32(const uint8_t* data, size_t size) {
   return static_cast<uint32_t>(crc32_z(crc32_z(0L, Z_NULL, 0), data, size));
-}
-
-std::string ErrnoText() { return std::error_code(errno, std::generic_category()).message(); }
-
-/// Writes all of `size` bytes, retrying short writes; false on error (errno set).
-bool WriteAll(int fd, const uint8_t* data, size_t size) {
-  while (size > 0) {
-    const ssize_t written = ::write(fd, data, size);
-    if (written < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    data += written;
-    size -= static_cast<size_t>(written);
-  }
-  return true;
 }
 
 }  // namespace
@@ -52,23 +33,7 @@ void BinaryWriter::WriteFile(const std::string& path, const FileMagic& magic, ui
   append(&size, sizeof(size));
   append(&crc, sizeof(crc));
 
-  const std::string temporary = path + ".tmp";
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) ThrowInputError(path, "cannot open for writing (" + ErrnoText() + ")");
-  // fsync before the rename: after a power loss the name points at the whole file or the old one.
-  const bool ok = WriteAll(fd, header.data(), header.size()) && WriteAll(fd, payload_.data(), payload_.size()) &&
-                  ::fsync(fd) == 0;
-  const std::string reason = ok ? "" : ErrnoText();
-  const bool closed = ::close(fd) == 0;
-  if (!ok || !closed) {
-    std::remove(temporary.c_str());
-    ThrowInputError(path, "write failed (" + (ok ? ErrnoText() : reason) + ")");
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    const std::string why = ErrnoText();
-    std::remove(temporary.c_str());
-    ThrowInputError(path, "cannot replace the file (" + why + ")");
-  }
+  WriteFileAtomically(path, {ByteSpan{header.data(), header.size()}, ByteSpan{payload_.data(), payload_.size()}});
 }
 
 BinaryReader::BinaryReader(const std::string& path, const FileMagic& magic, uint32_t version,

@@ -1,8 +1,9 @@
 #include "fwslam/io/ply_writer.h"
 
-#include <fstream>
+#include <sstream>
 
 #include "fwslam/core/error.h"
+#include "fwslam/io/atomic_file.h"
 
 namespace fwslam {
 namespace {
@@ -18,16 +19,14 @@ void WritePointCloudPly(const std::string& path, const std::vector<Vec3>& points
   for (size_t i = 0; i < points.size(); ++i) {
     if (!points[i].allFinite()) ThrowInputError(path, "point " + std::to_string(i) + " is not finite");
   }
-  std::ofstream out(path);
-  if (!out) ThrowInputError(path, "cannot open for writing");
+  std::ostringstream out;
   out << "ply\nformat ascii 1.0\n";
   if (!comment.empty()) out << "comment " << comment << '\n';
   out << "element vertex " << points.size() << '\n'
       << "property double x\nproperty double y\nproperty double z\nend_header\n";
   out.precision(kDoubleDigits);
   for (const Vec3& p : points) out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-  out.flush();
-  if (!out) ThrowInputError(path, "write failed");
+  WriteFileAtomically(path, out.str());
 }
 
 }  // namespace fwslam

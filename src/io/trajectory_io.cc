@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "fwslam/core/error.h"
+#include "fwslam/io/atomic_file.h"
 
 namespace fwslam {
 namespace {
@@ -63,17 +64,17 @@ std::vector<StampedPose> ReadTumTrajectory(const std::string& path) {
 
 void WriteTumTrajectory(const std::string& path, const std::vector<StampedPose>& poses,
                         const std::string& comment) {
-  std::FILE* file = std::fopen(path.c_str(), "w");
-  if (file == nullptr) ThrowInputError(path, "cannot open for writing");
-  if (!comment.empty()) std::fprintf(file, "# %s\n", comment.c_str());
+  std::string text;
+  if (!comment.empty()) text += "# " + comment + "\n";
+  char line[256];
   for (const StampedPose& pose : poses) {
     const Quat q(pose.T_w_c.linear());
     const Vec3& t = pose.T_w_c.translation();
-    std::fprintf(file, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", pose.timestamp, t.x(),
-                 t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+    const int length = std::snprintf(line, sizeof(line), "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+                                     pose.timestamp, t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+    text.append(line, static_cast<size_t>(length));
   }
-  const bool failed = std::ferror(file) != 0;
-  if (std::fclose(file) != 0 || failed) ThrowInputError(path, "write failed");
+  WriteFileAtomically(path, text);
 }
 
 }  // namespace fwslam

@@ -86,7 +86,7 @@ TEST(TrajectoryIo, WritesTumLinesAndNamesAnUnwritableFile) {
   EXPECT_EQ(qx, 0.0);
   EXPECT_EQ(qy, 0.0);
   EXPECT_EQ(test::ErrorMessage([&] { WriteTumTrajectory("/nonexistent/dir/t.txt", {}); }),
-            "/nonexistent/dir/t.txt: cannot open for writing");
+            "/nonexistent/dir/t.txt: cannot open for writing (No such file or directory)");
 }
 
 // The line layout System's trajectories have always had (its own writer

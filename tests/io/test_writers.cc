@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "../app/app_test_helpers.h"
+#include "../testing/error_message.h"
+#include "fwslam/io/atomic_file.h"
 #include "fwslam/io/json_writer.h"
 #include "fwslam/io/ply_writer.h"
 
@@ -139,8 +141,33 @@ TEST(PlyWriter, ErrorsNameTheFile) {
     WritePointCloudPly(unwritable, {Vec3(0, 0, 0)});
     FAIL() << "no throw";
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), unwritable + ": cannot open for writing");
+    EXPECT_EQ(std::string(e.what()), unwritable + ": cannot open for writing (No such file or directory)");
   }
+}
+
+// Every output goes through WriteFileAtomically: the file is the old one or
+// the whole new one, and a failed write leaves no temporary file behind.
+TEST(WriteFileAtomically, ReplacesTheFileWholeAndLeavesNothingOnFailure) {
+  const std::string dir = FreshDir("atomic_file");
+  const std::string path = dir + "/out.txt";
+  WriteFileAtomically(path, std::string("first version\n"));
+  WriteFileAtomically(path, std::string("second\n"));
+  EXPECT_EQ(ReadText(path), "second\n");
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  const std::string part1 = "head ", part2 = "tail";
+  WriteFileAtomically(path, {ByteSpan{part1.data(), part1.size()}, ByteSpan{part2.data(), part2.size()}});
+  EXPECT_EQ(ReadText(path), "head tail");
+
+  // A folder where the file should go: the rename fails, the folder stays, no temporary file.
+  const std::string folder = dir + "/a_folder";
+  std::filesystem::create_directories(folder);
+  EXPECT_EQ(ErrorMessage([&] { WriteFileAtomically(folder, std::string("x")); }),
+            folder + ": cannot replace the file (Is a directory)");
+  EXPECT_TRUE(std::filesystem::is_directory(folder));
+  EXPECT_FALSE(std::filesystem::exists(folder + ".tmp"));
+  const std::string missing = dir + "/missing/out.txt";
+  EXPECT_EQ(ErrorMessage([&] { WriteFileAtomically(missing, std::string("x")); }),
+            missing + ": cannot open for writing (No such file or directory)");
 }
 
 }  // namespace

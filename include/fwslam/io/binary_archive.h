@@ -54,8 +54,8 @@ class BinaryWriter {
 
   size_t PayloadSize() const { return payload_.size(); }
 
-  /// Writes the file to `path` + ".tmp" and renames it over `path`, so a
-  /// failure leaves the previous file or none, never a truncated one. Throws
+  /// Writes the file atomically (io/atomic_file.h): a failure leaves the
+  /// previous file or none, never a truncated one. Throws
   /// Error("<path>: <problem>") when it cannot be written.
   void WriteFile(const std::string& path, const FileMagic& magic, uint32_t version) const;
 

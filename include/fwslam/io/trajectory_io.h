@@ -26,8 +26,9 @@ std::vector<StampedPose> ReadTumTrajectory(const std::string& path);
 /// Writes a TUM trajectory with full double precision (17 significant
 /// digits, `t tx ty tz qx qy qz qw` separated by single spaces), an optional
 /// '#' comment line first: fw_synth's ground truth and System's
-/// CameraTrajectory.txt / KeyFrameTrajectory.txt. Throws Error("<path>:
-/// cannot open for writing") or Error("<path>: write failed").
+/// CameraTrajectory.txt / KeyFrameTrajectory.txt. Written atomically
+/// (io/atomic_file.h); throws Error("<path>: cannot open for writing (...)")
+/// or Error("<path>: write failed (...)").
 void WriteTumTrajectory(const std::string& path, const std::vector<StampedPose>& poses,
                         const std::string& comment = "");
 
