@@ -144,6 +144,11 @@ System.backgroundThreadNice: 0
 # as given; empty: none. ORB-SLAM3 appends ".osa"; we do not, and its files
 # are not ours. Defaults "" (none).
 System.LoadAtlasFromFile: ""
+# Track against the loaded maps only (0/1; ORB-SLAM3's localization mode, mono_fw
+# --localization): no initialization, no keyframe, nothing of the maps changed;
+# where the map is out of view the pose is visual odometry from the last frames
+# until relocalization finds the map again. Default 0.
+System.localizationOnly: 0
 System.SaveAtlasToFile: ""
 
 #------------------------------------------------------------------------------

@@ -45,7 +45,7 @@ namespace fs = std::filesystem;
 constexpr const char* kUsage =
     "usage: mono_fw VOCABULARY SETTINGS SEQUENCE [--out DIR] [--no-stabilizer] [--no-enhancer]\n"
     "               [--max-frames N] [--realtime] [--save-frames] [--load-map FILE]\n"
-    "               [--save-map FILE] [--quiet]\n"
+    "               [--save-map FILE] [--localization] [--quiet]\n"
     "\n"
     "  VOCABULARY  bag-of-words vocabulary (Vocabulary/fw_orb_vocab.bin)\n"
     "  SETTINGS    ORB-SLAM3 monocular settings file (+ Stabilizer.*, Enhancer.*, System.*;\n"
@@ -66,6 +66,8 @@ constexpr const char* kUsage =
     "                   frames relocalize into any of them (System.LoadAtlasFromFile)\n"
     "  --save-map FILE  save every map to an atlas file after the run, also when stopped\n"
     "                   by Ctrl-C or SIGTERM (System.SaveAtlasToFile)\n"
+    "  --localization   track against the loaded maps only, adding nothing to them; where\n"
+    "                   they are out of view, visual odometry (System.localizationOnly)\n"
     "  --quiet          no progress line (it is shown only when stderr is a terminal)\n"
     "\n"
     "Writes DIR/CameraTrajectory.txt (TUM, real camera pose of every frame tracked in the map\n"
@@ -143,6 +145,7 @@ struct Arguments {
   bool realtime = false;
   bool quiet = false;
   bool help = false;
+  bool localization = false;
   std::optional<std::string> load_map;  ///< Set: wins over System.LoadAtlasFromFile.
   std::optional<std::string> save_map;  ///< Set: wins over System.SaveAtlasToFile.
 };
@@ -184,6 +187,8 @@ Arguments Parse(int argc, char** argv) {
       args.realtime = true;
     } else if (arg == "--save-frames") {
       args.save_frames = true;
+    } else if (arg == "--localization") {
+      args.localization = true;
     } else if (arg == "--load-map") {
       args.load_map = value();
       if (args.load_map->empty()) throw UsageError("--load-map: empty file name");
@@ -326,10 +331,14 @@ int Run(const Arguments& args) {
   system_settings.preprocess.keep_colour |= args.save_frames;
   // Replayed at the camera's pace, as a live camera: keyframes shed while behind.
   system_settings.system.live_camera |= args.realtime;
+  system_settings.system.localization_only |= args.localization;
 
   const std::string load_map = args.load_map.value_or(system_settings.system.load_atlas_from_file);
   const std::string save_map = args.save_map.value_or(system_settings.system.save_atlas_to_file);
   if (!save_map.empty()) PrepareMapFile(save_map);
+  if (system_settings.system.localization_only && load_map.empty()) {
+    throw fwslam::Error(args.settings + ": localization mode needs a map (--load-map or System.LoadAtlasFromFile)");
+  }
 
   fwslam::System system(args.vocabulary, system_settings);
   if (!load_map.empty()) {

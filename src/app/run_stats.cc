@@ -47,6 +47,7 @@ void WriteSummary(JsonWriter& json, const RunInfo& info, const RunSummary& s) {
   json.Field("initializations", s.initializations)
       .Field("maps", s.maps)
       .Field("main_map", s.main_map)
+      .Field("odometry_frames", s.odometry_frames)
       .Field("keyframes", s.keyframes)
       .Field("map_points", s.map_points);
   WritePairs(json, "median_ms", s.median_ms);
@@ -80,6 +81,13 @@ void WriteFrame(JsonWriter& json, const RunInfo& info, const TrackedFrame& frame
   json.Key("map");
   if (frame.map) {
     json.Value(frame.map->value());
+  } else {
+    json.Null();
+  }
+  // Where the pose came from: matched to the map, or visual odometry (localization mode).
+  json.Key("pose_source");
+  if (frame.T_c_w) {
+    json.Value(frame.from_odometry ? "odometry" : "map");
   } else {
     json.Null();
   }
@@ -145,6 +153,7 @@ RunSummary SummarizeRun(const System& system, const RunInfo& info) {
 
   const MapId main_map = system.MainMapId();
   s.main_map = main_map.value();
+  for (const TrackedFrame& frame : system.GetTrackedFrames()) s.odometry_frames += frame.from_odometry ? 1 : 0;
   s.trajectory_poses = system.GetTrajectory(main_map).size();
   s.tracked_fraction = info.pushed.empty() ? 0.0
                                            : static_cast<double>(s.trajectory_poses) /

@@ -129,6 +129,7 @@ void ReadSystemConfig(SettingsReader& reader, SystemConfig* o) {
       .Read("System.liveCamera", &o->live_camera)
       .Read("System.backgroundThreadNice", &o->background_thread_nice)
       .Read("System.pipelineExtraction", &o->pipeline_extraction)
+      .Read("System.localizationOnly", &o->localization_only)
       .Read("System.LoadAtlasFromFile", &o->load_atlas_from_file)
       .Read("System.SaveAtlasToFile", &o->save_atlas_to_file)
       .Finish();

@@ -20,6 +20,7 @@ fwslam_add_module(slam
     system.cc
     tracking.cc
     trajectory_recorder.cc
+    visual_odometry.cc
   PUBLIC_LIBS fwslam_core fwslam_geometry fwslam_preprocess fwslam_features fwslam_map
               fwslam_matching fwslam_optimization fwslam_place_recognition fwslam_io Threads::Threads
   PRIVATE_LIBS ZLIB::ZLIB)

@@ -70,14 +70,20 @@ bool FrameTracker::TrackReferenceKeyFrameByBoW(Frame& frame, const KeyFrame& ref
 bool FrameTracker::TrackLocalMap(Frame& frame, double radius_factor, const RotationPrior& prior,
                                  std::shared_ptr<KeyFrame>* reference) {
   if (std::shared_ptr<KeyFrame> best = UpdateLocalMap(frame)) *reference = std::move(best);
-  for (const std::shared_ptr<MapPoint>& point : frame.MapPoints()) {
-    if (point && !point->IsBad()) point->IncreaseVisible();
+  if (!read_only_) {
+    for (const std::shared_ptr<MapPoint>& point : frame.MapPoints()) {
+      if (point && !point->IsBad()) point->IncreaseVisible();
+    }
   }
   const LocalMapSearchResult search = matcher_.SearchByProjection(frame, local_points_, radius_factor);
-  for (const size_t index : search.visible) local_points_[index]->IncreaseVisible();
+  if (!read_only_) {
+    for (const size_t index : search.visible) local_points_[index]->IncreaseVisible();
+  }
   const int inliers = OptimizePose(frame, options_.min_pose_inliers, prior);
-  for (const std::shared_ptr<MapPoint>& point : frame.MapPoints()) {
-    if (point && !point->IsBad()) point->IncreaseFound();
+  if (!read_only_) {
+    for (const std::shared_ptr<MapPoint>& point : frame.MapPoints()) {
+      if (point && !point->IsBad()) point->IncreaseFound();
+    }
   }
   last_inliers_ = inliers;
   return inliers >= options_.local_map_min_inliers;

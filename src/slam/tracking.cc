@@ -44,13 +44,20 @@ Tracking::Tracking(const SystemSettings& settings, std::shared_ptr<Atlas> atlas,
       database_(std::move(database)),
       initializer_(InitializerOptions(settings), atlas_, recorder_),
       frame_tracker_(settings.tracking, settings.matcher, database_),
-      keyframe_inserter_(settings.tracking, mapper) {
+      keyframe_inserter_(settings.tracking, mapper),
+      odometry_(VisualOdometryOptions{}, settings.matcher) {
   settings.Check();
   if (!atlas_) throw Error("Tracking: null Atlas");
   if (database_) {
     relocalizer_.emplace(options_, settings.matcher, database_);
     frame_bow_.emplace(database_->Vocabulary());
   }
+  SetLocalizationOnly(settings.system.localization_only);
+}
+
+void Tracking::SetLocalizationOnly(bool on) {
+  localization_only_ = on;
+  frame_tracker_.SetReadOnly(on);
 }
 
 StageStatistics Tracking::RelocalizationAttemptStatistics() const {
@@ -108,11 +115,13 @@ TrackedFrame Tracking::Track(ExtractedFrame extracted) {
   }
   // A keyframe waits for a frame tracked from the relocalized one (ORB-SLAM
   // waits longer; the next frame's own checks suffice here).
-  if (step.tracked && !step.initialized_now && !step.relocalized && reference_keyframe_) {
+  if (step.tracked && !step.initialized_now && !step.relocalized && reference_keyframe_ && !localization_only_) {
     InsertKeyFrameIfNeeded(frame);
   }
+  if (localization_only_ && step.tracked && !step.odometry) odometry_.Observe(frame.Timestamp(), frame.T_c_w());
   RecordFrame(frame, record, step.tracked, &result);
   result.relocalized = step.relocalized;
+  result.from_odometry = step.odometry;
   result.times.Add("track", timer.ElapsedMs());
   if (extracted.preprocess_ms) result.times.Add("preprocess", *extracted.preprocess_ms);
   KeepAsLastFrame(std::move(frame), record, input.index, step.tracked);
@@ -130,6 +139,11 @@ RotationPrior Tracking::CurrentRotationPrior() const {
 
 Tracking::Step Tracking::Initialize(Frame& frame, size_t record) {
   state_ = TrackingState::kNotInitialized;
+  if (localization_only_) {
+    // Nothing new: only the maps there are.
+    if (!relocalizer_) return {};
+    return RelocalizeIntoLoadedMaps(frame).value_or(Step{});
+  }
   if (relocalize_into_loaded_maps_) {
     if (atlas_->ActiveMap()->NumKeyFrames() != 0) {
       relocalize_into_loaded_maps_ = false;  // A map of this flight exists: joining is merging's job.
@@ -156,8 +170,9 @@ std::optional<Tracking::Step> Tracking::RelocalizeIntoLoadedMaps(Frame& frame) {
   const std::shared_ptr<Map> empty = atlas_->ActiveMap();
   std::vector<std::shared_ptr<Map>> loaded;
   for (const std::shared_ptr<Map>& map : atlas_->GetAllMaps()) {
-    if (map != empty && map->NumKeyFrames() > 0) loaded.push_back(map);
+    if (map->NumKeyFrames() > 0) loaded.push_back(map);
   }
+  if (loaded.empty()) return std::nullopt;
   std::shared_ptr<KeyFrame> found = relocalizer_->Relocalize(frame, loaded, {}, *frame_bow_);
   if (!found) return std::nullopt;
   std::shared_ptr<Map> map;
@@ -165,7 +180,7 @@ std::optional<Tracking::Step> Tracking::RelocalizeIntoLoadedMaps(Frame& frame) {
     if (candidate->HasKeyFrame(found->Id())) map = candidate;
   }
   atlas_->SetActiveMap(map->Id());
-  if (empty->NumKeyFrames() == 0) atlas_->EraseMap(empty->Id());
+  if (map != empty && empty->NumKeyFrames() == 0) atlas_->EraseMap(empty->Id());
   relocalize_into_loaded_maps_ = false;
   reference_keyframe_ = std::move(found);
   if (!frame_tracker_.TrackLocalMap(frame, options_.recovered_radius_factor, {}, &reference_keyframe_)) {
@@ -207,6 +222,13 @@ Tracking::Step Tracking::TrackAgainstMap(Frame& frame, const RotationPrior& prio
         frame, recovering ? options_.recovered_radius_factor : options_.local_map_radius_factor, prior,
         &reference_keyframe_);
   }
+  if (!ok && localization_only_ && last_frame_ && last_frame_->HasPose() && reference_keyframe_) {
+    if (!recovering) {
+      state_ = TrackingState::kRecentlyLost;
+      lost_since_ = frame.Timestamp();
+    }
+    return TrackByOdometry(frame);
+  }
   Step step;
   step.relocalized = relocalized && ok;
   if (step.relocalized) ++num_relocalizations_;
@@ -216,9 +238,21 @@ Tracking::Step Tracking::TrackAgainstMap(Frame& frame, const RotationPrior& prio
   } else if (!recovering) {
     state_ = TrackingState::kRecentlyLost;
     lost_since_ = frame.Timestamp();
-  } else if (frame.Timestamp() - lost_since_ > options_.recently_lost_seconds) {
+  } else if (frame.Timestamp() - lost_since_ > options_.recently_lost_seconds && !localization_only_) {
     HandleLost(frame.Timestamp());
   }
+  return step;
+}
+
+Tracking::Step Tracking::TrackByOdometry(Frame& frame) {
+  FrameTracker::ClearAssociations(frame);
+  const std::optional<Mat3> predicted = motion_model_.HasVelocity()
+                                            ? std::optional<Mat3>(motion_model_.Velocity()->linear())
+                                            : std::nullopt;
+  frame.SetPose(odometry_.Estimate(*last_frame_, frame, motion_model_.MeasuredRotation(), predicted));
+  Step step;
+  step.tracked = true;
+  step.odometry = true;
   return step;
 }
 

@@ -185,6 +185,8 @@ TEST_F(MonoFwInputs, MapFileErrorsComeBeforeAnyFrame) {
   ExpectError({VocabularyPath(), settings, sequence_, "--out", out}, kExitFailure, missing + ": no such file");
   ExpectError({VocabularyPath(), settings, sequence_, "--out", out, "--load-map", garbage}, kExitFailure,
               garbage + ": not an atlas file (wrong magic bytes)");
+  ExpectError({VocabularyPath(), SettingsPath(), sequence_, "--out", out, "--localization"}, kExitFailure,
+              SettingsPath() + ": localization mode needs a map (--load-map or System.LoadAtlasFromFile)");
   EXPECT_FALSE(fs::exists(out + "/CameraTrajectory.txt"));
 }
 

@@ -2,6 +2,9 @@
 # Each is the CTest fixture seq_<name> in <build>/test_data/<name>; see
 # fwslam_add_sequence_fixture in cmake/fwslam_helpers.cmake (renders with fw_synth).
 fwslam_add_sequence_fixture(straight_clean  --preset straight --seconds 10 --no-jitter --seed 11)
+# The same world and path as straight_clean (same seed), flown with flapping
+# jitter, vibration and blur: a second flight over the first one's map (issue #17).
+fwslam_add_sequence_fixture(straight_clean_jittered --preset straight --seconds 10 --seed 11)
 fwslam_add_sequence_fixture(straight_flap6  --preset straight --seconds 10 --flap-hz 5.8:6.2 --seed 12)
 fwslam_add_sequence_fixture(straight_flap8  --preset straight --seconds 10 --flap-hz 7.8:8.2 --seed 13)
 fwslam_add_sequence_fixture(straight_flap10 --preset straight --seconds 10 --flap-hz 9.8:10.2 --seed 14)

@@ -53,3 +53,9 @@ endforeach()
 fwslam_add_gtest(test_slam_atlas_file SOURCES test_atlas_file.cc LIBS fwslam_config fwslam_slam fwslam_io
                  LABELS e2e TIMEOUT 600)
 set_tests_properties(test_slam_atlas_file PROPERTIES FIXTURES_REQUIRED seq_straight_clean)
+
+# Issue #17: localization-only mode against a loaded map (flight A clean, flight B jittered over the same ground).
+fwslam_add_gtest(test_slam_localization SOURCES test_localization.cc LIBS fwslam_config fwslam_slam fwslam_io
+                 LABELS e2e TIMEOUT 900)
+set_tests_properties(test_slam_localization PROPERTIES
+  FIXTURES_REQUIRED "seq_straight_clean;seq_straight_clean_jittered")

@@ -171,30 +171,56 @@ inline double PathLength(const std::string& meta_json) {
   return std::stod(match[1].str());
 }
 
-/// RMS of the camera-centre error after the Sim(3) alignment (Umeyama) of the
-/// estimate onto the ground truth; timestamps matched within 1 ms.
-inline double AbsoluteTrajectoryError(const std::vector<StampedPose>& estimate,
-                                      const std::map<double, Vec3>& truth) {
-  std::vector<Vec3> est, gt;
+/// The estimate's camera centres and the ground truth's at the same times
+/// (within 1 ms), in the estimate's order.
+inline void MatchCentres(const std::vector<StampedPose>& estimate, const std::map<double, Vec3>& truth,
+                         std::vector<Vec3>* est, std::vector<Vec3>* gt) {
   for (const StampedPose& pose : estimate) {
     const Vec3* c_gt = TruthAt(truth, pose.timestamp);
     if (!c_gt) continue;
-    est.push_back(pose.T_w_c.translation());
-    gt.push_back(*c_gt);
+    est->push_back(pose.T_w_c.translation());
+    gt->push_back(*c_gt);
   }
-  if (est.size() < 3) return std::numeric_limits<double>::infinity();
+}
+
+/// The Sim(3) (4x4, Eigen::umeyama) that best maps the estimate's camera
+/// centres onto the ground truth's; identity with fewer than 3 matches.
+inline Eigen::Matrix4d SimilarityAlignment(const std::vector<StampedPose>& estimate,
+                                           const std::map<double, Vec3>& truth) {
+  std::vector<Vec3> est, gt;
+  MatchCentres(estimate, truth, &est, &gt);
+  if (est.size() < 3) return Eigen::Matrix4d::Identity();
   Eigen::Matrix3Xd src(3, est.size()), dst(3, gt.size());
   for (size_t i = 0; i < est.size(); ++i) {
     src.col(static_cast<Eigen::Index>(i)) = est[i];
     dst.col(static_cast<Eigen::Index>(i)) = gt[i];
   }
-  const Eigen::Matrix4d S = Eigen::umeyama(src, dst, true);
+  return Eigen::umeyama(src, dst, true);
+}
+
+/// RMS of the camera-centre error after applying the Sim(3) `S` (no alignment
+/// of its own: e.g. another flight's, to score a flight in a loaded map).
+inline double AlignedCentreError(const std::vector<StampedPose>& estimate, const std::map<double, Vec3>& truth,
+                                 const Eigen::Matrix4d& S) {
+  std::vector<Vec3> est, gt;
+  MatchCentres(estimate, truth, &est, &gt);
+  if (est.empty()) return std::numeric_limits<double>::infinity();
   double sum = 0.0;
   for (size_t i = 0; i < est.size(); ++i) {
     const Vec3 aligned = S.topLeftCorner<3, 3>() * est[i] + S.topRightCorner<3, 1>();
     sum += (aligned - gt[i]).squaredNorm();
   }
   return std::sqrt(sum / static_cast<double>(est.size()));
+}
+
+/// RMS of the camera-centre error after the Sim(3) alignment (Umeyama) of the
+/// estimate onto the ground truth; timestamps matched within 1 ms.
+inline double AbsoluteTrajectoryError(const std::vector<StampedPose>& estimate,
+                                      const std::map<double, Vec3>& truth) {
+  std::vector<Vec3> est, gt;
+  MatchCentres(estimate, truth, &est, &gt);
+  if (est.size() < 3) return std::numeric_limits<double>::infinity();
+  return AlignedCentreError(estimate, truth, SimilarityAlignment(estimate, truth));
 }
 
 }  // namespace fwslam::test

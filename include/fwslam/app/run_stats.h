@@ -63,6 +63,7 @@ struct RunSummary {
   int initializations = 0;      ///< Maps initialized (1 when tracking was never lost).
   size_t maps = 0;              ///< Maps in the Atlas.
   uint64_t main_map = 0;        ///< System::MainMapId(): the map with the most frames.
+  size_t odometry_frames = 0;   ///< Frames posed by visual odometry (localization mode, map out of view).
   size_t keyframes = 0;         ///< Keyframes of the main map.
   size_t map_points = 0;        ///< Valid map points of the main map.
   /// Median ms per processed frame of each tracking stage (preprocess,

@@ -42,6 +42,9 @@ class FrameTracker {
   /// becomes the keyframe seeing most of them, if any) and tracks it.
   bool TrackLocalMap(Frame& frame, double radius_factor, const RotationPrior& prior,
                      std::shared_ptr<KeyFrame>* reference);
+  /// Localization-only mode: tracking leaves the map points' visible/found
+  /// counters alone (nothing of the map may change).
+  void SetReadOnly(bool read_only) { read_only_ = read_only; }
   /// Inliers of the last local-map tracking (the keyframe policy reads it).
   int LastInliers() const { return last_inliers_; }
 
@@ -64,6 +67,7 @@ class FrameTracker {
   ORBmatcher matcher_;
   std::vector<std::shared_ptr<KeyFrame>> local_keyframes_;
   std::vector<std::shared_ptr<MapPoint>> local_points_;
+  bool read_only_ = false;
   int last_inliers_ = 0;
 };
 

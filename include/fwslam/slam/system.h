@@ -76,6 +76,10 @@ class System {
   /// After Shutdown(), when the threads have stopped changing the maps;
   /// throws Error otherwise, or Error("<path>: <problem>") when it cannot write.
   void SaveAtlas(const std::string& path) const;
+  /// ORB-SLAM3's names for Tracking's localization-only mode
+  /// (System.localizationOnly); between frames, in the caller's thread.
+  void ActivateLocalizationMode() { tracking_->SetLocalizationOnly(true); }
+  void DeactivateLocalizationMode() { tracking_->SetLocalizationOnly(false); }
   /// What a map made by this System depends on (its atlas file stores these).
   AtlasFingerprints Fingerprints() const;
 

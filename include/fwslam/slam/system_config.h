@@ -58,6 +58,12 @@ struct SystemConfig {
   /// delay); with pipelinePreprocessing the tracking thread only tracks. On by
   /// default, see pipelinePreprocessing.
   bool pipeline_extraction = true;
+  /// System.localizationOnly: track against the loaded maps only, as
+  /// ORB-SLAM3's ActivateLocalizationMode: no initialization, no keyframe,
+  /// nothing of the maps changed (local mapping and loop closing stay idle);
+  /// where the map is out of view, visual odometry until it is seen again.
+  /// mono_fw --localization sets it.
+  bool localization_only = false;
   /// System.LoadAtlasFromFile: an atlas file (slam/atlas_file.h) whose maps
   /// are loaded before the first frame; empty: none. The path as given
   /// (ORB-SLAM3 appends ".osa" to a name in the current folder; we do not,

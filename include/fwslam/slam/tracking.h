@@ -14,6 +14,9 @@
 //  - RECENTLY_LOST, for recently_lost_seconds: Relocalizer first (with a
 //    database), then the reference keyframe and the local map with wider
 //    windows from the coasting pose;
+//  - localization-only mode (SetLocalizationOnly): no initialization and no
+//    keyframe; lost, the pose comes from VisualOdometry and each frame tries
+//    to relocalize;
 //  - LOST: recovery by a new map in the Atlas (a map with fewer than
 //    reset_max_keyframes keyframes is discarded instead, its keyframes leave
 //    the database), then NOT_INITIALIZED again.
@@ -38,6 +41,7 @@
 #include "fwslam/slam/relocalizer.h"
 #include "fwslam/slam/slam_options.h"
 #include "fwslam/slam/trajectory_recorder.h"
+#include "fwslam/slam/visual_odometry.h"
 
 namespace fwslam {
 
@@ -58,6 +62,9 @@ struct TrackedFrame {
   /// The stabilizer's measured inter-frame rotation served as the motion
   /// model's rotation and as a prior of the pose optimization.
   bool rotation_prior_used = false;
+  /// Localization-only mode, the map out of view: the pose is visual
+  /// odometry from the last frames (VisualOdometry), not a match to the map.
+  bool from_odometry = false;
   /// Flapping frequency the stabilizer used for this frame (Hz); 0 when it
   /// detected none or is off.
   double flapping_hz = 0.0;
@@ -90,6 +97,12 @@ class Tracking {
   /// empty active map initializes, each frame first tries to relocalize into
   /// any of them. Needs a database holding their keyframes.
   void UseLoadedMaps() { relocalize_into_loaded_maps_ = relocalizer_.has_value(); }
+  /// Localization-only mode (ORB-SLAM3's ActivateLocalizationMode): tracking
+  /// against the maps there are, adding and changing nothing (no keyframe, no
+  /// initialization, no point counter); where the map is out of view the pose
+  /// is VisualOdometry's until relocalization finds the map again.
+  void SetLocalizationOnly(bool on);
+  bool LocalizationOnly() const { return localization_only_; }
   /// Successful relocalizations so far.
   int NumRelocalizations() const { return num_relocalizations_; }
   /// Relocalizer::AttemptStatistics / SuccessStatistics (empty without a database).
@@ -102,6 +115,7 @@ class Tracking {
     bool tracked = false;
     bool initialized_now = false;
     bool relocalized = false;
+    bool odometry = false;
   };
   Frame MakeFrame(const PreprocessedFrame& input, FrameFeatures features);
   /// The motion-only BA's prior for the current frame: the stabilizer's
@@ -113,6 +127,8 @@ class Tracking {
   /// that map becomes active (the empty one is dropped) and tracking goes on
   /// from the frame's pose.
   std::optional<Step> RelocalizeIntoLoadedMaps(Frame& frame);
+  /// Localization-only mode, the map lost: the frame's pose from VisualOdometry.
+  Step TrackByOdometry(Frame& frame);
   /// Makes a keyframe if the policy asks for one, then follows a loop
   /// correction that landed meanwhile (deterministic mode maps inline).
   void InsertKeyFrameIfNeeded(Frame& frame);
@@ -146,6 +162,7 @@ class Tracking {
   std::optional<FrameBowCache> frame_bow_;  ///< With a database only.
   KeyFrameInserter keyframe_inserter_;
   MotionModel motion_model_;
+  VisualOdometry odometry_;
 
   // State machine (caller's thread only).
   TrackingState state_ = TrackingState::kNotInitialized;
@@ -160,6 +177,7 @@ class Tracking {
   int big_changes_seen_ = 0;
   double lost_since_ = 0.0;
   bool relocalize_into_loaded_maps_ = false;
+  bool localization_only_ = false;
 
   int num_initializations_ = 0;
   int first_tracked_index_ = -1;
