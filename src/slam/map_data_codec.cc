@@ -1,6 +1,7 @@
 #include "fwslam/slam/map_data_codec.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <utility>
@@ -187,14 +188,23 @@ class MapDecoder {
 
   std::vector<cv::KeyPoint> KeyPoints() {
     std::vector<cv::KeyPoint> keypoints(Count(kKeyPointBytes));
+    // One block: a field at a time through memcpy (the file's records are packed).
+    const uint8_t* p = in_.GetBytes(keypoints.size() * kKeyPointBytes);
+    const auto next = [&p](auto* field) {
+      std::memcpy(field, p, sizeof(*field));
+      p += sizeof(*field);
+    };
     for (cv::KeyPoint& kp : keypoints) {
-      kp.pt.x = in_.Get<float>();
-      kp.pt.y = in_.Get<float>();
-      kp.size = in_.Get<float>();
-      kp.angle = in_.Get<float>();
-      kp.response = in_.Get<float>();
-      kp.octave = in_.Get<int32_t>();
-      kp.class_id = in_.Get<int32_t>();
+      next(&kp.pt.x);
+      next(&kp.pt.y);
+      next(&kp.size);
+      next(&kp.angle);
+      next(&kp.response);
+      int32_t octave = 0, class_id = 0;
+      next(&octave);
+      next(&class_id);
+      kp.octave = octave;
+      kp.class_id = class_id;
     }
     return keypoints;
   }
@@ -206,11 +216,8 @@ class MapDecoder {
     const size_t rows = Count(kDescriptorBytes);
     if (rows != features.keypoints.size()) Fail("descriptor count differs from the keypoint count");
     if (rows > static_cast<size_t>(std::numeric_limits<int>::max())) Fail("too many descriptors");
-    features.descriptors.create(static_cast<int>(rows), kDescriptorBytes, CV_8U);
-    for (size_t row = 0; row < rows; ++row) {
-      uint8_t* bytes = features.descriptors.ptr<uint8_t>(static_cast<int>(row));
-      for (int b = 0; b < kDescriptorBytes; ++b) bytes[b] = in_.Get<uint8_t>();
-    }
+    features.descriptors.create(static_cast<int>(rows), kDescriptorBytes, CV_8U);  // Continuous.
+    if (rows > 0) std::memcpy(features.descriptors.data, in_.GetBytes(rows * kDescriptorBytes), rows * kDescriptorBytes);
     features.pyramid.scale_factors = in_.GetVector<double>();
     features.pyramid.level_sigma2 = in_.GetVector<double>();
     PinholeIntrinsics& K = features.intrinsics;

@@ -1,6 +1,9 @@
 #include "fwslam/slam/system.h"
 
+#include <algorithm>
+#include <atomic>
 #include <exception>
+#include <thread>
 
 #include "fwslam/core/error.h"
 #include "fwslam/map/map_builder.h"
@@ -95,9 +98,21 @@ void System::LoadAtlas(const std::string& path) {
     ThrowInputError(path, error.what());
   }
   if (database_) {
+    std::vector<std::shared_ptr<KeyFrame>> keyframes;
     for (const std::shared_ptr<Map>& map : atlas_->GetAllMaps()) {
-      for (const std::shared_ptr<KeyFrame>& keyframe : map->GetAllKeyFrames()) database_->Add(keyframe);
+      for (const std::shared_ptr<KeyFrame>& keyframe : map->GetAllKeyFrames()) keyframes.push_back(keyframe);
     }
+    // The bag of words is recomputed, not stored: on every core, half of the load time.
+    std::vector<BowFeatures> bows(keyframes.size());
+    std::atomic<size_t> next{0};
+    const auto work = [&] {
+      for (size_t i = next++; i < keyframes.size(); i = next++) bows[i] = vocabulary_->Compute(keyframes[i]->Features());
+    };
+    std::vector<std::thread> workers(std::max(1u, std::thread::hardware_concurrency()) - 1);
+    for (std::thread& worker : workers) worker = std::thread(work);
+    work();
+    for (std::thread& worker : workers) worker.join();
+    for (size_t i = 0; i < keyframes.size(); ++i) database_->Add(keyframes[i], std::move(bows[i]));
     tracking_->UseLoadedMaps();
   }
 }

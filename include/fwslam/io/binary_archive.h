@@ -91,6 +91,9 @@ class BinaryReader {
     return values;
   }
   std::string GetString();
+  /// The next `bytes` bytes of the payload (valid while the reader lives), for
+  /// reading a block of records at once; throws when fewer are left.
+  const uint8_t* GetBytes(size_t bytes) { return Take(bytes); }
 
   /// Bytes of the payload not read yet.
   size_t Remaining() const { return payload_.size() - position_; }
