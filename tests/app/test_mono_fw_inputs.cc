@@ -66,6 +66,13 @@ TEST_F(MonoFwInputs, MissingVocabulary) {
               vocabulary + ": cannot open vocabulary file");
 }
 
+TEST_F(MonoFwInputs, VocabularyPathIsAFolder) {
+  const std::string folder = dir_ + "/a_folder";
+  fs::create_directories(folder);
+  ExpectError({folder, SettingsPath(), sequence_, "--out", dir_ + "/out"}, kExitFailure,
+              folder + ": not a regular file");
+}
+
 TEST_F(MonoFwInputs, TruncatedVocabulary) {
   const std::string vocabulary = dir_ + "/truncated.bin";
   const std::string bytes = ReadText(VocabularyPath());
