@@ -148,38 +148,63 @@ LoopClosing.enable: 1
 # nor within this many keyframes after a correction (>= 0; default 10).
 LoopClosing.minMapKeyFrames: 10
 LoopClosing.minKeyFramesSinceLoop: 10
-# A candidate passes when its geometry is verified and consistentKeyFrames - 1
-# confirmations (>= 1; default 3) come from earlier keyframes that found its
-# covisibility group, or from the best covisibleChecks covisibles of the
-# keyframe (>= 0; default 3) that, placed by the loop's Sim(3), match at least
-# covisibleMinMatches of its points (>= 1; default 30).
+# A candidate is verified on a window: the keyframe and its best
+# covisibleChecks covisibles (>= 0; default 3), each matched to the candidate's
+# neighbourhood. It passes when consistentKeyFrames - 1 confirmations (>= 1;
+# default 3) come from window keyframes verified on at least
+# covisibleMinMatches points of their own (>= 1; default 20) where the window's
+# anchor puts them, from earlier keyframes that found the candidate's
+# covisibility group, or from the next keyframes verifying it where it
+# predicts them (a hypothesis, dropped after hypothesisMaxFailures consecutive
+# failures, >= 1; default 2). A verified window keyframe whose pose differs
+# from the anchor's prediction by more than windowMaxRotationDeg degrees
+# ([0, 180]; default 2) or whose centre is more than windowMaxShiftRatio x the
+# median depth of its matched points away (>= 0; default 0.05) rejects the
+# candidate.
 LoopClosing.consistentKeyFrames: 3
 LoopClosing.covisibleChecks: 3
-LoopClosing.covisibleMinMatches: 30
-# Keyframe-to-map BoW matching: every keypoint of the keyframe against the
-# points of the candidate and its best verifyCovisibles covisibles (>= 0;
+LoopClosing.covisibleMinMatches: 20
+LoopClosing.windowMaxRotationDeg: 2.0
+LoopClosing.windowMaxShiftRatio: 0.05
+LoopClosing.hypothesisMaxFailures: 2
+# Without a PnP pose from BoW matches, the map's own pose of the keyframe is
+# the first estimate; its first guided search reaches as far as a drift of
+# this fraction of the path since the loop keyframe moves a point at the
+# scene's median depth ([0, 1]; 0: off; default 0.02).
+LoopClosing.priorDriftRatio: 0.02
+# Keyframe-to-map BoW matching: every keypoint of each window keyframe against
+# the points of the candidate and its best verifyCovisibles covisibles (>= 0;
 # default 5), nearest/second ratio in (0, 1] (default 0.75), and the 2D-3D
-# matches a candidate needs (>= 3; default 30).
+# matches a window keyframe needs before a PnP pose is tried (>= 3; default 12).
 LoopClosing.bowNNRatio: 0.75
-LoopClosing.minBowMatches: 30
+LoopClosing.minBowMatches: 12
 LoopClosing.verifyCovisibles: 5
-# The loop pose by EPnP in RANSAC: samples (default 100), inlier bound on the
+# The first pose by EPnP in RANSAC: samples (default 100), inlier bound on the
 # whitened squared reprojection error (chi-square 2 dof 99 %, default 9.21;
-# its square root is the level-0 pixel bound) and PnP inliers to keep a
-# candidate (4..minBowMatches; default 15).
+# its square root is the level-0 pixel bound) and PnP inliers to keep it
+# (4..minBowMatches; default 8; also the least the window's anchor keeps).
 LoopClosing.ransacIterations: 100
 LoopClosing.chi2Threshold: 9.21
-LoopClosing.minPnPInliers: 15
+LoopClosing.minPnPInliers: 8
 # Guided matching of the candidate's neighbourhood under that pose: radius
-# factor (x the pyramid level's scale, level-0 pixels; default 10) and the
-# inliers of the refined pose that accept the loop (>= minPnPInliers;
-# default 40).
+# factor (x the pyramid level's scale, level-0 pixels; default 10), the
+# inliers a window keyframe's refined pose keeps to count as verified (>= 1;
+# default 10), and the inliers the anchor and the window keyframes agreeing
+# with it keep together to accept the loop (>= minPnPInliers; default 40).
 LoopClosing.searchRadiusFactor: 10
+LoopClosing.minMemberInliers: 10
 LoopClosing.minTotalMatches: 40
 # The loop's scale is the median depth ratio (current map over loop side) of
-# the verified matches whose keypoint has a point of its own: at least this
-# many (>= 1; default 20).
-LoopClosing.minScalePairs: 20
+# the verified matches whose keypoint has a point of its own, over the
+# window: at least this many (>= 1; default 12).
+LoopClosing.minScalePairs: 12
+# Besides the database's candidates, the old keyframe nearest to where the map
+# puts the keyframe is verified: within nearbyDistanceRatio x the keyframe's
+# median scene depth (>= 0; 0: off; default 0.5), looking within
+# nearbyMaxAngleDeg degrees of its optical axis ([0, 180]; default 30), not
+# connected to its covisibles.
+LoopClosing.nearbyDistanceRatio: 0.5
+LoopClosing.nearbyMaxAngleDeg: 30
 # The loop may move the keyframe's camera centre by at most this fraction of
 # the path travelled since the loop keyframe (> 0; default 0.2): repeated
 # textures make wrong places match too, and they jump by far more than drift.

@@ -210,8 +210,9 @@ int ORBmatcher::Fuse(Map& map, const std::shared_ptr<KeyFrame>& keyframe,
 
 int ORBmatcher::SearchByProjection(const KeyFrame& keyframe, const SE3& T_c_w,
                                    const std::vector<std::shared_ptr<MapPoint>>& points, double radius_factor,
-                                   std::vector<std::shared_ptr<MapPoint>>* matches) const {
+                                   std::vector<std::shared_ptr<MapPoint>>* matches, bool tracking_thresholds) const {
   const FeatureSet& features = keyframe.Features();
+  const int max_distance = tracking_thresholds ? options_.high_threshold : options_.low_threshold;
   const ScalePyramid& pyramid = features.Pyramid();
   std::unordered_set<MapPointId> taken;
   for (const std::shared_ptr<MapPoint>& point : *matches) {
@@ -231,7 +232,8 @@ int ORBmatcher::SearchByProjection(const KeyFrame& keyframe, const SE3& T_c_w,
       best.Offer(DescriptorDistance(descriptor.data(), features.Descriptor(i)), features.UndistortedKeypoint(i).octave,
                  i);
     }
-    if (best.best > options_.low_threshold) continue;
+    if (best.best > max_distance) continue;
+    if (tracking_thresholds && best.best_level == best.second_level && best.best > options_.nn_ratio * best.second) continue;
     (*matches)[best.best_index] = point;
     taken.insert(point->Id());
     ++added;

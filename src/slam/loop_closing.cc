@@ -5,6 +5,7 @@
 #include "fwslam/slam/loop_closing.h"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include "fwslam/core/thread_name.h"
@@ -74,26 +75,34 @@ void LoopClosing::ProcessOne(const MappedKeyFrame& input) {
   times.Add("detect", timer.ElapsedMs());
   timer.Restart();
   // A geometrically verified candidate needs consistent_keyframes - 1 more
-  // confirmations: earlier keyframes that found it, or the keyframe's own
-  // covisibles that see it where the Sim(3) says.
+  // confirmations: window keyframes that agree with it, earlier keyframes
+  // that found its group, or the next keyframes verifying it as a hypothesis.
   const int needed = options_.consistent_keyframes - 1;
+  Verified verified;
+  bool found = hypothesis_ && ConfirmHypothesis(*input.map, keyframe, &verified);
   // Verifying costs ~10 ms a candidate: of the places seen for the first
   // time only the best-scoring one is tried.
-  Verified verified;
-  bool found = false;
   bool first_sighting_tried = false;
   for (const Candidate& candidate : candidates) {
-    if (candidate.consistency == 0) {
+    if (found) break;
+    if (hypothesis_ && candidate.keyframe == hypothesis_->loop) continue;  // Just tried where it predicts.
+    if (candidate.consistency == 0 && !candidate.nearby) {
       if (first_sighting_tried) continue;
       first_sighting_tried = true;
     }
     candidate.keyframe->SetProtected(true);
-    found = Verify(keyframe, candidate.keyframe, &verified) && IsPlausibleDrift(*input.map, *keyframe, verified);
-    if (found && candidate.consistency < needed) {
-      const int support = CountCovisibleSupport(*keyframe, verified);
-      found = candidate.consistency + support >= needed;
+    Verified trial;
+    if (Verify(*input.map, keyframe, candidate.keyframe, std::nullopt, &trial) &&
+        IsPlausibleDrift(*input.map, *keyframe, trial)) {
+      const int confirmations = candidate.consistency + trial.agreeing;
+      if (confirmations >= needed) {
+        verified = std::move(trial);
+        found = true;
+        break;
+      }
+      if (!hypothesis_ || confirmations > hypothesis_->confirmations)
+        hypothesis_ = Hypothesis{candidate.keyframe, trial.S_c_w.inverse() * Sim3(keyframe->T_c_w()), confirmations, 0};
     }
-    if (found) break;
     candidate.keyframe->SetProtected(false);
   }
   times.Add("verify", timer.ElapsedMs());
@@ -104,6 +113,7 @@ void LoopClosing::ProcessOne(const MappedKeyFrame& input) {
     verified.loop->SetProtected(false);
     times.Add("correct", timer.ElapsedMs());
     groups_.clear();  // The map moved: old groups are no evidence for the next keyframes.
+    hypothesis_.reset();
     keyframes_since_loop_ = 0;
     std::lock_guard<std::mutex> lock(stats_mutex_);
     correction_stats_.Add(correction);
@@ -116,10 +126,57 @@ void LoopClosing::ProcessOne(const MappedKeyFrame& input) {
   stats_.Add(times);
 }
 
+bool LoopClosing::ConfirmHypothesis(const Map& map, const std::shared_ptr<KeyFrame>& keyframe, Verified* out) {
+  if (hypothesis_->loop->IsBad() || !map.HasKeyFrame(hypothesis_->loop->Id())) {
+    hypothesis_.reset();
+    return false;
+  }
+  const Sim3 S_k_loop = Sim3(keyframe->T_c_w()) * hypothesis_->S_loop_current.inverse();
+  Verified trial;
+  if (!Verify(map, keyframe, hypothesis_->loop, S_k_loop.ToSE3(), &trial) ||
+      !IsPlausibleDrift(map, *keyframe, trial)) {
+    if (++hypothesis_->failures >= options_.hypothesis_max_failures) hypothesis_.reset();
+    return false;
+  }
+  hypothesis_->confirmations += 1 + trial.agreeing;
+  hypothesis_->S_loop_current = trial.S_c_w.inverse() * Sim3(keyframe->T_c_w());
+  hypothesis_->failures = 0;
+  if (hypothesis_->confirmations < options_.consistent_keyframes - 1) return false;
+  trial.loop->SetProtected(true);
+  *out = std::move(trial);
+  return true;
+}
+
+std::shared_ptr<KeyFrame> LoopClosing::NearbyKeyFrame(const Map& map, const KeyFrame& keyframe,
+                                                      const std::unordered_set<KeyFrameId>& near) const {
+  const double depth = keyframe.SceneDepthQuantile(0.5);
+  if (options_.nearby_distance_ratio <= 0 || depth <= 0) return nullptr;
+  const SE3 T_w_c = keyframe.T_w_c();
+  const double min_cos = std::cos(options_.nearby_max_angle_deg * 3.14159265358979323846 / 180.0);
+  double best = options_.nearby_distance_ratio * depth;
+  std::shared_ptr<KeyFrame> nearest;
+  for (const std::shared_ptr<KeyFrame>& other : map.GetAllKeyFrames()) {
+    if (other->IsBad() || other->Id() >= keyframe.Id() || near.count(other->Id()) > 0) continue;
+    const SE3 T_w_o = other->T_w_c();
+    if (T_w_c.rotation().col(2).dot(T_w_o.rotation().col(2)) < min_cos) continue;
+    const double distance = (T_w_o.translation() - T_w_c.translation()).norm();
+    if (distance >= best) continue;
+    // Connected to the keyframe's neighbourhood: the recent past, not a loop.
+    const std::vector<std::shared_ptr<KeyFrame>> covisibles = other->GetCovisibles();
+    if (std::any_of(covisibles.begin(), covisibles.end(),
+                    [&](const std::shared_ptr<KeyFrame>& c) { return near.count(c->Id()) > 0; }))
+      continue;
+    best = distance;
+    nearest = other;
+  }
+  return nearest;
+}
+
 std::vector<LoopClosing::Candidate> LoopClosing::DetectLoop(const Map& map,
                                                             const std::shared_ptr<KeyFrame>& keyframe) {
   if (map.Id() != groups_map_) {
     groups_.clear();
+    hypothesis_.reset();
     groups_map_ = map.Id();
   }
   if (static_cast<int>(map.NumKeyFrames()) < options_.min_map_keyframes ||
@@ -170,6 +227,11 @@ std::vector<LoopClosing::Candidate> LoopClosing::DetectLoop(const Map& map,
     candidates.push_back({candidate, consistency});
   }
   groups_ = std::move(groups);
+  if (const std::shared_ptr<KeyFrame> nearby = NearbyKeyFrame(map, *keyframe, near)) {
+    const bool listed = std::any_of(candidates.begin(), candidates.end(),
+                                    [&](const Candidate& c) { return c.keyframe == nearby; });
+    if (!listed) candidates.push_back({nearby, 0, true});
+  }
   // Most consistent first; the database's score order among equals.
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Candidate& a, const Candidate& b) { return a.consistency > b.consistency; });

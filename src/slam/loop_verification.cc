@@ -1,21 +1,32 @@
-// LoopClosing's verification of a place candidate (loop_closing.h, step 2).
+// LoopClosing's verification of a place candidate (loop_closing.h, step 2),
+// on neighbourhoods: the current keyframe's window (it and its best
+// covisibles) against the candidate's (it, its covisibles and their points).
 //
 // Pose first, then scale: at a loop most keypoints of the new keyframe have no
 // map point yet (the place looks new to the current map), so point-to-point
 // matches with the old place are few (7-22 on the rendered circles, where a
 // Sim(3) RANSAC needs 20) while keypoint-to-point matches are several times
-// more.
-//  1. BoW matches of every keypoint of the keyframe to the points of the
-//     candidate and its best covisibles (the loop side);
-//  2. cv::solvePnPRansac (EPnP) places the keyframe in the loop side's world;
-//     motion-only BA, a projection search of the candidate's neighbourhood
-//     and BA again give the verified matches;
-//  3. the scale (the drift between the two ends) from the depths of the
-//     points both maps have.
-// The consistency in time (loop_closing.cc) may be made up by covisibles of
-// the keyframe that see the loop side where the loop puts them
-// (CountCovisibleSupport); IsPlausibleDrift rejects loops that move the
-// keyframe by more than drift can explain.
+// more. On a jittered flight even those are few for a single keyframe, so
+//  1. every window keyframe's keypoints are matched by BoW to the points of
+//     the candidate and its best covisibles (the loop side), unless a pending
+//     hypothesis already predicts where the window is;
+//  2. cv::solvePnPRansac (EPnP) places the window keyframe with the most
+//     matches (then the next, if it fails) in the loop side's world, and
+//     motion-only BA refines it: the first estimate;
+//  3. every window keyframe, placed by that estimate through its pose relative
+//     to the seed in the current map, gets guided matches by projection of the
+//     loop neighbourhood's points and its own motion-only BA, twice;
+//  4. the scale (the drift between the two ends) from the depths of the points
+//     both maps have, over the whole window;
+//  5. the neighbourhood must be consistent: the window keyframe with most
+//     inliers is the anchor; every other window keyframe verified on its own
+//     points must sit where the anchor's pose and the current map's relative
+//     pose put it (rotation and centre), else the candidate is rejected (a
+//     repeated texture matches one keyframe at a wrong place, rarely a whole
+//     window in the same wrong way). Each agreeing keyframe counts as a
+//     confirmation of the loop.
+// IsPlausibleDrift rejects loops that move the keyframe by more than drift can
+// explain.
 
 #include <algorithm>
 #include <cmath>
@@ -41,6 +52,35 @@ std::vector<std::shared_ptr<MapPoint>> NeighbourhoodPoints(const std::shared_ptr
       if (!point->IsBad() && seen.insert(point->Id()).second) points.push_back(point);
     }
   }
+  return points;
+}
+
+/// The candidate's neighbourhood points that the window's own local map does
+/// not hold (the window keyframes' and their covisibles' points): a loop
+/// re-observes points the current map lost track of; points the window can
+/// still see through its covisibles are the recent past, seen again by
+/// tracking, and matching them would take the recent past for a loop.
+std::vector<std::shared_ptr<MapPoint>> LoopSidePoints(const std::shared_ptr<KeyFrame>& candidate,
+                                                      const std::vector<LoopWindowMember>& members) {
+  std::unordered_set<KeyFrameId> local;
+  for (const LoopWindowMember& member : members) {
+    local.insert(member.keyframe->Id());
+    for (const std::shared_ptr<KeyFrame>& covisible : member.keyframe->GetCovisibles()) local.insert(covisible->Id());
+  }
+  std::unordered_set<MapPointId> held;
+  std::vector<std::shared_ptr<KeyFrame>> near_keyframes;
+  for (const LoopWindowMember& member : members) {
+    near_keyframes.push_back(member.keyframe);
+    for (const std::shared_ptr<KeyFrame>& covisible : member.keyframe->GetCovisibles()) near_keyframes.push_back(covisible);
+  }
+  for (const std::shared_ptr<KeyFrame>& keyframe : near_keyframes) {
+    if (local.erase(keyframe->Id()) == 0) continue;  // Each once.
+    for (const std::shared_ptr<MapPoint>& point : keyframe->GetMapPoints()) held.insert(point->Id());
+  }
+  std::vector<std::shared_ptr<MapPoint>> points = NeighbourhoodPoints(candidate);
+  points.erase(std::remove_if(points.begin(), points.end(),
+                              [&](const std::shared_ptr<MapPoint>& point) { return held.count(point->Id()) > 0; }),
+               points.end());
   return points;
 }
 
@@ -97,87 +137,239 @@ bool EstimatePosePnP(const KeyFrame& keyframe, const LoopClosingOptions& options
   return true;
 }
 
+/// Where `member` is in the loop side's world if `anchor` is at T_anchor_loop:
+/// their relative pose in the current map, its translation divided by the
+/// loop's scale (current-map units per loop-side unit).
+SE3 PosePredictedFrom(const KeyFrame& member, const KeyFrame& anchor, const SE3& T_anchor_loop, double scale) {
+  SE3 T_member_anchor = member.T_c_w() * anchor.T_w_c();
+  T_member_anchor.translation() /= scale;
+  return T_member_anchor * T_anchor_loop;
+}
+
+/// The scale of the loop: per pair (a window keyframe's own point, the
+/// loop-side point matched to the same keypoint), the point's depth in the
+/// current map over its depth from the loop side; the median ignores the young
+/// points of the current side that were triangulated wrong.
+std::optional<double> LoopScale(const std::vector<LoopWindowMember>& members, int min_pairs) {
+  std::vector<double> ratios;
+  for (const LoopWindowMember& member : members) {
+    if (member.inliers == 0) continue;
+    const SE3 T_c_w = member.keyframe->T_c_w();
+    for (size_t i = 0; i < member.matches.size(); ++i) {
+      const std::shared_ptr<MapPoint>& loop_point = member.matches[i];
+      const std::shared_ptr<MapPoint> own = member.keyframe->GetMapPoint(i);
+      if (!loop_point || !own || own->IsBad() || own == loop_point) continue;
+      const double depth_own = (T_c_w * own->Position()).z();
+      const double depth_loop = (member.T_loop * loop_point->Position()).z();
+      if (depth_own > 0 && depth_loop > 0) ratios.push_back(depth_own / depth_loop);
+    }
+  }
+  if (static_cast<int>(ratios.size()) < min_pairs) return std::nullopt;
+  std::nth_element(ratios.begin(), ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2), ratios.end());
+  return ratios[ratios.size() / 2];
+}
+
+/// Median depth of a member's matched loop-side points under its loop pose.
+double MedianMatchDepth(const LoopWindowMember& member) {
+  std::vector<double> depths;
+  for (const std::shared_ptr<MapPoint>& point : member.matches) {
+    if (!point) continue;
+    const double z = (member.T_loop * point->Position()).z();
+    if (z > 0) depths.push_back(z);
+  }
+  if (depths.empty()) return 0.0;
+  std::nth_element(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2), depths.end());
+  return depths[depths.size() / 2];
+}
+
+double RotationAngleDeg(const Mat3& R) {
+  const double c = std::clamp(0.5 * (R.trace() - 1.0), -1.0, 1.0);
+  return std::acos(c) * 180.0 / 3.14159265358979323846;
+}
+
 }  // namespace
 
-bool LoopClosing::Verify(const std::shared_ptr<KeyFrame>& keyframe, const std::shared_ptr<KeyFrame>& candidate,
+bool LoopClosing::Verify(const Map& map, const std::shared_ptr<KeyFrame>& keyframe,
+                         const std::shared_ptr<KeyFrame>& candidate, const std::optional<SE3>& predicted,
                          Verified* out) {
-  const std::shared_ptr<const BowFeatures> bow = database_->GetBow(keyframe->Id());
-  if (!bow || candidate->IsBad()) return false;
-
-  // 1-2. The keyframe placed in the loop side's world by its keypoints.
-  std::vector<std::shared_ptr<KeyFrame>> loop_side = candidate->GetBestCovisibles(options_.verify_covisibles);
-  loop_side.insert(loop_side.begin(), candidate);
-  std::vector<std::shared_ptr<MapPoint>> matches =
-      MatchToLoopSide(*keyframe, *bow, loop_side, *database_, options_.bow_nn_ratio);
-  if (CountMatches(matches) < options_.min_bow_matches) return false;
-  SE3 T_loop = SE3::Identity();
-  if (!EstimatePosePnP(*keyframe, options_, &matches, &T_loop)) return false;
-  PoseOptimizationOptions pose_options;
-  pose_options.min_inliers = options_.min_pnp_inliers;
-  if (OptimizeKeyFramePose(*keyframe, &T_loop, &matches, pose_options) < options_.min_pnp_inliers) return false;
-  std::vector<std::shared_ptr<MapPoint>> loop_points = NeighbourhoodPoints(candidate);
-  matcher_.SearchByProjection(*keyframe, T_loop, loop_points, options_.search_radius_factor, &matches);
-  const int inliers = OptimizeKeyFramePose(*keyframe, &T_loop, &matches, pose_options);
-  if (inliers < options_.min_total_matches) return false;
-
-  // 3. The scale: a point's depth in this camera in the current map over its
-  // depth as the loop side has it. The median ignores the young points of the
-  // current side that were triangulated wrong.
-  const SE3 T_c_w = keyframe->T_c_w();
-  std::vector<double> ratios;
-  for (size_t i = 0; i < matches.size(); ++i) {
-    const std::shared_ptr<MapPoint>& loop_point = matches[i];
-    const std::shared_ptr<MapPoint> own = keyframe->GetMapPoint(i);
-    if (!loop_point || !own || own->IsBad() || own == loop_point) continue;
-    const double depth_own = (T_c_w * own->Position()).z();
-    const double depth_loop = (T_loop * loop_point->Position()).z();
-    if (depth_own > 0 && depth_loop > 0) ratios.push_back(depth_own / depth_loop);
+  if (candidate->IsBad()) return false;
+  // The window: the keyframe first, then its best covisibles.
+  std::vector<LoopWindowMember> members;
+  std::vector<std::shared_ptr<KeyFrame>> window = keyframe->GetBestCovisibles(options_.covisible_checks);
+  window.insert(window.begin(), keyframe);
+  for (const std::shared_ptr<KeyFrame>& member : window) {
+    if (!member->IsBad() && database_->GetBow(member->Id())) members.push_back({member, {}, SE3::Identity(), 0});
   }
-  if (static_cast<int>(ratios.size()) < options_.min_scale_pairs) return false;
-  std::nth_element(ratios.begin(), ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2), ratios.end());
-  const double scale = ratios[ratios.size() / 2];
+  if (members.empty() || members.front().keyframe != keyframe) return false;
+  for (LoopWindowMember& member : members) member.matches.resize(member.keyframe->NumFeatures());
 
-  // x_current = s (R x_loop_world + t): the pose in the loop side's world,
-  // scaled to the current map's units (Sim3::ToSE3 gives T_loop back).
+  // 1-2. First estimates, tried in turn: a pending hypothesis' prediction;
+  // the window keyframes placed by PnP on their BoW matches, best-matched
+  // first; the map's own pose of the keyframe (same map: the loop side is
+  // off by the drift alone), searched within the pixels that drift can move
+  // a point (prior_drift_ratio of the path since the loop keyframe, at the
+  // scene's median depth).
+  struct Seed {
+    size_t member;
+    SE3 T_loop;
+    std::vector<std::shared_ptr<MapPoint>> matches;
+    double first_radius_factor;
+  };
+  std::vector<Seed> seeds;
+  if (predicted) seeds.push_back({0, *predicted, {}, options_.search_radius_factor});
+  PoseOptimizationOptions pose_options;
+  pose_options.min_inliers = options_.min_member_inliers;
+  PoseOptimizationOptions seed_options;
+  seed_options.min_inliers = options_.min_pnp_inliers;
+  if (!predicted) {
+    std::vector<std::shared_ptr<KeyFrame>> loop_side = candidate->GetBestCovisibles(options_.verify_covisibles);
+    loop_side.insert(loop_side.begin(), candidate);
+    std::vector<std::pair<int, size_t>> order;
+    std::vector<std::vector<std::shared_ptr<MapPoint>>> bow_matches(members.size());
+    for (size_t m = 0; m < members.size(); ++m) {
+      const std::shared_ptr<const BowFeatures> bow = database_->GetBow(members[m].keyframe->Id());
+      bow_matches[m] = MatchToLoopSide(*members[m].keyframe, *bow, loop_side, *database_, options_.bow_nn_ratio);
+      order.push_back({CountMatches(bow_matches[m]), m});
+    }
+    std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (const auto& [count, m] : order) {
+      if (count < options_.min_bow_matches) break;
+      std::vector<std::shared_ptr<MapPoint>> matches = bow_matches[m];
+      SE3 T = SE3::Identity();
+      if (!EstimatePosePnP(*members[m].keyframe, options_, &matches, &T)) continue;
+      if (OptimizeKeyFramePose(*members[m].keyframe, &T, &matches, seed_options) < options_.min_pnp_inliers) continue;
+      seeds.push_back({m, T, std::move(matches), options_.search_radius_factor});
+    }
+    const double depth = keyframe->SceneDepthQuantile(0.5);
+    if (options_.prior_drift_ratio > 0 && depth > 0) {
+      const double drift_px = keyframe->Intrinsics().fx * options_.prior_drift_ratio *
+                              PathSinceLoop(map, *keyframe, *candidate) / depth;
+      seeds.push_back({0, keyframe->T_c_w(), {}, std::max(options_.search_radius_factor, drift_px)});
+    }
+  }
+
+  // 3. Every window keyframe from the first estimate: guided matching of the
+  // loop neighbourhood's points and motion-only BA, twice (the second search,
+  // under the refined pose and the normal radius, finds what the first missed).
+  const std::vector<std::shared_ptr<MapPoint>> loop_points = LoopSidePoints(candidate, members);
+  for (const Seed& seed : seeds) {
+    const KeyFrame& seed_keyframe = *members[seed.member].keyframe;
+    // The seed's own keyframe first: if it is not verified, the others,
+    // placed from it, are not tried.
+    std::vector<size_t> order{seed.member};
+    for (size_t m = 0; m < members.size(); ++m) {
+      if (m != seed.member) order.push_back(m);
+    }
+    for (LoopWindowMember& member : members) member.inliers = 0;
+    for (const size_t m : order) {
+      if (m != seed.member && members[seed.member].inliers == 0) break;
+      LoopWindowMember& member = members[m];
+      SE3 T = m == seed.member ? seed.T_loop : PosePredictedFrom(*member.keyframe, seed_keyframe, seed.T_loop, 1.0);
+      if (m == seed.member && !seed.matches.empty()) {
+        member.matches = seed.matches;
+      } else {
+        std::fill(member.matches.begin(), member.matches.end(), nullptr);
+      }
+      int inliers = 0;
+      for (int pass = 0; pass < 2; ++pass) {
+        const double radius = pass == 0 ? seed.first_radius_factor : options_.search_radius_factor;
+        matcher_.SearchByProjection(*member.keyframe, T, loop_points, radius, &member.matches,
+                                    /*tracking_thresholds=*/true);
+        // A search wider than the normal radius (from the map's own pose)
+        // takes wrong look-alikes too: RANSAC picks the pose first.
+        if (pass == 0 && radius > options_.search_radius_factor) {
+          std::vector<std::shared_ptr<MapPoint>> kept = member.matches;
+          SE3 T_pnp = T;
+          if (EstimatePosePnP(*member.keyframe, options_, &kept, &T_pnp)) {
+            member.matches = std::move(kept);
+            T = T_pnp;
+          }
+        }
+        inliers = OptimizeKeyFramePose(*member.keyframe, &T, &member.matches, pose_options);
+        if (inliers < options_.min_member_inliers) break;
+      }
+      if (inliers < options_.min_member_inliers) {
+        std::fill(member.matches.begin(), member.matches.end(), nullptr);
+        inliers = 0;
+      }
+      member.inliers = inliers;
+      member.T_loop = T;
+    }
+    if (AcceptWindow(keyframe, candidate, members, loop_points, out)) return true;
+  }
+  return false;
+}
+
+bool LoopClosing::AcceptWindow(const std::shared_ptr<KeyFrame>& keyframe, const std::shared_ptr<KeyFrame>& candidate,
+                               std::vector<LoopWindowMember>& members,
+                               const std::vector<std::shared_ptr<MapPoint>>& loop_points, Verified* out) const {
+  // The anchor: the window keyframe verified on most points.
+  size_t anchor = 0;
+  for (size_t m = 1; m < members.size(); ++m) {
+    if (members[m].inliers > members[anchor].inliers) anchor = m;
+  }
+  if (members[anchor].inliers < options_.min_pnp_inliers) return false;
+
+  // 4. The scale over the window.
+  const std::optional<double> scale = LoopScale(members, options_.min_scale_pairs);
+  if (!scale) return false;
+
+  // 5. Consistency of the neighbourhood: the other verified window keyframes
+  // where the anchor puts them. One verified on covisible_min_matches points of
+  // its own that sits elsewhere rejects the loop; each that agrees confirms
+  // it; weaker ones add their inliers only if they agree.
+  const LoopWindowMember& anchor_member = members[anchor];
+  int agreeing = 0;
+  int total = anchor_member.inliers;
+  for (size_t m = 0; m < members.size(); ++m) {
+    const LoopWindowMember& member = members[m];
+    if (m == anchor || member.inliers == 0) continue;
+    const SE3 T_expected = PosePredictedFrom(*member.keyframe, *anchor_member.keyframe, anchor_member.T_loop, *scale);
+    const double rotation_deg = RotationAngleDeg((member.T_loop * T_expected.inverse()).rotation());
+    const double shift = (member.T_loop.inverse().translation() - T_expected.inverse().translation()).norm();
+    const bool agrees = rotation_deg <= options_.window_max_rotation_deg &&
+                        shift <= options_.window_max_shift_ratio * MedianMatchDepth(member);
+    const bool strong = member.inliers >= options_.covisible_min_matches;
+    if (strong && !agrees) return false;  // Two keyframes of one neighbourhood see the loop side in different places.
+    if (!agrees) continue;
+    total += member.inliers;
+    if (strong) ++agreeing;
+  }
+  if (total < options_.min_total_matches) return false;
+
+  // The current keyframe in the loop side's world, scaled to the current map's
+  // units (x_current = s (R x_loop_world + t); Sim3::ToSE3 gives the SE3 pose back).
+  const SE3 T_loop = anchor == 0 ? anchor_member.T_loop
+                                 : PosePredictedFrom(*keyframe, *anchor_member.keyframe, anchor_member.T_loop, *scale);
   out->loop = candidate;
-  out->S_c_w = Sim3(T_loop.rotation(), scale * T_loop.translation(), scale);
-  out->scale = scale;
-  out->matches = std::move(matches);
-  out->loop_points = std::move(loop_points);
-  out->num_matches = inliers;
+  out->S_c_w = Sim3(T_loop.rotation(), *scale * T_loop.translation(), *scale);
+  out->scale = *scale;
+  out->matches = members.front().matches;
+  out->loop_points = loop_points;
+  out->num_matches = total;
+  out->agreeing = agreeing;
   return true;
 }
 
-bool LoopClosing::IsPlausibleDrift(const Map& map, const KeyFrame& keyframe, const Verified& loop) const {
-  // The path: keyframe centres in creation order from the loop keyframe on.
+double LoopClosing::PathSinceLoop(const Map& map, const KeyFrame& keyframe, const KeyFrame& loop) {
+  // Keyframe centres in creation order from the loop keyframe on.
   double path = 0.0;
   std::optional<Vec3> previous;
   for (const std::shared_ptr<KeyFrame>& other : map.GetAllKeyFrames()) {
-    if (other->IsBad() || other->Id() < loop.loop->Id() || other->Id() > keyframe.Id()) continue;
+    if (other->IsBad() || other->Id() < loop.Id() || other->Id() > keyframe.Id()) continue;
     const Vec3 centre = other->T_w_c().translation();
     if (previous) path += (centre - *previous).norm();
     previous = centre;
   }
+  return path;
+}
+
+bool LoopClosing::IsPlausibleDrift(const Map& map, const KeyFrame& keyframe, const Verified& loop) const {
+  const double path = PathSinceLoop(map, keyframe, *loop.loop);
   const Vec3 before = keyframe.T_w_c().translation();
   const Vec3 after = loop.S_c_w.ToSE3().inverse().translation();
   const double jump = (after - before).norm();
   return jump <= options_.max_drift_ratio * path;
-}
-
-int LoopClosing::CountCovisibleSupport(const KeyFrame& keyframe, const Verified& loop) const {
-  int support = 0;
-  const SE3 T_w_c = keyframe.T_w_c();
-  for (const std::shared_ptr<KeyFrame>& covisible : keyframe.GetBestCovisibles(options_.covisible_checks)) {
-    if (covisible->IsBad()) continue;
-    // The covisible keeps its pose relative to the keyframe (in the current
-    // map's scale); the loop's Sim(3) places both in the loop side's world.
-    const Sim3 S_j_w = Sim3(covisible->T_c_w() * T_w_c) * loop.S_c_w;
-    std::vector<std::shared_ptr<MapPoint>> matches(covisible->NumFeatures());
-    const int found =
-        matcher_.SearchByProjection(*covisible, S_j_w.ToSE3(), loop.loop_points, options_.search_radius_factor, &matches);
-    if (found >= options_.covisible_min_matches) ++support;
-  }
-  return support;
 }
 
 }  // namespace fwslam

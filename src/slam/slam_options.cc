@@ -106,6 +106,13 @@ OptionProblems LoopClosingOptions::Problems() const {
             "must be >= LoopClosing.minPnPInliers (" + std::to_string(min_pnp_inliers) + ")");
   c.RequireIn(covisible_checks, 0, 1000, "LoopClosing.covisibleChecks");
   c.RequireIn(covisible_min_matches, 1, kMaxCount, "LoopClosing.covisibleMinMatches");
+  c.RequireIn(window_max_rotation_deg, 0.0, 180.0, "LoopClosing.windowMaxRotationDeg");
+  c.RequireIn(window_max_shift_ratio, 0.0, 1e6, "LoopClosing.windowMaxShiftRatio");
+  c.RequireIn(prior_drift_ratio, 0.0, 1.0, "LoopClosing.priorDriftRatio");
+  c.RequireIn(hypothesis_max_failures, 1, 1000, "LoopClosing.hypothesisMaxFailures");
+  c.RequireIn(min_member_inliers, 1, kMaxCount, "LoopClosing.minMemberInliers");
+  c.RequireIn(nearby_distance_ratio, 0.0, 1e6, "LoopClosing.nearbyDistanceRatio");
+  c.RequireIn(nearby_max_angle_deg, 0.0, 180.0, "LoopClosing.nearbyMaxAngleDeg");
   c.RequireIn(max_drift_ratio, 1e-6, 1e6, "LoopClosing.maxDriftRatio");
   c.RequireIn(fuse_radius_factor, 1e-3, 1e3, "LoopClosing.fuseRadiusFactor");
   c.RequireIn(essential_min_weight, 1, kMaxCount, "LoopClosing.essentialMinWeight");

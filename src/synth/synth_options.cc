@@ -24,9 +24,13 @@ void PresetTableII(const std::string& preset, double* distance_m, double* durati
     *distance_m = 356.28, *duration_s = 42.8;
   } else if (preset == "circle") {
     *distance_m = 460.35, *duration_s = 59.8;
+  } else if (preset == "figure8") {
+    // Not in the paper: two of FW-04's circles, the second turning the other
+    // way, crossing the first one's start at half time (loop tests).
+    *distance_m = 2 * 460.35, *duration_s = 2 * 59.8;
   } else {
     throw Error("fw_synth options: unknown preset '" + preset +
-                "' (expected straight, slight, sharp or circle)");
+                "' (expected straight, slight, sharp, circle or figure8)");
   }
 }
 

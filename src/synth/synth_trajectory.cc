@@ -16,6 +16,7 @@ constexpr double kGridMarginS = 2.0;     // Path extends this long before 0 and 
 constexpr double kSlowDriftWeight = 0.65;      // Share of the frequency drift in the slow sine (rest: half period).
 constexpr double kStrokeVariation = 0.1;       // Slow stroke-to-stroke amplitude variation, fraction.
 constexpr double kStrokeVariationPeriod = 1.7; // Its period in units of flap_drift_period_s.
+constexpr double kFigure8TransitionShare = 0.06;  // Roll reversal at the crossing, fraction of the path.
 constexpr uint64_t kJitterStream = 101;  // SynthRandom streams of this file.
 constexpr uint64_t kPathStream = 102;
 
@@ -28,6 +29,12 @@ double SmootherStep(double x) {
 double SmootherStepDerivative(double x) {
   if (x <= 0.0 || x >= 1.0) return 0.0;
   return 30.0 * x * x * (1.0 - x) * (1.0 - x);
+}
+// Its integral from 0 to x (x beyond 1: the step is 1 from there on).
+double SmootherStepIntegral(double x) {
+  if (x <= 0.0) return 0.0;
+  if (x >= 1.0) return 0.5 + (x - 1.0);
+  return x * x * x * x * (x * (x - 3.0) + 2.5);
 }
 
 Mat3 RotZ(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
@@ -50,6 +57,9 @@ SynthTrajectory::SynthTrajectory(const SynthOptions& options) : options_(options
     turn_ = 110.0 * kDeg, turn_start_ = 0.35, turn_width_ = 0.3;
   } else if (preset == "circle") {
     circle_ = true;
+  } else if (preset == "figure8") {
+    figure8_ = true;
+    figure8_transition_ = kFigure8TransitionShare * length_;
   }
   // Coordinated turn: bank = atan(v^2 kappa / g), so the bank limit caps the
   // curvature. A turn is widened about its centre (the smootherstep's peak
@@ -57,6 +67,11 @@ SynthTrajectory::SynthTrajectory(const SynthOptions& options) : options_(options
   max_curvature_ = kGravity * std::tan(options_.max_bank_deg * kDeg) / (speed_ * speed_);
   if (circle_) {
     circle_curvature_ = std::min(2 * kPi / length_, max_curvature_);
+  } else if (figure8_) {
+    // Each half turns a full 2 pi: the heading's integral over the first half
+    // loses 2 w SmootherStepIntegral(1/2) to the roll reversal.
+    circle_curvature_ = std::min(2 * kPi / (0.5 * length_ - 2 * figure8_transition_ * SmootherStepIntegral(0.5)),
+                                 max_curvature_);
   } else if (turn_ > 0) {
     const double needed = turn_ * 15.0 / 8.0 / (max_curvature_ * length_);
     if (needed > turn_width_) {
@@ -143,12 +158,22 @@ SynthTrajectory::SynthTrajectory(const SynthOptions& options) : options_(options
 
 double SynthTrajectory::Heading(double s) const {
   if (circle_) return circle_curvature_ * s;
+  if (figure8_) {
+    // Curvature k (1 - 2 smootherstep) across the transition centred at half the path.
+    const double start = 0.5 * (length_ - figure8_transition_);
+    return circle_curvature_ *
+           (s - 2 * figure8_transition_ * SmootherStepIntegral((s - start) / figure8_transition_));
+  }
   const double u = s / length_;
   return turn_ * SmootherStep((u - turn_start_) / turn_width_);
 }
 
 double SynthTrajectory::Curvature(double s) const {
   if (circle_) return circle_curvature_;
+  if (figure8_) {
+    const double start = 0.5 * (length_ - figure8_transition_);
+    return circle_curvature_ * (1.0 - 2.0 * SmootherStep((s - start) / figure8_transition_));
+  }
   const double u = s / length_;
   return turn_ * SmootherStepDerivative((u - turn_start_) / turn_width_) / (turn_width_ * length_);
 }

@@ -164,6 +164,13 @@ TEST(Settings, LoopClosingSectionEveryField) {
   EXPECT_EQ(l.min_total_matches, 45);
   EXPECT_EQ(l.covisible_checks, 4);
   EXPECT_EQ(l.covisible_min_matches, 25);
+  EXPECT_EQ(l.window_max_rotation_deg, 3.0);
+  EXPECT_EQ(l.window_max_shift_ratio, 0.08);
+  EXPECT_EQ(l.prior_drift_ratio, 0.03);
+  EXPECT_EQ(l.hypothesis_max_failures, 3);
+  EXPECT_EQ(l.min_member_inliers, 11);
+  EXPECT_EQ(l.nearby_distance_ratio, 0.7);
+  EXPECT_EQ(l.nearby_max_angle_deg, 40.0);
   EXPECT_EQ(l.max_drift_ratio, 0.15);
   EXPECT_EQ(l.fuse_radius_factor, 3.0);
   EXPECT_EQ(l.essential_min_weight, 90);

@@ -300,7 +300,7 @@ TEST(SlamSettings, CheckNamesTheYamlKeys) {
   loop.min_pnp_inliers = 50;
   EXPECT_EQ(test::ErrorMessage([&] { loop.Check(); }),
             "LoopClosing.minMapKeyFrames must be in [3, 100000]; "
-            "LoopClosing.minPnPInliers must be <= LoopClosing.minBowMatches (30); "
+            "LoopClosing.minPnPInliers must be <= LoopClosing.minBowMatches (12); "
             "LoopClosing.minTotalMatches must be >= LoopClosing.minPnPInliers (50)");
   LocalMappingOptions mapping;
   mapping.thread_nice = 20;

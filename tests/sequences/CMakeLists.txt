@@ -24,3 +24,10 @@ fwslam_add_sequence_fixture(circle_jitter_720 --preset circle --width 1280 --hei
 # 640x360 takes a minute per deterministic run).
 fwslam_add_sequence_fixture(circle_loop --preset circle --seconds 12 --speed 20 --max-bank 50
                             --no-jitter --no-blur --seed 12)
+# Its jittered twin (flapping, motor vibration, motion blur; another seed):
+# the threaded loop test requires its loop (issue #18).
+fwslam_add_sequence_fixture(circle_loop_jitter --preset circle --seconds 12 --speed 20 --max-bank 50 --seed 31)
+# A figure eight (two 8 s circles of 120 m, the second turning the other way),
+# jittered: it passes over its start at half time, then flies on over new
+# ground; loop closing must find the crossing mid-flight (issue #18).
+fwslam_add_sequence_fixture(figure8_jitter --preset figure8 --seconds 16 --speed 15 --max-bank 50 --seed 41)

@@ -43,8 +43,8 @@ target_compile_definitions(test_slam_loop_closing PRIVATE FWSLAM_SOURCE_DIR="${P
                            FWSLAM_TEST_DATA_DIR="${CMAKE_BINARY_DIR}/test_data")
 math(EXPR loop_timeout "600 * ${FWSLAM_TEST_TIMEOUT_SCALE}")
 foreach(case CircleLoopIsClosedAndRemovesTheDrift ThreadedRunKeepsOneConsistentMap DeterministicWithLoopsIsBitIdentical
-             NoLoopOnAStraightFlight)
+             NoLoopOnAStraightFlight JitteredCircleClosesTheLoopInEveryThreadedRun FigureEightClosesTheLoopAtItsCrossing)
   add_test(NAME test_slam_loop_closing_${case} COMMAND test_slam_loop_closing --gtest_filter=SlamLoopClosing.${case})
   set_tests_properties(test_slam_loop_closing_${case} PROPERTIES TIMEOUT ${loop_timeout} LABELS e2e
-                       FIXTURES_REQUIRED "seq_circle_loop;seq_straight_clean")
+                       FIXTURES_REQUIRED "seq_circle_loop;seq_straight_clean;seq_circle_loop_jitter;seq_figure8_jitter")
 endforeach()

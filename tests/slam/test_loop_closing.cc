@@ -70,6 +70,57 @@ TEST(SlamLoopClosing, ThreadedRunKeepsOneConsistentMap) {
   EXPECT_LT(ate, run.loops.empty() ? kOnePercentOfPath_m : kCircleAteBound_m);
 }
 
+// The jittered twin of the test circle (flapping, motor vibration, motion
+// blur; another seed), threaded with the defaults: the loop is required in
+// every run. The return over the start is short (the last 2-3 keyframes see
+// the first ones), so the neighbourhood verification must find it on the
+// first sighting.
+TEST(SlamLoopClosing, JitteredCircleClosesTheLoopInEveryThreadedRun) {
+  const std::string dir = SequenceDir("circle_loop_jitter");
+  const std::map<double, Vec3> truth = ReadGroundTruth(dir + "/groundtruth.txt");
+  SystemSettings settings = SequenceSettings(dir, /*frontend=*/true, /*deterministic=*/false);
+  settings.loop_closing.enable = false;
+  const RunOutcome without = RunSequence(dir, settings, -1, VocabularyPath());
+  const double ate_without = AbsoluteTrajectoryError(without.trajectory, truth);
+  Print("threaded, loop closing off", without, ate_without);
+  settings.loop_closing.enable = true;
+  constexpr int kRuns = 3;
+  for (int run_index = 0; run_index < kRuns; ++run_index) {
+    const RunOutcome run = RunSequence(dir, settings, -1, VocabularyPath());
+    const double ate = AbsoluteTrajectoryError(run.trajectory, truth);
+    Print("threaded, loop closing on", run, ate);
+    EXPECT_EQ(run.maps, 1u) << "run " << run_index;
+    EXPECT_GT(run.trajectory.size(), 0.95 * run.frames) << "run " << run_index;
+    EXPECT_GE(run.loops.size(), 1u) << "run " << run_index << ": no loop closed";
+    EXPECT_LT(ate, kCircleAteBound_m) << "run " << run_index;
+    EXPECT_LT(ate, 0.5 * ate_without) << "run " << run_index;
+  }
+}
+
+// A figure eight crosses its own start at half time and flies on over new
+// ground: the loop is closed at the crossing, mid-flight, not only where a
+// flight ends over its start (threaded, the defaults).
+TEST(SlamLoopClosing, FigureEightClosesTheLoopAtItsCrossing) {
+  const std::string dir = SequenceDir("figure8_jitter");
+  const std::map<double, Vec3> truth = ReadGroundTruth(dir + "/groundtruth.txt");
+  SystemSettings settings = SequenceSettings(dir, /*frontend=*/true, /*deterministic=*/false);
+  settings.loop_closing.enable = false;
+  const RunOutcome without = RunSequence(dir, settings, -1, VocabularyPath());
+  const double ate_without = AbsoluteTrajectoryError(without.trajectory, truth);
+  Print("figure eight, loop closing off", without, ate_without);
+  settings.loop_closing.enable = true;
+  const RunOutcome run = RunSequence(dir, settings, -1, VocabularyPath());
+  const double ate = AbsoluteTrajectoryError(run.trajectory, truth);
+  Print("figure eight, loop closing on", run, ate);
+  EXPECT_EQ(run.maps, 1u);
+  EXPECT_GT(run.trajectory.size(), 0.95 * run.frames);
+  ASSERT_GE(run.loops.size(), 1u);
+  // The crossing is at half the flight: the first loop's keyframe was made
+  // before the last quarter of the keyframes (ids grow with time).
+  EXPECT_LT(run.loops.front().current.value(), run.loops.front().loop.value() + 0.75 * run.keyframes);
+  EXPECT_LT(ate, 0.5 * ate_without);
+}
+
 TEST(SlamLoopClosing, DeterministicWithLoopsIsBitIdentical) {
   const std::string dir = SequenceDir("circle_loop");
   const RunOutcome first = RunSequence(dir, LoopSettings(dir, true), -1, VocabularyPath());

@@ -36,7 +36,7 @@ TEST(SynthOptions, BadOptionsGiveClearMessages) {
   EXPECT_EQ(CheckError(o), "fw_synth options: flap-hz A:B needs A <= B");
   o = SynthOptions();
   o.preset = "zigzag";
-  EXPECT_EQ(CheckError(o), "fw_synth options: unknown preset 'zigzag' (expected straight, slight, sharp or circle)");
+  EXPECT_EQ(CheckError(o), "fw_synth options: unknown preset 'zigzag' (expected straight, slight, sharp, circle or figure8)");
   o = SynthOptions();
   o.textures = {"/nonexistent/texture.png"};
   EXPECT_EQ(CheckError(o), "fw_synth options: cannot read texture '/nonexistent/texture.png'");
@@ -69,7 +69,7 @@ TEST(SynthOptions, ToolRejectsBadArguments) {
   const std::string out = std::string(FWSLAM_TEST_DATA_DIR) + "/fw_synth_bad";
   const std::pair<std::string, std::string> cases[] = {
       {"--preset zigzag",
-       "fw_synth options: unknown preset 'zigzag' (expected straight, slight, sharp or circle)\n"},
+       "fw_synth options: unknown preset 'zigzag' (expected straight, slight, sharp, circle or figure8)\n"},
       {"--preset straight --width -5", "fw_synth options: image size must be at least 16x16, got -5x360\n"},
       {"--preset straight --flap-hz 9:7", "fw_synth options: flap-hz A:B needs A <= B\n"},
       {"--preset straight --texture /nonexistent.png",

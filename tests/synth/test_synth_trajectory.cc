@@ -51,6 +51,34 @@ TEST(SynthTrajectory, PresetsHaveTheirShapeSpeedAndAltitude) {
   EXPECT_LT((circle.SmoothPose(10.0).translation() - circle.SmoothPose(0.0).translation()).head<2>().norm(), 1e-6);
 }
 
+// The figure eight (loop tests): two full turns, the second the other way,
+// passing over its start at half time along the same heading; the roll
+// reversal between them keeps the bank limit.
+TEST(SynthTrajectory, FigureEightCrossesItsStartAtHalfTime) {
+  SynthOptions o = Options("figure8", 16.0);
+  o.speed_mps = 15.0;
+  o.max_bank_deg = 50.0;
+  const SynthTrajectory trajectory(o);
+  EXPECT_NEAR(TotalHeadingChange(trajectory), 0.0, 1e-3);
+  const Vec3 start = trajectory.SmoothPose(0.0).translation();
+  double closest = 1e300, closest_t = 0;
+  for (double t = 4.0; t < 12.0; t += 0.01) {
+    const double d = (trajectory.SmoothPose(t).translation() - start).head<2>().norm();
+    if (d < closest) closest = d, closest_t = t;
+  }
+  EXPECT_LT(closest, 1.0);  // Metres, at 15 m/s: the crossing is over the start.
+  EXPECT_NEAR(closest_t, 8.0, 0.2);
+  const double limit = 9.81 * std::tan(50.0 * kPi / 180) / trajectory.Speed();
+  auto heading = [&](double t) {
+    const Vec3 v = trajectory.SmoothPose(t + 1e-4).translation() - trajectory.SmoothPose(t - 1e-4).translation();
+    return std::atan2(v.y(), v.x());
+  };
+  for (double t = 0.05; t < 15.9; t += 0.05) {
+    const double rate = std::abs(std::remainder(heading(t + 0.01) - heading(t), 2 * kPi)) / 0.01;
+    EXPECT_LE(rate, limit * 1.001) << "t=" << t;
+  }
+}
+
 // Short flights keep turns flyable: the coordinated-turn bank stays below
 // max_bank_deg (yaw rate <= g tan(bank) / v); a 3 s circle flies part of one.
 TEST(SynthTrajectory, ShortFlightsRespectTheBankLimit) {

@@ -1,5 +1,5 @@
 // fw_synth: renders a synthetic flapping-wing sequence folder.
-//   fw_synth --preset straight|slight|sharp|circle --out DIR [--width W --height H
+//   fw_synth --preset straight|slight|sharp|circle|figure8 --out DIR [--width W --height H
 //            --seconds S --fps F --speed M_PER_S --max-bank DEG --seed N --no-jitter --no-blur
 //            --illumination none|outdoor|dark-alternating --dark-light F --dark-stretch S
 //            --auto-exposure TAU_S --auto-exposure-max-gain G --flap-hz A:B --texture IMAGE...]
@@ -21,7 +21,7 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: fw_synth --preset straight|slight|sharp|circle --out DIR [--width W --height H --seconds S "
+    "usage: fw_synth --preset straight|slight|sharp|circle|figure8 --out DIR [--width W --height H --seconds S "
     "--fps F --speed M_PER_S --max-bank DEG --seed N --no-jitter --no-blur --illumination none|outdoor|dark-alternating --dark-light F --dark-stretch S --auto-exposure TAU_S "
     "--auto-exposure-max-gain G --flap-hz A:B "
     "--texture IMAGE...]";

@@ -128,10 +128,15 @@ class ORBmatcher {
   /// Sim(3)) and matches them, within radius_factor x the level's scale and
   /// the low Hamming threshold, to keypoints whose entry in `matches` is still
   /// null. `matches` has one entry per keypoint; points already in it are
-  /// skipped. Returns the number of entries filled.
+  /// skipped. Returns the number of entries filled. `tracking_thresholds`:
+  /// local-map tracking's thresholds instead of the low Hamming threshold
+  /// (the high one with the nearest/second ratio at the same level), for a
+  /// pose predicted as well as Tracking's motion model predicts a frame: blur
+  /// and viewpoint change push true matches past the low one (jittered test
+  /// circle: 41 of 153 visible points matched, 9 of 98 with the low one).
   int SearchByProjection(const KeyFrame& keyframe, const SE3& T_c_w,
                          const std::vector<std::shared_ptr<MapPoint>>& points, double radius_factor,
-                         std::vector<std::shared_ptr<MapPoint>>* matches) const;
+                         std::vector<std::shared_ptr<MapPoint>>* matches, bool tracking_thresholds = false) const;
 
   /// Pairs (index in kf1, index in kf2) of keypoints without a map point in
   /// either keyframe that satisfy the epipolar constraint x1^T F12 x2 = 0

@@ -4,13 +4,20 @@
 //  1. detection (loop_closing.cc): place candidates from the KeyFrameDatabase
 //     (not covisible with the keyframe, scoring at least as well as its
 //     weakest covisible), each with the number of consecutive earlier
-//     keyframes that found its covisibility group;
-//  2. verification (loop_verification.cc): the keyframe's keypoints matched
-//     by BoW to the loop side's points, a PnP pose, guided matching, then a
-//     RANSAC Sim(3) of the points both maps have and its Ceres refinement;
-//     the loop must move the keyframe by no more than drift can explain
-//     (max_drift_ratio) and be confirmed consistent_keyframes - 1 times, by
-//     earlier keyframes or by the keyframe's covisibles seeing it too;
+//     keyframes that found its covisibility group, and the old keyframe
+//     nearest to where the map puts the keyframe (the database misses places
+//     whose descriptors changed under blur and jitter);
+//  2. verification (loop_verification.cc), on neighbourhoods: the keyframe
+//     and its best covisibles (the window) matched by BoW to the candidate's
+//     and its covisibles' points, a first pose (PnP of the best-matched window
+//     keyframe, or the map's own pose searched within the drift), then every
+//     window keyframe's guided matching and motion-only BA; the scale from the
+//     depths of the points both maps have; the window keyframes verified on
+//     their own points must agree where the loop side is. The loop must move
+//     the keyframe by no more than drift can explain (max_drift_ratio) and be
+//     confirmed consistent_keyframes - 1 times: by agreeing window keyframes,
+//     by earlier keyframes that found the candidate's group, or by the next
+//     keyframes verifying the pending hypothesis where it predicts them;
 //  3. correction (loop_correction.cc), with LocalMapping paused: the
 //     keyframe's covisible neighbourhood and its points are moved by the
 //     Sim(3) (keyframes Tracking made that the mapper has not started move
@@ -27,6 +34,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <unordered_map>
 #include <unordered_set>
@@ -43,6 +51,14 @@
 #include "fwslam/slam/slam_options.h"
 
 namespace fwslam {
+
+/// One keyframe of the window verified against a loop candidate (loop_verification.cc).
+struct LoopWindowMember {
+  std::shared_ptr<KeyFrame> keyframe;
+  std::vector<std::shared_ptr<MapPoint>> matches;  ///< Per keypoint, the loop-side point (or null).
+  SE3 T_loop = SE3::Identity();                    ///< Its pose in the loop side's world.
+  int inliers = 0;                                 ///< Of its motion-only BA; 0: not verified.
+};
 
 /// One accepted and corrected loop.
 struct LoopRecord {
@@ -90,6 +106,7 @@ class LoopClosing {
   struct Candidate {
     std::shared_ptr<KeyFrame> keyframe;
     int consistency = 0;
+    bool nearby = false;  ///< Proposed by the map's own poses, not by the database.
   };
   struct Verified {
     std::shared_ptr<KeyFrame> loop;
@@ -98,20 +115,41 @@ class LoopClosing {
     std::vector<std::shared_ptr<MapPoint>> matches;
     std::vector<std::shared_ptr<MapPoint>> loop_points;  ///< The loop side's neighbourhood points.
     double scale = 1.0;
-    int num_matches = 0;
+    int num_matches = 0;  ///< Inliers of the anchor (the most-verified window keyframe) and of those agreeing.
+    int agreeing = 0;     ///< Other window keyframes verified where the anchor puts them.
+  };
+  /// A loop verified by a keyframe but not yet confirmed often enough: the
+  /// next keyframes check it where it predicts them, without the database.
+  struct Hypothesis {
+    std::shared_ptr<KeyFrame> loop;
+    Sim3 S_loop_current;  ///< The current map's world into the loop side's (x_loop = S x_current).
+    int confirmations = 0;
+    int failures = 0;     ///< Consecutive keyframes that did not verify it.
   };
 
   void Run();
+  /// The old keyframe nearest to where the map puts `keyframe` (same map: off
+  /// by the drift alone), looking the same way; null if none is near enough.
+  std::shared_ptr<KeyFrame> NearbyKeyFrame(const Map& map, const KeyFrame& keyframe,
+                                           const std::unordered_set<KeyFrameId>& near) const;
   /// Step 1: the place candidates, most consistent first.
   std::vector<Candidate> DetectLoop(const Map& map, const std::shared_ptr<KeyFrame>& keyframe);
-  /// Step 2 on one candidate (loop_verification.cc): the geometry.
-  bool Verify(const std::shared_ptr<KeyFrame>& keyframe, const std::shared_ptr<KeyFrame>& candidate,
-              Verified* out);
+  /// Step 2 on one candidate (loop_verification.cc): the geometry of the
+  /// keyframe's window against the candidate's neighbourhood; `predicted`:
+  /// the keyframe's pose in the loop side's world a hypothesis predicts.
+  bool Verify(const Map& map, const std::shared_ptr<KeyFrame>& keyframe, const std::shared_ptr<KeyFrame>& candidate,
+              const std::optional<SE3>& predicted, Verified* out);
+  /// The anchor, the scale and the neighbourhood's consistency of a refined window.
+  bool AcceptWindow(const std::shared_ptr<KeyFrame>& keyframe, const std::shared_ptr<KeyFrame>& candidate,
+                    std::vector<LoopWindowMember>& members,
+                    const std::vector<std::shared_ptr<MapPoint>>& loop_points, Verified* out) const;
   /// Whether the correction's jump of the keyframe's camera centre fits the
   /// drift the path since the loop keyframe can have (max_drift_ratio).
   bool IsPlausibleDrift(const Map& map, const KeyFrame& keyframe, const Verified& loop) const;
-  /// Covisibles of `keyframe` that see the loop side where the Sim(3) puts it.
-  int CountCovisibleSupport(const KeyFrame& keyframe, const Verified& loop) const;
+  /// Length of the path of the map's keyframes from `loop` to `keyframe`, map units.
+  static double PathSinceLoop(const Map& map, const KeyFrame& keyframe, const KeyFrame& loop);
+  /// Whether the pending hypothesis (if any) is confirmed by `keyframe`.
+  bool ConfirmHypothesis(const Map& map, const std::shared_ptr<KeyFrame>& keyframe, Verified* out);
   /// Step 3 (loop_correction.cc); returns the times of its stages.
   StageTimes CorrectLoop(Map& map, const std::shared_ptr<KeyFrame>& keyframe, const Verified& loop);
   /// Optional step 4 (loop_correction.cc): a full BA of the corrected map
@@ -125,6 +163,7 @@ class LoopClosing {
   MapperControl* const mapper_;  ///< Not owned; null without a mapper.
 
   std::vector<Group> groups_;          ///< Consistency groups of the previous keyframe.
+  std::optional<Hypothesis> hypothesis_;  ///< The loop verified but not yet confirmed, in groups_map_.
   MapId groups_map_;                   ///< The map groups_ belong to.
   int keyframes_since_loop_ = 0;
 

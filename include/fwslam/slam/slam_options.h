@@ -156,46 +156,76 @@ struct LoopClosingOptions {
   /// flights here insert keyframes sparsely, so 3 in all by default: 2 let a
   /// threaded run of the 460 m circle accept a second, wrong loop, 35 m ATE).
   int consistent_keyframes = 3;
-  /// Keyframe-to-map BoW matching: every keypoint of the keyframe against the
-  /// points of the candidate and of its best `verify_covisibles` covisibles
-  /// (ORB-SLAM3 matches a candidate's covisibles too), with this ratio
-  /// (ORB-SLAM: 0.75); a candidate needs `min_bow_matches` such 2D-3D matches
-  /// before a pose is estimated from them (ORB-SLAM: 20 point-to-point; true
-  /// loops on the rendered circles give 50-150 of these, failing candidates
-  /// 20-35, each costing a full PnP RANSAC).
+  /// Keyframe-to-map BoW matching: every keypoint of each window keyframe
+  /// against the points of the candidate and of its best `verify_covisibles`
+  /// covisibles (ORB-SLAM3 matches a candidate's covisibles too), with this
+  /// ratio (ORB-SLAM: 0.75); a window keyframe needs `min_bow_matches` such
+  /// 2D-3D matches before a PnP pose is tried from them (true loops on the
+  /// clean circles give 50-150; on the jittered test circle the last
+  /// keyframes get 9-38 against the first ones, so the bar only spares a PnP
+  /// RANSAC where it cannot succeed: the guided matching below verifies).
   int verify_covisibles = 5;
   double bow_nn_ratio = 0.75;
-  int min_bow_matches = 30;
-  /// The loop pose by EPnP in RANSAC: samples, the inlier bound (its square
+  int min_bow_matches = 12;
+  /// The first pose by EPnP in RANSAC: samples, the inlier bound (its square
   /// root is the level-0 pixel bound; chi-square 2 dof 99 %: 9.21) and the
-  /// inliers to keep a candidate. FW-ORB-SLAM's: the pose comes first because
-  /// most keypoints of a loop keyframe have no point yet, so 2D-3D matches are
-  /// several times more than the point-to-point ones a Sim(3) RANSAC needs.
-  /// 100 samples find a 4-point all-inlier sample at 45 % inliers with 98 %
-  /// probability (true loops have 55-65 %); a failing candidate runs all of
-  /// them (~0.1 ms each).
+  /// inliers to keep it as a first estimate (also the anchor's minimum).
+  /// FW-ORB-SLAM's: the pose comes first because most keypoints of a loop
+  /// keyframe have no point yet, so 2D-3D matches are several times more
+  /// than the point-to-point ones a Sim(3) RANSAC needs. 100 samples find a
+  /// 4-point all-inlier sample at 45 % inliers with 98 % probability; a
+  /// failing candidate runs all of them (~0.1 ms each).
   int ransac_iterations = 100;
   double chi2_threshold = 9.21;
-  int min_pnp_inliers = 15;
+  int min_pnp_inliers = 8;
   /// Guided matching of the candidate's neighbourhood under that pose: radius
-  /// factor (x the level's scale, level-0 px; ORB-SLAM: 10) and the inliers
-  /// the motion-only BA must keep to accept the loop (ORB-SLAM: 40 matches).
+  /// factor (x the level's scale, level-0 px; ORB-SLAM: 10); a window keyframe
+  /// keeping fewer than `min_member_inliers` inliers in its motion-only BA is
+  /// not verified; the anchor and the window keyframes agreeing with it must
+  /// keep `min_total_matches` inliers together (ORB-SLAM: 40 matches for one
+  /// keyframe).
   double search_radius_factor = 10.0;
   int min_total_matches = 40;
+  int min_member_inliers = 10;
   /// The scale (the loop's drift) is the median ratio of a point's depth in
-  /// the keyframe's camera, current map over loop side, over the verified
-  /// matches whose keypoint has a point of its own; at least this many.
-  /// (Refining a Sim(3) on those pairs instead weighs the current side's young
-  /// points as much as the old map: 0.151 vs 0.118 m ATE on the test circle,
-  /// 0.12 vs 0.07 m on the 460 m circle.)
-  int min_scale_pairs = 20;
-  /// Consistency from the keyframe's own neighbourhood (ORB-SLAM3 checks the
-  /// current keyframe's covisibles too): when fewer than consistent_keyframes
-  /// - 1 earlier keyframes found the candidate, each of the keyframe's best
-  /// `covisible_checks` covisibles that, placed by the Sim(3), matches at
-  /// least `covisible_min_matches` loop-side points counts as one more.
+  /// a window keyframe's camera, current map over loop side, over the
+  /// verified matches whose keypoint has a point of its own, pooled over the
+  /// window; at least this many. (Refining a Sim(3) on those pairs instead
+  /// weighs the current side's young points as much as the old map: 0.151 vs
+  /// 0.118 m ATE on the test circle, 0.12 vs 0.07 m on the 460 m circle.)
+  int min_scale_pairs = 12;
+  /// The window (ORB-SLAM3 v1.0 matches neighbourhoods, not single
+  /// keyframes): the keyframe and its best `covisible_checks` covisibles are
+  /// each verified against the candidate's neighbourhood; a window keyframe
+  /// with at least `covisible_min_matches` inliers of its own must sit where
+  /// the anchor (the most-verified window keyframe) puts it, within
+  /// `window_max_rotation_deg` and `window_max_shift_ratio` x the median depth
+  /// of its matched points (scale-free; true loops on the jittered test
+  /// circle agree within 0.1-0.4 deg and 0.2-1 % of the depth), and counts as
+  /// one confirmation; an agreeing weaker one (min_member_inliers) adds its
+  /// inliers only, a disagreeing one is ignored.
   int covisible_checks = 3;
-  int covisible_min_matches = 30;
+  int covisible_min_matches = 20;
+  double window_max_rotation_deg = 2.0;
+  double window_max_shift_ratio = 0.05;
+  /// When no window keyframe has enough BoW matches for a PnP pose, the map's
+  /// own pose of the keyframe is the first estimate (the loop side is in the
+  /// same map, off by the drift): its first guided search reaches as far as
+  /// a drift of this fraction of the path since the loop keyframe moves a
+  /// point at the scene's median depth (at least search_radius_factor).
+  double prior_drift_ratio = 0.02;
+  /// Besides the database's candidates, the old keyframe nearest to where the
+  /// map puts the keyframe is verified (same map: off by the drift alone):
+  /// within nearby_distance_ratio x the keyframe's median scene depth
+  /// (scale-free; 0: off) and looking within nearby_max_angle_deg of its
+  /// optical axis; not connected to the keyframe's covisibles.
+  double nearby_distance_ratio = 0.5;
+  double nearby_max_angle_deg = 30.0;
+  /// A loop verified with too few confirmations stays a hypothesis that the
+  /// next keyframes verify where it predicts them, each adding one (and its
+  /// agreeing window keyframes); dropped after this many consecutive failures
+  /// (ORB-SLAM3: 2).
+  int hypothesis_max_failures = 2;
   /// Plausibility (FW-ORB-SLAM's; rendered and real outdoor scenes repeat
   /// their textures, so a wrong place can match as well as the right one): the
   /// loop may move the keyframe's camera centre by at most this fraction of

@@ -32,7 +32,7 @@ struct SynthMarker {
 
 struct SynthOptions {
   // --- Sequence ---
-  std::string preset = "straight";   ///< straight | slight | sharp | circle (paper FW-01..04).
+  std::string preset = "straight";   ///< straight | slight | sharp | circle (paper FW-01..04) | figure8.
   int width = 640;                   ///< Image width, px.
   int height = 360;                  ///< Image height, px.
   double seconds = 0.0;              ///< Duration, s; 0 = the preset's Table II duration.

@@ -66,8 +66,12 @@ class SynthTrajectory {
   SynthOptions options_;
   double duration_ = 0, speed_ = 0, length_ = 0, path_length_ = 0;
   // Heading profile psi(u) = turn_ * smootherstep((u - turn_start_) / turn_width_), u = s / length_,
-  // or circle_curvature_ * s.
+  // or circle_curvature_ * s; a figure eight flies two such circles, the
+  // second turning the other way (figure8_transition_ m of roll reversal at
+  // the crossing), and passes over its start at half time.
   bool circle_ = false;
+  bool figure8_ = false;
+  double figure8_transition_ = 0;  // m
   double circle_curvature_ = 0, max_curvature_ = 0;  // 1/m
   double turn_ = 0, turn_start_ = 0, turn_width_ = 1;
   // Horizontal positions on a fine arc-length grid (Hermite-interpolated).

@@ -22,6 +22,13 @@ LoopClosing.searchRadiusFactor: 8
 LoopClosing.minTotalMatches: 45
 LoopClosing.covisibleChecks: 4
 LoopClosing.covisibleMinMatches: 25
+LoopClosing.windowMaxRotationDeg: 3
+LoopClosing.windowMaxShiftRatio: 0.08
+LoopClosing.priorDriftRatio: 0.03
+LoopClosing.hypothesisMaxFailures: 3
+LoopClosing.minMemberInliers: 11
+LoopClosing.nearbyDistanceRatio: 0.7
+LoopClosing.nearbyMaxAngleDeg: 40
 LoopClosing.maxDriftRatio: 0.15
 LoopClosing.fuseRadiusFactor: 3
 LoopClosing.essentialMinWeight: 90
