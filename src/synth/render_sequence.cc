@@ -199,7 +199,9 @@ SequenceSummary RenderSequence(const SynthOptions& options, const std::string& o
   for (const std::string& texture : options.textures) meta << texture;
   meta << "]";
   meta << "ground_texel_m" << options.ground_texel_m << "ground_margin_m" << options.ground_margin_m
-       << "building_density" << options.building_density << "tree_density" << options.tree_density << "pole_density"
+       << "building_density" << options.building_density << "building_height_min_m" << options.building_height_min_m
+       << "building_height_max_m" << options.building_height_max_m << "building_cluster_radius_m"
+       << options.building_cluster_radius_m << "tree_density" << options.tree_density << "pole_density"
        << options.pole_density << "object_clearance_m" << options.object_clearance_m << "num_objects"
        << static_cast<int>(renderer.Scene().Objects().size());
   meta << "gps" << "{" << "rate_hz" << options.gps_rate_hz << "origin_latitude" << options.gps_origin_lat_deg

@@ -97,6 +97,9 @@ void SynthOptions::Check() const {
   Require(ground_margin_m >= 10, "ground_margin_m must be >= 10 m");
   Require(building_density >= 0 && tree_density >= 0 && pole_density >= 0,
           "object densities must be >= 0");
+  Require(building_height_min_m > 0 && building_height_min_m <= building_height_max_m,
+          "building heights need 0 < min <= max");
+  Require(building_cluster_radius_m >= 0, "building_cluster_radius_m must be >= 0");
   Require(object_clearance_m >= 0 && object_clearance_m < altitude_m,
           "object_clearance_m must be in [0, altitude)");
   for (const SynthMarker& marker : markers) {

@@ -15,7 +15,8 @@ namespace fwslam {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr uint64_t kGroundStream = 201, kObjectStream = 202, kTextureStream = 203, kCloudStream = 204;
+constexpr uint64_t kGroundStream = 201, kObjectStream = 202, kTextureStream = 203, kCloudStream = 204,
+                   kClusterStream = 205;
 constexpr int kMinMipSize = 8;           // Coarsest mip level keeps at least this many texels per side.
 constexpr double kFacadeTexelM = 0.06;   // Sample spacing of the object textures, m.
 constexpr double kRoofTexelM = 0.06;
@@ -24,6 +25,7 @@ constexpr double kBarkTexelM = 0.02;
 constexpr double kPoleTexelM = 0.02;
 constexpr int kFacadeVariants = 6, kRoofVariants = 4, kFoliageVariants = 3;
 constexpr double kGableFraction = 0.4;     // Share of buildings with a pitched roof.
+constexpr double kBuildingsPerCluster = 8.0;  // Mean buildings of a cluster (building_cluster_radius_m > 0).
 constexpr double kMarkerClearanceM = 4.0;  // No object within this distance of a test marker, m.
 constexpr double kCloudShadowDepth = 0.45;  // Darkest cloud shadow removes this fraction of light.
 constexpr int kCloudTexels = 256;          // Period of the cloud field, texels.
@@ -320,12 +322,30 @@ void SynthScene::BuildObjects(const SynthOptions& options, const std::vector<cv:
   const int buildings = static_cast<int>(options.building_density * area / 1000.0);
   const int trees = static_cast<int>(options.tree_density * area / 1000.0);
   const int poles = static_cast<int>(options.pole_density * area / 1000.0);
+  // Clustered towns draw their cluster centres from a stream of their own, so
+  // the uniform default keeps its random sequence (and its renders).
+  std::vector<Vec2> clusters;
+  if (options.building_cluster_radius_m > 0) {
+    SynthRandom cluster_random(options.seed, kClusterStream);
+    const int n = std::max(1, static_cast<int>(std::lround(static_cast<double>(buildings) / kBuildingsPerCluster)));
+    for (int k = 0; k < n; ++k)
+      clusters.emplace_back(cluster_random.Uniform(lo.x(), hi.x()), cluster_random.Uniform(lo.y(), hi.y()));
+  }
   for (int i = 0; i < buildings; ++i) {
-    const Vec2 c(random.Uniform(lo.x(), hi.x()), random.Uniform(lo.y(), hi.y()));
+    Vec2 c(random.Uniform(lo.x(), hi.x()), random.Uniform(lo.y(), hi.y()));
+    if (!clusters.empty()) {
+      // The uniform draw picks the cluster and the offset within its disc.
+      const Vec2 u = (c - lo).cwiseQuotient(hi - lo);
+      const Vec2& centre = clusters[std::min(clusters.size() - 1, static_cast<size_t>(u.x() * clusters.size()))];
+      const double a = 2 * kPi * (u.x() * clusters.size() - std::floor(u.x() * clusters.size()));
+      c = centre + options.building_cluster_radius_m * std::sqrt(u.y()) * Vec2(std::cos(a), std::sin(a));
+    }
     const double w = random.Uniform(6, 22), d = random.Uniform(6, 16);
     const bool gable = random.Uniform() < kGableFraction;
     const double ridge = gable ? random.Uniform(0.2, 0.4) * std::min(w, d) : 0.0;
-    const double h = std::min(max_height - ridge, random.Uniform(4, 16)), yaw = random.Uniform(0, kPi);
+    const double h = std::min(max_height - ridge,
+                              random.Uniform(options.building_height_min_m, options.building_height_max_m));
+    const double yaw = random.Uniform(0, kPi);
     const int wall = ids.facade + random.Int(0, kFacadeVariants - 1), roof = ids.roof + random.Int(0, kRoofVariants - 1);
     if (!fits(c, 0.5 * std::hypot(w, d))) continue;
     SceneObject object;

@@ -2,7 +2,12 @@
 //   fw_synth --preset straight|slight|sharp|circle --out DIR [--width W --height H
 //            --seconds S --fps F --speed M_PER_S --max-bank DEG --seed N --no-jitter --no-blur
 //            --illumination none|outdoor|dark-alternating --dark-light F --dark-stretch S
-//            --auto-exposure TAU_S --auto-exposure-max-gain G --flap-hz A:B --texture IMAGE...]
+//            --auto-exposure TAU_S --auto-exposure-max-gain G --flap-hz A:B --texture IMAGE...
+//            --altitude M --camera-pitch DEG --building-density N --building-height A:B
+//            --building-clusters R]
+// --altitude, --camera-pitch and the building flags shape the view: a low
+// flight pitched up a little brings the horizon into the frame at each wing
+// beat; --building-clusters R groups the buildings into blocks of radius R m.
 // --dark-light and --dark-stretch set how dark and how long the dark stretches
 // of dark-alternating are; --auto-exposure adds a camera gain that follows the
 // light with a lag and amplifies the sensor noise with it.
@@ -24,7 +29,8 @@ constexpr const char* kUsage =
     "usage: fw_synth --preset straight|slight|sharp|circle --out DIR [--width W --height H --seconds S "
     "--fps F --speed M_PER_S --max-bank DEG --seed N --no-jitter --no-blur --illumination none|outdoor|dark-alternating --dark-light F --dark-stretch S --auto-exposure TAU_S "
     "--auto-exposure-max-gain G --flap-hz A:B "
-    "--texture IMAGE...]";
+    "--texture IMAGE... --altitude M --camera-pitch DEG --building-density N --building-height A:B "
+    "--building-clusters R]";
 
 double ParseNumber(const std::string& flag, const std::string& text) {
   char* end = nullptr;
@@ -33,6 +39,14 @@ double ParseNumber(const std::string& flag, const std::string& text) {
     throw fwslam::Error("fw_synth: " + flag + " expects a number, got '" + text + "'");
   }
   return value;
+}
+
+/// "A:B" into two numbers.
+void ParseRange(const std::string& flag, const std::string& text, double* a, double* b) {
+  const size_t colon = text.find(':');
+  if (colon == std::string::npos) throw fwslam::Error("fw_synth: " + flag + " expects A:B, got '" + text + "'");
+  *a = ParseNumber(flag, text.substr(0, colon));
+  *b = ParseNumber(flag, text.substr(colon + 1));
 }
 
 int ParseInt(const std::string& flag, const std::string& text) {
@@ -100,11 +114,17 @@ int main(int argc, char** argv) {
       } else if (flag == "--auto-exposure-max-gain") {
         options.auto_exposure_max_gain = ParseNumber(flag, value());
       } else if (flag == "--flap-hz") {
-        const std::string& text = value();
-        const size_t colon = text.find(':');
-        if (colon == std::string::npos) throw fwslam::Error("fw_synth: --flap-hz expects A:B, got '" + text + "'");
-        options.flap_hz_min = ParseNumber(flag, text.substr(0, colon));
-        options.flap_hz_max = ParseNumber(flag, text.substr(colon + 1));
+        ParseRange(flag, value(), &options.flap_hz_min, &options.flap_hz_max);
+      } else if (flag == "--altitude") {
+        options.altitude_m = ParseNumber(flag, value());
+      } else if (flag == "--camera-pitch") {
+        options.camera_pitch_deg = ParseNumber(flag, value());
+      } else if (flag == "--building-density") {
+        options.building_density = ParseNumber(flag, value());
+      } else if (flag == "--building-height") {
+        ParseRange(flag, value(), &options.building_height_min_m, &options.building_height_max_m);
+      } else if (flag == "--building-clusters") {
+        options.building_cluster_radius_m = ParseNumber(flag, value());
       } else if (flag == "--texture") {
         options.textures.push_back(value());
         while (i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0) options.textures.push_back(args[++i]);

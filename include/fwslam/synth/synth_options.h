@@ -89,6 +89,12 @@ struct SynthOptions {
   double ground_texel_m = 0.08;      ///< Finest ground texture sample spacing, m.
   double ground_margin_m = 160.0;    ///< Textured ground beyond the path's bounding box, m.
   double building_density = 0.8;     ///< Buildings per 1000 m^2.
+  double building_height_min_m = 4.0;   ///< Building wall heights are drawn in [min, max], m
+  double building_height_max_m = 16.0;  ///< (--building-height A:B; capped below the path's clearance).
+  /// 0: buildings spread uniformly. > 0: they stand in clusters (a town's
+  /// blocks) of about 8 attempts each, within this radius of the cluster's
+  /// centre (overlapping ones are dropped), m (--building-clusters R).
+  double building_cluster_radius_m = 0.0;
   double tree_density = 1.5;         ///< Trees per 1000 m^2.
   double pole_density = 0.6;         ///< Poles per 1000 m^2.
   double object_clearance_m = 6.0;   ///< Objects stay at least this far below the camera path, m.
