@@ -274,6 +274,18 @@ Tracking.keyframeMinInliers: 15
 # Standard deviation of the stabilizer's rotation prior: number, rad, > 0.
 # Default 0.01.
 Tracking.poseSigmaRotationPriorRad: 0.01
+# Scale self-check (issue #18): at each keyframe its speed and median scene
+# depth (map units) over the last window are compared with the window before:
+# number, s, > 0. Default 2.0.
+Tracking.scaleCheckWindowS: 2.0
+# Both falling below 1 - this (or rising above its inverse) is a scale
+# collapse, reported in stats.json and by mono_fw: number, fraction, (0, 1).
+# Default 0.2.
+Tracking.scaleCheckMaxChange: 0.2
+# A map collapsing within this time of its initialization is dropped and
+# initialized again; an older one is only reported (0: only report): number,
+# s, >= 0. Default 10.0.
+Tracking.scaleCheckResetWithinS: 10.0
 # Reference-keyframe tracking by BoW: nearest/second-nearest ratio (ORB-SLAM:
 # 0.7): number, ratio, (0, 1]. Default 0.7.
 Tracking.bowReferenceNnRatio: 0.7

@@ -368,6 +368,7 @@ int Run(const Arguments& args) {
   const fwslam::RunSummary summary = fwslam::SummarizeRun(system, info);
   fwslam::WriteRunStatsJson((out / "stats.json").string(), system, info, summary);
 
+  for (const std::string& warning : fwslam::ScaleWarnings(summary)) std::cerr << "mono_fw: warning: " << warning << '\n';
   std::cout << "sequence    " << info.sequence << '\n' << fwslam::FormatRunSummary(summary);
   std::cout << "outputs     " << (out / "CameraTrajectory.txt").string() << ' '
             << (out / "KeyFrameTrajectory.txt").string() << ' ' << (out / "MapPoints.ply").string() << ' '

@@ -52,6 +52,19 @@ void WriteSummary(JsonWriter& json, const RunInfo& info, const RunSummary& s) {
   WritePairs(json, "mapping_median_ms", s.mapping_median_ms);
   WritePairs(json, "mapping_keyframes", s.mapping_keyframes);
   json.Field("loops", s.loops);
+  // The scale self-check (issue #18): a map whose scale collapses while tracking says OK.
+  json.Field("scale_collapses", s.scale_collapses.size());
+  json.Key("scale_collapse_events").BeginArray();
+  for (const ScaleCollapse& c : s.scale_collapses) {
+    json.BeginObject()
+        .Field("index", c.frame_index)
+        .Field("timestamp", c.check.timestamp)
+        .Field("speed_ratio", c.check.speed_ratio)
+        .Field("depth_ratio", c.check.depth_ratio)
+        .Field("map_dropped", c.map_dropped)
+        .EndObject();
+  }
+  json.EndArray();
   WritePairs(json, "loop_mean_ms", s.loop_mean_ms);
   WritePairs(json, "loop_correction_mean_ms", s.loop_correction_mean_ms);
   json.Field("wall_s", s.wall_s).Field("fps", s.fps);
@@ -82,6 +95,16 @@ void WriteFrame(JsonWriter& json, const RunInfo& info, const TrackedFrame& frame
       .Field("rotation_prior", frame.rotation_prior_used)
       .Field("map_keyframes", frame.map_keyframes)
       .Field("map_points", frame.map_points);
+  json.Key("scale_check");
+  if (frame.scale_check) {
+    json.BeginObject()
+        .Field("speed_ratio", frame.scale_check->speed_ratio)
+        .Field("depth_ratio", frame.scale_check->depth_ratio)
+        .Field("collapse", frame.scale_check->collapse)
+        .EndObject();
+  } else {
+    json.Null();
+  }
   json.Key("times_ms").BeginObject();
   for (const auto& [stage, ms] : frame.times.Entries()) json.Field(stage, ms);
   json.EndObject();
@@ -130,6 +153,8 @@ RunSummary SummarizeRun(const System& system, const RunInfo& info) {
     s.mapping_keyframes.emplace_back(stage, static_cast<double>(mapping_stats.Count(stage)));
   }
   s.loops = summary.loops.size();
+  s.scale_collapses = summary.scale_collapses;
+  for (ScaleCollapse& c : s.scale_collapses) c.frame_index = static_cast<int>(SequenceIndex(info, c.frame_index));
   const StageStatistics& loop_stats = summary.loop_closing;
   for (const std::string& stage : loop_stats.Stages()) s.loop_mean_ms.emplace_back(stage, loop_stats.Mean(stage));
   const StageStatistics& correction_stats = summary.loop_corrections;
@@ -184,6 +209,21 @@ void WriteRunStatsJson(const std::string& path, const System& system, const RunI
   json.EndObject();
   out.flush();
   if (!out) ThrowInputError(path, "write failed");
+}
+
+std::vector<std::string> ScaleWarnings(const RunSummary& s) {
+  std::vector<std::string> warnings;
+  char line[320];
+  for (const ScaleCollapse& c : s.scale_collapses) {
+    std::snprintf(line, sizeof(line),
+                  "scale collapse at frame %d (%.2f s): keyframe speed x%.2f and scene depth x%.2f in map units "
+                  "over the last window while tracking said OK; %s",
+                  c.frame_index, c.check.timestamp, c.check.speed_ratio, c.check.depth_ratio,
+                  c.map_dropped ? "the young map was dropped and initialization starts again"
+                                : "the trajectory's scale is not trustworthy from here");
+    warnings.emplace_back(line);
+  }
+  return warnings;
 }
 
 std::string FormatRunSummary(const RunSummary& s) {

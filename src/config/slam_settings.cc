@@ -38,6 +38,9 @@ void TrackingKeys(TrackingOptions* o, Visit&& visit) {
   visit("Tracking.behindCameraRefRatio", &o->behind_camera_ref_ratio);
   visit("Tracking.keyframeMinInliers", &o->keyframe_min_inliers);
   visit("Tracking.poseSigmaRotationPriorRad", &o->pose_sigma_rotation_prior_rad);
+  visit("Tracking.scaleCheckWindowS", &o->scale_check_window_s);
+  visit("Tracking.scaleCheckMaxChange", &o->scale_check_max_change);
+  visit("Tracking.scaleCheckResetWithinS", &o->scale_check_reset_within_s);
   visit("Tracking.bowReferenceNnRatio", &o->bow_reference_nn_ratio);
   visit("Tracking.bowReferenceMinMatches", &o->bow_reference_min_matches);
   visit("Tracking.relocNnRatio", &o->reloc_nn_ratio);

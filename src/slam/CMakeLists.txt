@@ -14,6 +14,7 @@ fwslam_add_module(slam
     monocular_initializer.cc
     motion_model.cc
     relocalizer.cc
+    scale_monitor.cc
     slam_options.cc
     system.cc
     tracking.cc

@@ -40,6 +40,10 @@ OptionProblems TrackingOptions::Problems() const {
   c.RequireRatio(behind_camera_ref_ratio, "Tracking.behindCameraRefRatio");
   c.RequireAtLeast(keyframe_min_inliers, 0, "Tracking.keyframeMinInliers");
   c.RequirePositive(pose_sigma_rotation_prior_rad, "Tracking.poseSigmaRotationPriorRad");
+  c.RequirePositive(scale_check_window_s, "Tracking.scaleCheckWindowS");
+  c.Require(scale_check_max_change > 0 && scale_check_max_change < 1, "Tracking.scaleCheckMaxChange",
+            "must be in (0, 1)");
+  c.RequireAtLeast(scale_check_reset_within_s, 0, "Tracking.scaleCheckResetWithinS");
   c.RequireRatio(bow_reference_nn_ratio, "Tracking.bowReferenceNnRatio");
   c.RequirePositive(bow_reference_min_matches, "Tracking.bowReferenceMinMatches");
   c.RequireRatio(reloc_nn_ratio, "Tracking.relocNnRatio");

@@ -91,6 +91,7 @@ SystemSummary System::Summary() const {
   s.loop_closing = loop_closing_->Statistics();
   s.loop_corrections = loop_closing_->CorrectionStatistics();
   s.loops = loop_closing_->Loops();
+  s.scale_collapses = tracking_->ScaleCollapses();
   s.maps = atlas_->NumMaps();
   const std::shared_ptr<Map> active = atlas_->ActiveMap();
   s.active_map = active->Id();

@@ -2,11 +2,20 @@
 
 #include "fwslam/slam/tracking.h"
 
+#include <vector>
+
 #include "fwslam/core/error.h"
 #include "fwslam/slam/stabilizer_rotation.h"
 
 namespace fwslam {
 namespace {
+
+ScaleMonitorOptions ScaleCheckOptions(const TrackingOptions& tracking) {
+  ScaleMonitorOptions options;
+  options.window_s = tracking.scale_check_window_s;
+  options.max_change = tracking.scale_check_max_change;
+  return options;
+}
 
 MonocularInitializer::Options InitializerOptions(const SystemSettings& settings) {
   MonocularInitializer::Options options;
@@ -44,7 +53,8 @@ Tracking::Tracking(const SystemSettings& settings, std::shared_ptr<Atlas> atlas,
       database_(std::move(database)),
       initializer_(InitializerOptions(settings), atlas_, recorder_),
       frame_tracker_(settings.tracking, settings.matcher, database_),
-      keyframe_inserter_(settings.tracking, mapper) {
+      keyframe_inserter_(settings.tracking, mapper),
+      scale_monitor_(ScaleCheckOptions(settings.tracking)) {
   settings.Check();
   if (!atlas_) throw Error("Tracking: null Atlas");
   if (database_) {
@@ -97,7 +107,7 @@ TrackedFrame Tracking::Track(ExtractedFrame extracted) {
     snapshot = std::unique_lock<std::mutex>(atlas_->ActiveMap()->UpdateMutex());
   if (last_frame_) FollowMapCorrection(*last_frame_, last_frame_reference_, last_frame_offset_);
 
-  const Step step = state_ == TrackingState::kNotInitialized || state_ == TrackingState::kLost
+  Step step = state_ == TrackingState::kNotInitialized || state_ == TrackingState::kLost
                         ? Initialize(frame, record)
                         : TrackAgainstMap(frame, CurrentRotationPrior());
   if (step.relocalized) {
@@ -109,7 +119,9 @@ TrackedFrame Tracking::Track(ExtractedFrame extracted) {
   // A keyframe waits for a frame tracked from the relocalized one (ORB-SLAM
   // waits longer; the next frame's own checks suffice here).
   if (step.tracked && !step.initialized_now && !step.relocalized && reference_keyframe_) {
-    InsertKeyFrameIfNeeded(frame);
+    if (const std::shared_ptr<KeyFrame> keyframe = InsertKeyFrameIfNeeded(frame)) {
+      if (CheckScale(*keyframe, input.index, &result)) step.tracked = false;
+    }
   }
   RecordFrame(frame, record, step.tracked, &result);
   result.relocalized = step.relocalized;
@@ -137,6 +149,8 @@ Tracking::Step Tracking::Initialize(Frame& frame, size_t record) {
   // After the insertion: deterministic mode has mapped both keyframes by now.
   frame_tracker_.SetLocalMap({initial->first, initial->second}, initial->map->GetAllMapPoints());
   motion_model_.Reset();
+  scale_monitor_.Reset();
+  map_initialized_at_ = frame.Timestamp();
   state_ = TrackingState::kOk;
   ++num_initializations_;
   Step step;
@@ -184,15 +198,40 @@ Tracking::Step Tracking::TrackAgainstMap(Frame& frame, const RotationPrior& prio
   return step;
 }
 
-void Tracking::InsertKeyFrameIfNeeded(Frame& frame) {
+std::shared_ptr<KeyFrame> Tracking::InsertKeyFrameIfNeeded(Frame& frame) {
   // In deterministic mode a loop may be closed inside the insertion.
   const std::shared_ptr<KeyFrame> reference = reference_keyframe_;
   const KeyFrameOffset offset = KeyFrameOffset::Measure(frame.T_c_w(), *reference);
   const std::shared_ptr<Map> map = atlas_->ActiveMap();
+  std::shared_ptr<KeyFrame> made;
   if (keyframe_inserter_.NeedNewKeyFrame(frame, *map, *reference, frame_tracker_.LastInliers())) {
-    reference_keyframe_ = keyframe_inserter_.CreateNewKeyFrame(frame, map);
+    made = keyframe_inserter_.CreateNewKeyFrame(frame, map);
+    reference_keyframe_ = made;
   }
   FollowMapCorrection(frame, reference, offset);
+  return made;
+}
+
+bool Tracking::CheckScale(const KeyFrame& keyframe, int frame_index, TrackedFrame* result) {
+  std::vector<double> depths;
+  const SE3 T_c_w = keyframe.T_c_w();
+  for (const std::shared_ptr<MapPoint>& point : keyframe.GetMapPoints()) {
+    if (!point->IsBad()) depths.push_back((T_c_w * point->Position()).z());
+  }
+  const std::shared_ptr<Map> map = atlas_->ActiveMap();
+  result->scale_check =
+      scale_monitor_.AddKeyFrame(map->Id(), keyframe.Timestamp(), keyframe.CameraCenter(), Median(depths));
+  if (!result->scale_check || !result->scale_check->collapse) return false;
+  ScaleCollapse collapse;
+  collapse.frame_index = frame_index;
+  collapse.check = *result->scale_check;
+  collapse.map_dropped = keyframe.Timestamp() - map_initialized_at_ <= options_.scale_check_reset_within_s;
+  scale_collapses_.push_back(collapse);
+  if (!collapse.map_dropped) return false;
+  // A silent failure is worse than a lost track: its geometry was wrong from
+  // the start, so none of its frames is kept.
+  HandleLost(keyframe.Timestamp(), true);
+  return true;
 }
 
 void Tracking::RecordFrame(Frame& frame, size_t record, bool tracked, TrackedFrame* result) {
@@ -243,9 +282,9 @@ void Tracking::FollowMapCorrection(Frame& frame, const std::shared_ptr<KeyFrame>
   motion_model_.ScaleTranslation(offset.ScaleChange(*reference));
 }
 
-void Tracking::HandleLost(double timestamp) {
+void Tracking::HandleLost(double timestamp, bool drop) {
   const std::shared_ptr<Map> map = atlas_->ActiveMap();
-  if (static_cast<int>(map->NumKeyFrames()) < options_.reset_max_keyframes) {
+  if (drop || static_cast<int>(map->NumKeyFrames()) < options_.reset_max_keyframes) {
     // Too small to keep: its frames leave the trajectory with it.
     recorder_.ForgetMap(map->Id());
     if (database_) {
@@ -262,6 +301,7 @@ void Tracking::HandleLost(double timestamp) {
   last_frame_index_ = -1;
   last_frame_reference_.reset();
   motion_model_.Reset();
+  scale_monitor_.Reset();
   reference_keyframe_.reset();
   frame_tracker_.ClearLocalMap();
 }

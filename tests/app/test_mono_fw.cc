@@ -146,6 +146,13 @@ TEST_F(MonoFwRun, FullRunTracksAccuratelyAndWritesEveryOutput) {
   EXPECT_EQ(v[18], "true");
   EXPECT_EQ(v[19], "null");
   EXPECT_EQ(v[20], "true") << "the stabilizer's rotation prior on a tracked jittered frame";
+  // The scale self-check (issue #18) ran on this healthy flight and found nothing (stderr is empty too).
+  const std::vector<std::string> scale =
+      JsonQuery(stats, {"summary.scale_collapses", "summary.scale_collapse_events.#", "frames.0.scale_check"},
+                run.scratch);
+  EXPECT_EQ(scale[0], "0");
+  EXPECT_EQ(scale[1], "0");
+  EXPECT_EQ(scale[2], "null") << "the first frame made no keyframe with two windows of history";
   // Every mapped keyframe goes through "process" and "total", local BA at most as often, and every
   // keyframe in the map was mapped (culled ones count too); the run log says the same.
   const std::vector<std::string> mapped =

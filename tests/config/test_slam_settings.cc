@@ -58,6 +58,9 @@ TEST(SlamSettings, TrackingSectionEveryField) {
   EXPECT_EQ(o.behind_camera_ref_ratio, 0.65);
   EXPECT_EQ(o.keyframe_min_inliers, 16);
   EXPECT_EQ(o.pose_sigma_rotation_prior_rad, 0.02);
+  EXPECT_EQ(o.scale_check_window_s, 2.5);
+  EXPECT_EQ(o.scale_check_max_change, 0.3);
+  EXPECT_EQ(o.scale_check_reset_within_s, 5.0);
   EXPECT_EQ(o.bow_reference_nn_ratio, 0.65);
   EXPECT_EQ(o.bow_reference_min_matches, 17);
   EXPECT_EQ(o.reloc_nn_ratio, 0.7);

@@ -16,6 +16,11 @@ fwslam_add_sequence_fixture(straight_dark_auto_exposure --preset straight --widt
                             --illumination dark-alternating --dark-light 0.05 --dark-stretch 4 --auto-exposure 0.5
                             --auto-exposure-max-gain 4 --seed 21)
 fwslam_add_sequence_fixture(sharp_flap8     --preset sharp --width 640 --height 360 --seconds 10 --flap-hz 7.8:8.2 --seed 41)
+# Issue #18 (scale): a low flight (22 m) pitched 20 deg down, so that the horizon
+# enters the top of the frame with each wing beat, over clusters of 4-12 m
+# buildings; 13 s, so that 10 s remain after a late initialization.
+fwslam_add_sequence_fixture(low_horizon_towns --preset straight --seconds 13 --altitude 22 --camera-pitch 20
+                            --building-height 4:12 --building-density 1.5 --building-clusters 25 --seed 31)
 # The start of the ORB-SLAM3 comparison's jittered circle (1280x720, its speed and bank).
 fwslam_add_sequence_fixture(circle_jitter_720 --preset circle --width 1280 --height 720 --seconds 1.2
                             --speed 25.8624 --max-bank 45 --seed 12)

@@ -48,3 +48,17 @@ foreach(case CircleLoopIsClosedAndRemovesTheDrift ThreadedRunKeepsOneConsistentM
   set_tests_properties(test_slam_loop_closing_${case} PROPERTIES TIMEOUT ${loop_timeout} LABELS e2e
                        FIXTURES_REQUIRED "seq_circle_loop;seq_straight_clean")
 endforeach()
+
+# Issue #18: the scale self-check (unit) and a scale that holds / a collapse that is found (end to end).
+fwslam_add_gtest(test_scale_monitor SOURCES test_scale_monitor.cc LIBS fwslam_slam TIMEOUT 60)
+add_executable(test_slam_scale test_scale.cc)
+target_link_libraries(test_slam_scale PRIVATE fwslam_config fwslam_slam fwslam_io fwslam_test_main)
+target_compile_definitions(test_slam_scale PRIVATE FWSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           FWSLAM_TEST_DATA_DIR="${CMAKE_BINARY_DIR}/test_data")
+math(EXPR scale_timeout "600 * ${FWSLAM_TEST_TIMEOUT_SCALE}")
+foreach(case LowFlightWithHorizonAndTallBuildingsKeepsItsScale CollapsingMapIsReportedAndDropped
+             HealthyJitteredFlightRaisesNoWarning)
+  add_test(NAME test_slam_scale_${case} COMMAND test_slam_scale --gtest_filter=SlamScale.${case})
+  set_tests_properties(test_slam_scale_${case} PROPERTIES TIMEOUT ${scale_timeout} LABELS e2e
+                       FIXTURES_REQUIRED "seq_low_horizon_towns;seq_straight_dark_auto_exposure;seq_straight_flap8")
+endforeach()

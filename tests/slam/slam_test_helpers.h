@@ -34,6 +34,7 @@ struct RunOutcome {
   int rotation_prior_frames = 0;   ///< Tracked frames that used the stabilizer's rotation prior.
   std::vector<LoopRecord> loops;   ///< Loops closed.
   double median_loop_ms = 0.0;     ///< LoopClosing per keyframe.
+  std::vector<ScaleCollapse> scale_collapses;  ///< The scale self-check's findings.
 };
 
 inline std::string SequenceDir(const std::string& name) {
@@ -84,6 +85,7 @@ inline RunOutcome RunSequence(const std::string& dir, const SystemSettings& sett
   outcome.median_track_ms = stats.Median("preprocess") + stats.Median("extract") + stats.Median("track");
   outcome.median_mapping_ms = summary.mapping.Median("total");
   outcome.loops = summary.loops;
+  outcome.scale_collapses = summary.scale_collapses;
   outcome.median_loop_ms = summary.loop_closing.Median("total");
   return outcome;
 }
@@ -171,30 +173,69 @@ inline double PathLength(const std::string& meta_json) {
   return std::stod(match[1].str());
 }
 
+/// The estimate's camera centres matched to the ground truth's (within 1 ms),
+/// aligned onto them by one Sim(3) (Umeyama).
+struct AlignedTrajectory {
+  std::vector<double> timestamps;
+  std::vector<Vec3> aligned;  ///< Estimated centres after the alignment.
+  std::vector<Vec3> truth;
+};
+
+inline AlignedTrajectory AlignSim3(const std::vector<StampedPose>& estimate, const std::map<double, Vec3>& truth) {
+  AlignedTrajectory out;
+  std::vector<Vec3> est;
+  for (const StampedPose& pose : estimate) {
+    const Vec3* c_gt = TruthAt(truth, pose.timestamp);
+    if (!c_gt) continue;
+    out.timestamps.push_back(pose.timestamp);
+    est.push_back(pose.T_w_c.translation());
+    out.truth.push_back(*c_gt);
+  }
+  if (est.size() < 3) return out;
+  Eigen::Matrix3Xd src(3, est.size()), dst(3, est.size());
+  for (size_t i = 0; i < est.size(); ++i) {
+    src.col(static_cast<Eigen::Index>(i)) = est[i];
+    dst.col(static_cast<Eigen::Index>(i)) = out.truth[i];
+  }
+  const Eigen::Matrix4d S = Eigen::umeyama(src, dst, true);
+  for (const Vec3& e : est) out.aligned.push_back(S.topLeftCorner<3, 3>() * e + S.topRightCorner<3, 1>());
+  return out;
+}
+
 /// RMS of the camera-centre error after the Sim(3) alignment (Umeyama) of the
 /// estimate onto the ground truth; timestamps matched within 1 ms.
 inline double AbsoluteTrajectoryError(const std::vector<StampedPose>& estimate,
                                       const std::map<double, Vec3>& truth) {
-  std::vector<Vec3> est, gt;
-  for (const StampedPose& pose : estimate) {
-    const Vec3* c_gt = TruthAt(truth, pose.timestamp);
-    if (!c_gt) continue;
-    est.push_back(pose.T_w_c.translation());
-    gt.push_back(*c_gt);
-  }
-  if (est.size() < 3) return std::numeric_limits<double>::infinity();
-  Eigen::Matrix3Xd src(3, est.size()), dst(3, gt.size());
-  for (size_t i = 0; i < est.size(); ++i) {
-    src.col(static_cast<Eigen::Index>(i)) = est[i];
-    dst.col(static_cast<Eigen::Index>(i)) = gt[i];
-  }
-  const Eigen::Matrix4d S = Eigen::umeyama(src, dst, true);
+  const AlignedTrajectory a = AlignSim3(estimate, truth);
+  if (a.aligned.size() < 3) return std::numeric_limits<double>::infinity();
   double sum = 0.0;
-  for (size_t i = 0; i < est.size(); ++i) {
-    const Vec3 aligned = S.topLeftCorner<3, 3>() * est[i] + S.topRightCorner<3, 1>();
-    sum += (aligned - gt[i]).squaredNorm();
+  for (size_t i = 0; i < a.aligned.size(); ++i) sum += (a.aligned[i] - a.truth[i]).squaredNorm();
+  return std::sqrt(sum / static_cast<double>(a.aligned.size()));
+}
+
+/// The scale along the flight (issue #18): after one Sim(3) alignment of the
+/// whole trajectory, for every matched frame that has a matched frame
+/// `interval_s` later (within 20 ms), the estimated distance between the two
+/// over the true one (1 everywhere for a trajectory whose scale holds).
+struct ScaleSample {
+  double timestamp;
+  double ratio;
+};
+
+inline std::vector<ScaleSample> ScaleRatios(const std::vector<StampedPose>& estimate,
+                                            const std::map<double, Vec3>& truth, double interval_s = 1.0) {
+  constexpr double kPairTolerance_s = 0.02;
+  const AlignedTrajectory a = AlignSim3(estimate, truth);
+  std::vector<ScaleSample> ratios;
+  size_t j = 0;
+  for (size_t i = 0; i < a.aligned.size(); ++i) {
+    while (j < a.timestamps.size() && a.timestamps[j] < a.timestamps[i] + interval_s - kPairTolerance_s) ++j;
+    if (j >= a.timestamps.size()) break;
+    if (std::abs(a.timestamps[j] - a.timestamps[i] - interval_s) > kPairTolerance_s) continue;
+    const double true_distance = (a.truth[j] - a.truth[i]).norm();
+    if (true_distance > 0) ratios.push_back({a.timestamps[i], (a.aligned[j] - a.aligned[i]).norm() / true_distance});
   }
-  return std::sqrt(sum / static_cast<double>(est.size()));
+  return ratios;
 }
 
 }  // namespace fwslam::test

@@ -72,6 +72,8 @@ struct RunSummary {
   /// mapper skips fusion and local BA while another keyframe waits).
   std::vector<std::pair<std::string, double>> mapping_keyframes;
   size_t loops = 0;  ///< Loops closed (corrected).
+  /// The scale self-check's collapses (frame_index as a sequence index).
+  std::vector<ScaleCollapse> scale_collapses;
   /// Mean ms per keyframe of each loop-closing stage (detect, verify,
   /// correct, total: a mean, since corrections are rare and the median hides them).
   std::vector<std::pair<std::string, double>> loop_mean_ms;
@@ -94,5 +96,8 @@ void WriteRunStatsJson(const std::string& path, const System& system, const RunI
 
 /// The end-of-run summary, a few lines for stdout.
 std::string FormatRunSummary(const RunSummary& summary);
+
+/// One warning per scale collapse (a line for stderr each, without newline).
+std::vector<std::string> ScaleWarnings(const RunSummary& summary);
 
 }  // namespace fwslam

@@ -61,6 +61,20 @@ struct TrackingOptions {
 
   double pose_sigma_rotation_prior_rad = 0.01;  ///< Std of the stabilizer's rotation prior, rad.
 
+  // ---- Scale self-check (ScaleMonitor, scale_monitor.h; issue #18) ----
+  /// Each keyframe compares the last window of this length with the one
+  /// before: its speed and its median scene depth, both in map units, s.
+  double scale_check_window_s = 2.0;
+  /// A collapse: both ratios below 1 - this (or both above its inverse).
+  /// Healthy test flights stay within 0.98-1.02 (speed) and 0.93-1.36 (depth)
+  /// over 2 s windows; the collapsing one of tests/slam/test_scale.cc shows
+  /// 0.41-0.95 and 0.54-0.75.
+  double scale_check_max_change = 0.2;
+  /// A map found collapsing within this time of its initialization is
+  /// dropped and initialization starts again (its geometry is wrong from the
+  /// start); an older one is only reported. 0: only report, s.
+  double scale_check_reset_within_s = 10.0;
+
   // ---- Place recognition (only with a vocabulary) ----
   /// Reference-keyframe tracking by BoW: nearest / second-nearest ratio and
   /// matches needed before the pose is optimized (ORB-SLAM: 0.7, 15).

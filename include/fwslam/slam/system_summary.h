@@ -12,6 +12,7 @@
 #include "fwslam/io/trajectory_io.h"
 #include "fwslam/map/ids.h"
 #include "fwslam/slam/loop_closing.h"
+#include "fwslam/slam/scale_monitor.h"
 
 namespace fwslam {
 
@@ -28,6 +29,7 @@ struct SystemSummary {
   StageStatistics loop_closing;              ///< Per keyframe: detect, verify, correct, total, ms.
   StageStatistics loop_corrections;          ///< Per correction: fuse, pose_graph, global_ba, total, ms.
   std::vector<LoopRecord> loops;             ///< Loops closed, in order.
+  std::vector<ScaleCollapse> scale_collapses;  ///< The scale self-check's findings, in order.
   size_t maps = 0;                           ///< Maps in the Atlas.
   MapId active_map;
   size_t active_keyframes = 0;

@@ -34,6 +34,7 @@
 #include "fwslam/slam/monocular_initializer.h"
 #include "fwslam/slam/motion_model.h"
 #include "fwslam/slam/relocalizer.h"
+#include "fwslam/slam/scale_monitor.h"
 #include "fwslam/slam/slam_options.h"
 #include "fwslam/slam/trajectory_recorder.h"
 
@@ -60,6 +61,9 @@ struct TrackedFrame {
   double flapping_hz = 0.0;
   size_t map_keyframes = 0;  ///< Active map size after this frame.
   size_t map_points = 0;
+  /// The scale self-check of the keyframe this frame became (none when it
+  /// made none or the map's history is shorter than two windows).
+  std::optional<ScaleCheck> scale_check;
 };
 
 class Tracking {
@@ -85,6 +89,8 @@ class Tracking {
   void SetBehindCamera(bool behind) { keyframe_inserter_.SetBehindCamera(behind); }
   /// Successful relocalizations so far.
   int NumRelocalizations() const { return num_relocalizations_; }
+  /// Scale collapses the self-check found so far, in order.
+  const std::vector<ScaleCollapse>& ScaleCollapses() const { return scale_collapses_; }
   /// Relocalizer::AttemptStatistics / SuccessStatistics (empty without a database).
   StageStatistics RelocalizationAttemptStatistics() const;
   StageStatistics RelocalizationStatistics() const;
@@ -104,7 +110,11 @@ class Tracking {
   Step TrackAgainstMap(Frame& frame, const RotationPrior& prior);
   /// Makes a keyframe if the policy asks for one, then follows a loop
   /// correction that landed meanwhile (deterministic mode maps inline).
-  void InsertKeyFrameIfNeeded(Frame& frame);
+  /// Returns the new keyframe, if one was made.
+  std::shared_ptr<KeyFrame> InsertKeyFrameIfNeeded(Frame& frame);
+  /// The scale self-check on a new keyframe; a collapse is recorded and, in a
+  /// young map, drops the map (then returns true: the frame is not tracked).
+  bool CheckScale(const KeyFrame& keyframe, int frame_index, TrackedFrame* result);
   /// The record's pose, or the coasting pose while recently lost.
   void RecordFrame(Frame& frame, size_t record, bool tracked, TrackedFrame* result);
   void KeepAsLastFrame(Frame frame, size_t record, int index, bool tracked);
@@ -118,7 +128,9 @@ class Tracking {
   /// motion model's translation scales as the offset did. No-op otherwise or
   /// without a reference.
   void FollowMapCorrection(Frame& frame, const std::shared_ptr<KeyFrame>& reference, const KeyFrameOffset& offset);
-  void HandleLost(double timestamp);
+  /// A lost map: dropped when `drop` or too small to keep, else kept in the
+  /// Atlas beside the new one; initialization starts again.
+  void HandleLost(double timestamp, bool drop = false);
 
   const TrackingOptions options_;
   const std::shared_ptr<const CameraModel> camera_;
@@ -135,6 +147,7 @@ class Tracking {
   std::optional<FrameBowCache> frame_bow_;  ///< With a database only.
   KeyFrameInserter keyframe_inserter_;
   MotionModel motion_model_;
+  ScaleMonitor scale_monitor_;
 
   // State machine (caller's thread only).
   TrackingState state_ = TrackingState::kNotInitialized;
@@ -152,6 +165,8 @@ class Tracking {
   int num_initializations_ = 0;
   int first_tracked_index_ = -1;
   int num_relocalizations_ = 0;
+  double map_initialized_at_ = 0.0;  ///< Timestamp of the active map's initialization, s.
+  std::vector<ScaleCollapse> scale_collapses_;
   StageStatistics stats_;
 };
 

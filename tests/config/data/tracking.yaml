@@ -32,6 +32,9 @@ Tracking.refRatio: 0.85
 Tracking.behindCameraRefRatio: 0.65
 Tracking.keyframeMinInliers: 16
 Tracking.poseSigmaRotationPriorRad: 0.02
+Tracking.scaleCheckWindowS: 2.5
+Tracking.scaleCheckMaxChange: 0.3
+Tracking.scaleCheckResetWithinS: 5.0
 Tracking.bowReferenceNnRatio: 0.65
 Tracking.bowReferenceMinMatches: 17
 Tracking.relocNnRatio: 0.7
