@@ -282,9 +282,9 @@ Tracking.scaleCheckWindowS: 2.0
 # collapse, reported in stats.json and by mono_fw: number, fraction, (0, 1).
 # Default 0.2.
 Tracking.scaleCheckMaxChange: 0.2
-# A map collapsing within this time of its initialization is dropped and
-# initialized again; an older one is only reported (0: only report): number,
-# s, >= 0. Default 10.0.
+# A map shrinking so within this time of its initialization is dropped and
+# initialized again; an older or a growing one (a launch speeds up while it
+# climbs) is only reported (0: only report): number, s, >= 0. Default 10.0.
 Tracking.scaleCheckResetWithinS: 10.0
 # Reference-keyframe tracking by BoW: nearest/second-nearest ratio (ORB-SLAM:
 # 0.7): number, ratio, (0, 1]. Default 0.7.

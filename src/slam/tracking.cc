@@ -225,7 +225,10 @@ bool Tracking::CheckScale(const KeyFrame& keyframe, int frame_index, TrackedFram
   ScaleCollapse collapse;
   collapse.frame_index = frame_index;
   collapse.check = *result->scale_check;
-  collapse.map_dropped = keyframe.Timestamp() - map_initialized_at_ <= options_.scale_check_reset_within_s;
+  // Only a shrinking young map is dropped: a growing one may be a launch
+  // (speeding up while climbing) and is only reported.
+  collapse.map_dropped = collapse.check.speed_ratio < 1.0 &&
+                         keyframe.Timestamp() - map_initialized_at_ <= options_.scale_check_reset_within_s;
   scale_collapses_.push_back(collapse);
   if (!collapse.map_dropped) return false;
   // A silent failure is worse than a lost track: its geometry was wrong from

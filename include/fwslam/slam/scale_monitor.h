@@ -36,7 +36,7 @@ struct ScaleCheck {
 struct ScaleCollapse {
   int frame_index = 0;      ///< Push index of the frame whose keyframe showed it.
   ScaleCheck check;
-  bool map_dropped = false;  ///< The map was young enough to be dropped and initialized again.
+  bool map_dropped = false;  ///< The map shrank while young: dropped and initialized again.
 };
 
 class ScaleMonitor {

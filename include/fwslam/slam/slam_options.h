@@ -70,9 +70,10 @@ struct TrackingOptions {
   /// over 2 s windows; the collapsing one of tests/slam/test_scale.cc shows
   /// 0.41-0.95 and 0.54-0.75.
   double scale_check_max_change = 0.2;
-  /// A map found collapsing within this time of its initialization is
+  /// A map found shrinking within this time of its initialization is
   /// dropped and initialization starts again (its geometry is wrong from the
-  /// start); an older one is only reported. 0: only report, s.
+  /// start); an older one, or a growing one (a launch speeds up while it
+  /// climbs), is only reported. 0: only report, s.
   double scale_check_reset_within_s = 10.0;
 
   // ---- Place recognition (only with a vocabulary) ----
