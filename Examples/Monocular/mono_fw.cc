@@ -459,6 +459,7 @@ int Run(const Arguments& args) {
   // The map file last (the largest): the other outputs are written even when it fails.
   if (!save_map.empty()) write(save_map, [&](const std::string& path) { system.SaveAtlas(path); });
 
+  for (const std::string& warning : fwslam::ScaleWarnings(summary)) std::cerr << "mono_fw: warning: " << warning << '\n';
   std::cout << "sequence    " << info.sequence << '\n' << fwslam::FormatRunSummary(summary);
   std::cout << "outputs    ";
   for (const std::string& path : written) std::cout << ' ' << path;
