@@ -19,6 +19,26 @@ fwslam_add_sequence_fixture(sharp_flap8     --preset sharp --width 640 --height 
 # The start of the ORB-SLAM3 comparison's jittered circle (1280x720, its speed and bank).
 fwslam_add_sequence_fixture(circle_jitter_720 --preset circle --width 1280 --height 720 --seconds 1.2
                             --speed 25.8624 --max-bank 45 --seed 12)
+# The same turning start (21.8 deg/s of yaw, flapping on) in looks that are not
+# fw_synth's defaults (issue #18: another renderer initialized late on its
+# circle): procedural textures unlike fw_synth's (tests/sequences/make_textures.py),
+# another lens, camera pitch, altitude, flapping amplitude and fewer objects.
+set(FWSLAM_OTHER_TEXTURES ${CMAKE_BINARY_DIR}/test_data/other_textures)
+add_test(NAME make_other_textures
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/make_textures.py ${FWSLAM_OTHER_TEXTURES})
+set_tests_properties(make_other_textures PROPERTIES FIXTURES_SETUP other_textures)
+set(FWSLAM_OTHER_TEXTURE_ARGS --texture ${FWSLAM_OTHER_TEXTURES}/orchard.png ${FWSLAM_OTHER_TEXTURES}/blocks.png
+                              ${FWSLAM_OTHER_TEXTURES}/mottled.png)
+# A narrower, more distorted lens, 30 m up, 5 deg flapping pitch, 0.3x the objects.
+fwslam_add_sequence_fixture(circle_jitter_720_narrow --preset circle --width 1280 --height 720 --seconds 1.2
+                            --speed 25.8624 --max-bank 45 --seed 12 --focal-ratio 1.0 --distortion -0.22:0.05
+                            --camera-pitch 35 --altitude 30 --objects 0.3 --flap-pitch 5 ${FWSLAM_OTHER_TEXTURE_ARGS})
+# A wide lens, 18 m up, pitched 20 deg down (the horizon near the top of the frame).
+fwslam_add_sequence_fixture(circle_jitter_720_wide --preset circle --width 1280 --height 720 --seconds 1.2
+                            --speed 25.8624 --max-bank 45 --seed 12 --focal-ratio 0.55 --distortion -0.18:0.03
+                            --camera-pitch 20 --altitude 18 ${FWSLAM_OTHER_TEXTURE_ARGS})
+set_tests_properties(render_circle_jitter_720_narrow render_circle_jitter_720_wide
+                     PROPERTIES FIXTURES_REQUIRED other_textures)
 # A 240 m circle back to its start in 12 s (radius 38 m, bank 47 deg): loop
 # closing must find and correct the loop (the 460 m comparison circle at
 # 640x360 takes a minute per deterministic run).

@@ -33,7 +33,8 @@ set_tests_properties(test_slam_keyframe_lifetime PROPERTIES FIXTURES_REQUIRED se
 
 fwslam_add_gtest(test_slam_initialization SOURCES test_initialization.cc LIBS fwslam_config fwslam_slam fwslam_io
                  LABELS e2e TIMEOUT 600)
-set_tests_properties(test_slam_initialization PROPERTIES FIXTURES_REQUIRED seq_circle_jitter_720)
+set_tests_properties(test_slam_initialization PROPERTIES FIXTURES_REQUIRED
+                     "seq_circle_jitter_720;seq_circle_jitter_720_narrow;seq_circle_jitter_720_wide")
 
 # Loop closing: four runs of a few hundred frames each; one CTest entry per
 # test so that ctest -j2 runs them side by side and each stays near a minute.

@@ -2,13 +2,22 @@
 //   fw_synth --preset straight|slight|sharp|circle --out DIR [--width W --height H
 //            --seconds S --fps F --speed M_PER_S --max-bank DEG --seed N --no-jitter --no-blur
 //            --illumination none|outdoor|dark-alternating --dark-light F --dark-stretch S
-//            --auto-exposure TAU_S --auto-exposure-max-gain G --flap-hz A:B --texture IMAGE...]
+//            --auto-exposure TAU_S --auto-exposure-max-gain G --flap-hz A:B --texture IMAGE...
+//            --focal-ratio F --distortion K1:K2 --camera-pitch DEG --altitude M
+//            --flap-pitch DEG --objects SCALE --visibility M]
 // --dark-light and --dark-stretch set how dark and how long the dark stretches
 // of dark-alternating are; --auto-exposure adds a camera gain that follows the
 // light with a lag and amplifies the sensor noise with it.
 // --speed and --max-bank set a flight's length and how tight its turns may be
 // (e.g. a full 461 m circle in 17.8 s); without them the preset's Table II
 // speed and a 30 deg bank limit apply.
+// --focal-ratio, --distortion, --camera-pitch and --altitude give another lens
+// (fx = F * width; radial k1, k2 with no tangential term) and another view
+// of the scene than the defaults, so a test can check that the system does
+// not depend on fw_synth's one look; --flap-pitch sets the flapping pitch
+// amplitude and --objects scales the density of buildings, trees and poles
+// (0: bare ground, a near-planar scene); --visibility sets the haze's
+// e-folding distance (a long one keeps the far ground and the horizon textured).
 
 #include <cstdio>
 #include <cstdlib>
@@ -24,7 +33,8 @@ constexpr const char* kUsage =
     "usage: fw_synth --preset straight|slight|sharp|circle --out DIR [--width W --height H --seconds S "
     "--fps F --speed M_PER_S --max-bank DEG --seed N --no-jitter --no-blur --illumination none|outdoor|dark-alternating --dark-light F --dark-stretch S --auto-exposure TAU_S "
     "--auto-exposure-max-gain G --flap-hz A:B "
-    "--texture IMAGE...]";
+    "--texture IMAGE... --focal-ratio F --distortion K1:K2 --camera-pitch DEG --altitude M "
+    "--flap-pitch DEG --objects SCALE --visibility M]";
 
 double ParseNumber(const std::string& flag, const std::string& text) {
   char* end = nullptr;
@@ -105,6 +115,29 @@ int main(int argc, char** argv) {
         if (colon == std::string::npos) throw fwslam::Error("fw_synth: --flap-hz expects A:B, got '" + text + "'");
         options.flap_hz_min = ParseNumber(flag, text.substr(0, colon));
         options.flap_hz_max = ParseNumber(flag, text.substr(colon + 1));
+      } else if (flag == "--focal-ratio") {
+        options.focal_ratio = ParseNumber(flag, value());
+      } else if (flag == "--distortion") {
+        const std::string& text = value();
+        const size_t colon = text.find(':');
+        if (colon == std::string::npos)
+          throw fwslam::Error("fw_synth: --distortion expects K1:K2, got '" + text + "'");
+        options.k1 = ParseNumber(flag, text.substr(0, colon));
+        options.k2 = ParseNumber(flag, text.substr(colon + 1));
+        options.p1 = options.p2 = options.k3 = 0.0;
+      } else if (flag == "--camera-pitch") {
+        options.camera_pitch_deg = ParseNumber(flag, value());
+      } else if (flag == "--altitude") {
+        options.altitude_m = ParseNumber(flag, value());
+      } else if (flag == "--flap-pitch") {
+        options.flap_pitch_deg = ParseNumber(flag, value());
+      } else if (flag == "--objects") {
+        const double scale = ParseNumber(flag, value());
+        options.building_density *= scale;
+        options.tree_density *= scale;
+        options.pole_density *= scale;
+      } else if (flag == "--visibility") {
+        options.visibility_m = ParseNumber(flag, value());
       } else if (flag == "--texture") {
         options.textures.push_back(value());
         while (i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0) options.textures.push_back(args[++i]);
