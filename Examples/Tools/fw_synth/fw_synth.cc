@@ -4,16 +4,26 @@
 //            --illumination none|outdoor|dark-alternating --dark-light F --dark-stretch S
 //            --auto-exposure TAU_S --auto-exposure-max-gain G --flap-hz A:B --texture IMAGE...
 //            --altitude M --camera-pitch DEG --building-density N --building-height A:B
-//            --building-clusters R]
+//            --building-clusters R --focal-ratio F --distortion K1:K2[:P1:P2:K3]
+//            --flap-pitch DEG --objects SCALE --visibility M]
 // --altitude, --camera-pitch and the building flags shape the view: a low
 // flight pitched up a little brings the horizon into the frame at each wing
 // beat; --building-clusters R groups the buildings into blocks of radius R m.
+// --focal-ratio and --distortion change the lens, --objects scales every
+// object density, --visibility the haze: looks other than fw_synth's own.
 // --dark-light and --dark-stretch set how dark and how long the dark stretches
 // of dark-alternating are; --auto-exposure adds a camera gain that follows the
 // light with a lag and amplifies the sensor noise with it.
 // --speed and --max-bank set a flight's length and how tight its turns may be
 // (e.g. a full 461 m circle in 17.8 s); without them the preset's Table II
 // speed and a 30 deg bank limit apply.
+// --focal-ratio, --distortion, --camera-pitch and --altitude give another lens
+// (fx = F * width; radial k1, k2 with no tangential term) and another view
+// of the scene than the defaults, so a test can check that the system does
+// not depend on fw_synth's one look; --flap-pitch sets the flapping pitch
+// amplitude and --objects scales the density of buildings, trees and poles
+// (0: bare ground, a near-planar scene); --visibility sets the haze's
+// e-folding distance (a long one keeps the far ground and the horizon textured).
 
 #include <cstdio>
 #include <cstdlib>
@@ -30,7 +40,8 @@ constexpr const char* kUsage =
     "--fps F --speed M_PER_S --max-bank DEG --seed N --no-jitter --no-blur --illumination none|outdoor|dark-alternating --dark-light F --dark-stretch S --auto-exposure TAU_S "
     "--auto-exposure-max-gain G --flap-hz A:B "
     "--texture IMAGE... --altitude M --camera-pitch DEG --building-density N --building-height A:B "
-    "--building-clusters R]";
+    "--building-clusters R --focal-ratio F --distortion K1:K2[:P1:P2:K3] --flap-pitch DEG --objects SCALE "
+    "--visibility M]";
 
 double ParseNumber(const std::string& flag, const std::string& text) {
   char* end = nullptr;
@@ -125,6 +136,37 @@ int main(int argc, char** argv) {
         ParseRange(flag, value(), &options.building_height_min_m, &options.building_height_max_m);
       } else if (flag == "--building-clusters") {
         options.building_cluster_radius_m = ParseNumber(flag, value());
+      } else if (flag == "--focal-ratio") {
+        options.focal_ratio = ParseNumber(flag, value());
+      } else if (flag == "--distortion") {
+        // K1:K2 (the tangential and k3 terms zero) or all five, OpenCV's order.
+        const std::string& text = value();
+        std::vector<double> k;
+        for (size_t start = 0;;) {
+          const size_t colon = text.find(':', start);
+          const size_t length = colon == std::string::npos ? std::string::npos : colon - start;
+          k.push_back(ParseNumber(flag, text.substr(start, length)));
+          if (colon == std::string::npos) break;
+          start = colon + 1;
+        }
+        if (k.size() != 2 && k.size() != 5) {
+          throw fwslam::Error("fw_synth: --distortion expects K1:K2 or K1:K2:P1:P2:K3, got '" + text + "'");
+        }
+        k.resize(5, 0.0);
+        options.k1 = k[0];
+        options.k2 = k[1];
+        options.p1 = k[2];
+        options.p2 = k[3];
+        options.k3 = k[4];
+      } else if (flag == "--flap-pitch") {
+        options.flap_pitch_deg = ParseNumber(flag, value());
+      } else if (flag == "--objects") {
+        const double scale = ParseNumber(flag, value());
+        options.building_density *= scale;
+        options.tree_density *= scale;
+        options.pole_density *= scale;
+      } else if (flag == "--visibility") {
+        options.visibility_m = ParseNumber(flag, value());
       } else if (flag == "--texture") {
         options.textures.push_back(value());
         while (i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0) options.textures.push_back(args[++i]);
