@@ -470,6 +470,11 @@ Stabilizer.spectrum_window_s: 3.0
 Stabilizer.min_flap_amplitude_deg: 0.15
 # Spectral peak must exceed the band's median this many times, [1, 1e6].
 Stabilizer.min_peak_ratio: 6.0
+# Harmonics of the flapping frequency fitted locally and taken out of the path
+# before the filter, [0, 10] (0 = none); half-span of each local fit in
+# flapping periods, [1, 20] (flapping_harmonics.h).
+Stabilizer.flap_harmonics: 2
+Stabilizer.flap_harmonics_periods: 2.0
 # Cutoff f_c override, Hz (0 = the flapping estimate, Eqs. 6-7).
 Stabilizer.cutoff_hz: 0.0
 # Cutoff when no flapping is detected, and before the first estimate, Hz.

@@ -43,6 +43,8 @@ void ReadPreprocessorConfig(SettingsReader& reader, PreprocessorConfig* config) 
   if (s.flapping.min_window_s > s.flapping.window_s) s.flapping.min_window_s = s.flapping.window_s;
   reader.Read("Stabilizer.min_flap_amplitude_deg", &s.flapping.min_amplitude_deg, 0.0, 45.0);
   reader.Read("Stabilizer.min_peak_ratio", &s.flapping.min_peak_ratio, 1.0, 1e6);
+  reader.Read("Stabilizer.flap_harmonics", &s.harmonics.harmonics, 0, 10);
+  reader.Read("Stabilizer.flap_harmonics_periods", &s.harmonics.periods, 1.0, 20.0);
   reader.Read("Stabilizer.cutoff_hz", &s.cutoff_override_hz, 0.0, 1000.0);
   ReadPositive(reader, "Stabilizer.no_flapping_cutoff_hz", &s.no_flapping_cutoff_hz, 1000.0);
   ReadPositive(reader, "Stabilizer.warmup_cutoff_hz", &s.warmup_cutoff_hz, 1000.0);

@@ -7,6 +7,7 @@ fwslam_add_module(preprocess
     color_balance.cc
     contrast_enhancer.cc
     flapping_estimator.cc
+    flapping_harmonics.cc
     frame_buffer_pool.cc
     path_filter.cc
     preprocessing_stage.cc

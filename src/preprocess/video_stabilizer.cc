@@ -80,6 +80,7 @@ void StabilizerConfig::Check() const {
     throw Error("StabilizerConfig: max_correction_deg must be in (0, 90)");
   fit.Check();
   flapping.Check();
+  harmonics.Check();
   warp.Check();
 }
 
@@ -283,6 +284,8 @@ StabilizedFrame VideoStabilizer::Output(Pending frame) {
     mean_period_s = 1.0 / estimate.frequency_hz;
   }
   if (config_.cutoff_override_hz > 0) cutoff_hz = config_.cutoff_override_hz;
+  if (estimate.flapping && config_.harmonics.harmonics > 0)
+    path = RemoveFlappingHarmonics(path, fps_, estimate.frequency_hz, config_.harmonics);
   // The smoothed orientation relative to the measured one, R_smooth_t = Exp(theta).
   Vec3 theta = FilterPathAt(path, frame.index - first, fps_, cutoff_hz, mean_period_s);
   const double max_angle = config_.max_correction_deg * kDegToRad;

@@ -41,6 +41,8 @@ TEST(PreprocessSettings, ReadsEveryField) {
   EXPECT_DOUBLE_EQ(s.flapping.window_s, 4.0);
   EXPECT_DOUBLE_EQ(s.flapping.min_amplitude_deg, 0.3);
   EXPECT_DOUBLE_EQ(s.flapping.min_peak_ratio, 8.0);
+  EXPECT_EQ(s.harmonics.harmonics, 3);
+  EXPECT_DOUBLE_EQ(s.harmonics.periods, 2.5);
   EXPECT_DOUBLE_EQ(s.cutoff_override_hz, 7.5);
   EXPECT_DOUBLE_EQ(s.no_flapping_cutoff_hz, 11.0);
   EXPECT_DOUBLE_EQ(s.warmup_cutoff_hz, 3.5);

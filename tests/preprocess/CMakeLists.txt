@@ -35,3 +35,12 @@ fwslam_add_gtest(test_fw_stabilize
   LIBS fwslam_preprocess_testing opencv_imgproc opencv_imgcodecs
   LABELS preprocess)
 add_dependencies(test_fw_stabilize fw_stabilize)
+
+# Developer tool, not a test: splits the jitter the stabilizer leaves on a
+# fw_synth flight into filter and fit errors (see its header comment).
+add_library(fwslam_stabilizer_residual STATIC stabilizer_residual.cc rendered_sequence.cc)
+target_include_directories(fwslam_stabilizer_residual PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fwslam_stabilizer_residual PUBLIC fwslam_preprocess fwslam_preprocess_testing
+                      PRIVATE opencv_imgcodecs)
+add_executable(measure_stabilizer measure_stabilizer.cc)
+target_link_libraries(measure_stabilizer PRIVATE fwslam_stabilizer_residual)

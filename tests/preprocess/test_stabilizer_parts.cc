@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 
 #include <opencv2/imgproc.hpp>
 
 #include "fwslam/core/error.h"
 #include "fwslam/preprocess/flapping_estimator.h"
+#include "fwslam/preprocess/flapping_harmonics.h"
 #include "fwslam/preprocess/path_filter.h"
 #include "fwslam/preprocess/rotation_fit.h"
 #include "fwslam/preprocess/video_stabilizer.h"
@@ -103,6 +105,38 @@ TEST(PathFilter, KeepsTheTrendAndRemovesFlappingAndVibration) {
     }
   }
   EXPECT_THROW(FilterPathAt({}, 0, kFps, 8.0, 0.125), Error);
+}
+
+TEST(FlappingHarmonics, RemovesADriftingFlapWhereTheFilterAloneLeavesIt) {
+  // A 2 s window whose flapping drifts from 7 to 9 Hz (with a second
+  // harmonic) over a curving trend; the estimate says 8 Hz, as a lagging
+  // estimator would. Evaluated 3 frames before the end, as online.
+  constexpr double kFps = 30.0;
+  std::vector<Vec3> path, trend;
+  for (int i = 0; i < 60; ++i) {
+    const double t = i / kFps;
+    const double phase = 2 * CV_PI * (7.0 * t + 0.5 * t * t);  // 7 Hz + 1 Hz/s.
+    const Vec3 base(0.02 * t + 0.01 * t * t, -0.03 * t, 0.005);
+    trend.push_back(base);
+    path.push_back(base + kDeg * Vec3(3.0 * std::sin(phase + 0.3) + 0.45 * std::sin(2 * phase + 1.0),
+                                      0.6 * std::sin(phase + 1.2), 1.0 * std::sin(phase - 0.4)));
+  }
+  constexpr int kIndex = 56;
+  constexpr double kEstimateHz = 8.0;
+  const double filter_only = (FilterPathAt(path, kIndex, kFps, kEstimateHz, 1.0 / kEstimateHz) - trend[kIndex]).norm();
+  const std::vector<Vec3> cleaned = RemoveFlappingHarmonics(path, kFps, kEstimateHz, {});
+  const double with_harmonics =
+      (FilterPathAt(cleaned, kIndex, kFps, kEstimateHz, 1.0 / kEstimateHz) - trend[kIndex]).norm();
+  EXPECT_LT(with_harmonics, 0.03 * kDeg);
+  EXPECT_LT(with_harmonics, 0.25 * filter_only);
+  std::cout << "drifting flap, 3 frames from the end: filter alone " << filter_only / kDeg << " deg, harmonics first "
+            << with_harmonics / kDeg << " deg\n";
+  FlappingHarmonicsConfig none;
+  none.harmonics = 0;
+  EXPECT_EQ(RemoveFlappingHarmonics(path, kFps, kEstimateHz, none), path);
+  EXPECT_THROW(RemoveFlappingHarmonics(path, kFps, 0.0, {}), Error);
+  none.harmonics = -1;
+  EXPECT_THROW(none.Check(), Error);
 }
 
 TEST(VirtualCameraWarper, CoarseMapsMatchExactMaps) {

@@ -2,13 +2,21 @@
 //   fw_synth --preset straight|slight|sharp|circle --out DIR [--width W --height H
 //            --seconds S --fps F --speed M_PER_S --max-bank DEG --seed N --no-jitter --no-blur
 //            --illumination none|outdoor|dark-alternating --dark-light F --dark-stretch S
-//            --auto-exposure TAU_S --auto-exposure-max-gain G --flap-hz A:B --texture IMAGE...]
+//            --auto-exposure TAU_S --auto-exposure-max-gain G --flap-hz A:B --flap-drift-period S
+//            --focal-ratio F --distortion K1:K2:P1:P2:K3 --pitch DEG --altitude M --clearance M
+//            --buildings PER_1000M2 --heave M --vibration DEG --texture IMAGE...]
 // --dark-light and --dark-stretch set how dark and how long the dark stretches
 // of dark-alternating are; --auto-exposure adds a camera gain that follows the
 // light with a lag and amplifies the sensor noise with it.
 // --speed and --max-bank set a flight's length and how tight its turns may be
 // (e.g. a full 461 m circle in 17.8 s); without them the preset's Table II
 // speed and a 30 deg bank limit apply.
+// --focal-ratio, --distortion, --pitch, --altitude, --clearance (objects stay
+// this far below the path) and --buildings give flights a look other than the
+// defaults' (another lens, low flight between tall buildings), so the
+// front-end can be measured on footage it was not tuned on; --heave and
+// --vibration set the flapping heave and the motor vibration amplitudes, so
+// their share in what the stabilizer leaves can be measured.
 
 #include <cstdio>
 #include <cstdlib>
@@ -23,8 +31,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: fw_synth --preset straight|slight|sharp|circle --out DIR [--width W --height H --seconds S "
     "--fps F --speed M_PER_S --max-bank DEG --seed N --no-jitter --no-blur --illumination none|outdoor|dark-alternating --dark-light F --dark-stretch S --auto-exposure TAU_S "
-    "--auto-exposure-max-gain G --flap-hz A:B "
-    "--texture IMAGE...]";
+    "--auto-exposure-max-gain G --flap-hz A:B --flap-drift-period S --focal-ratio F --distortion K1:K2:P1:P2:K3 "
+    "--pitch DEG --altitude M --clearance M --buildings PER_1000M2 --heave M --vibration DEG --texture IMAGE...]";
 
 double ParseNumber(const std::string& flag, const std::string& text) {
   char* end = nullptr;
@@ -41,6 +49,23 @@ int ParseInt(const std::string& flag, const std::string& text) {
     throw fwslam::Error("fw_synth: " + flag + " expects an integer, got '" + text + "'");
   }
   return static_cast<int>(value);
+}
+
+// "a:b:c..." into exactly `count` numbers.
+std::vector<double> ParseList(const std::string& flag, const std::string& text, size_t count) {
+  std::vector<double> values;
+  size_t start = 0;
+  while (true) {
+    const size_t colon = text.find(':', start);
+    values.push_back(ParseNumber(flag, text.substr(start, colon - start)));
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  if (values.size() != count) {
+    throw fwslam::Error("fw_synth: " + flag + " expects " + std::to_string(count) + " numbers separated by ':', got '" +
+                        text + "'");
+  }
+  return values;
 }
 
 }  // namespace
@@ -105,6 +130,25 @@ int main(int argc, char** argv) {
         if (colon == std::string::npos) throw fwslam::Error("fw_synth: --flap-hz expects A:B, got '" + text + "'");
         options.flap_hz_min = ParseNumber(flag, text.substr(0, colon));
         options.flap_hz_max = ParseNumber(flag, text.substr(colon + 1));
+      } else if (flag == "--flap-drift-period") {
+        options.flap_drift_period_s = ParseNumber(flag, value());
+      } else if (flag == "--focal-ratio") {
+        options.focal_ratio = ParseNumber(flag, value());
+      } else if (flag == "--distortion") {
+        const std::vector<double> d = ParseList(flag, value(), 5);
+        options.k1 = d[0], options.k2 = d[1], options.p1 = d[2], options.p2 = d[3], options.k3 = d[4];
+      } else if (flag == "--pitch") {
+        options.camera_pitch_deg = ParseNumber(flag, value());
+      } else if (flag == "--altitude") {
+        options.altitude_m = ParseNumber(flag, value());
+      } else if (flag == "--clearance") {
+        options.object_clearance_m = ParseNumber(flag, value());
+      } else if (flag == "--buildings") {
+        options.building_density = ParseNumber(flag, value());
+      } else if (flag == "--heave") {
+        options.flap_heave_m = ParseNumber(flag, value());
+      } else if (flag == "--vibration") {
+        options.vibration_deg = ParseNumber(flag, value());
       } else if (flag == "--texture") {
         options.textures.push_back(value());
         while (i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0) options.textures.push_back(args[++i]);

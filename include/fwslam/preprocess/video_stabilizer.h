@@ -8,7 +8,10 @@
 //   3. a(t) (Eq. 5) from grid points chained through two flows, and the
 //      flapping frequency (FlappingEstimator);
 //   4. the path over a sliding window filtered in the frequency domain at
-//      f_c = flapping frequency (Eqs. 6-8 and the one-period mean; PathFilter);
+//      f_c = flapping frequency (Eqs. 6-8 and the one-period mean; PathFilter),
+//      after the flapping harmonics, fitted locally, are taken out of it
+//      (FlappingHarmonics: the filter alone leaves 6-12 % of the jitter at the
+//      window's end and under a drifting frequency);
 //   5. compensation as a pure rotation of a virtual camera: one remap that
 //      undistorts and applies K R K^-1 (VirtualCameraWarper).
 //
@@ -33,6 +36,7 @@
 #include "fwslam/core/types.h"
 #include "fwslam/geometry/camera_model.h"
 #include "fwslam/preprocess/flapping_estimator.h"
+#include "fwslam/preprocess/flapping_harmonics.h"
 #include "fwslam/preprocess/rotation_fit.h"
 #include "fwslam/preprocess/virtual_camera_warper.h"
 
@@ -64,6 +68,7 @@ struct StabilizerConfig {
   double max_correction_deg = 10.0; ///< Correction rotations are clamped to this angle, degrees.
   RotationFitConfig fit;
   FlappingEstimatorConfig flapping;
+  FlappingHarmonicsConfig harmonics;
   VirtualCameraWarperConfig warp;
   void Check() const;
 };

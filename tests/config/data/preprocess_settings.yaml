@@ -19,6 +19,8 @@ Stabilizer.band_high_hz: 12.0
 Stabilizer.spectrum_window_s: 4.0
 Stabilizer.min_flap_amplitude_deg: 0.3
 Stabilizer.min_peak_ratio: 8.0
+Stabilizer.flap_harmonics: 3
+Stabilizer.flap_harmonics_periods: 2.5
 Stabilizer.cutoff_hz: 7.5
 Stabilizer.no_flapping_cutoff_hz: 11.0
 Stabilizer.warmup_cutoff_hz: 3.5
