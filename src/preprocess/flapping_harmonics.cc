@@ -24,17 +24,41 @@ using Normal = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxUnkn
 using Rhs = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxUnknowns, 3>;
 
 struct LocalFit {
-  double cost = std::numeric_limits<double>::infinity();  ///< Sum of squared residuals, rad^2.
+  double cost = std::numeric_limits<double>::infinity();  ///< Residual variance, rad^2.
   Vec3 harmonics_at_center = Vec3::Zero();                 ///< The fitted oscillation at the centre sample.
 };
 
 // Least-squares trend + harmonics of f over samples [lo, hi], time measured
 // from `center`, through the normal equations.
+// Frequency a sinusoid of f Hz shows when sampled at fps, in [0, fps / 2].
+double AliasedHz(double f, double fps) { return std::abs(f - fps * std::round(f / fps)); }
+
+// The harmonics of f a fit over `rows` samples can tell apart: sampled at
+// fps, a harmonic aliases (2 x 10 Hz shows at 10 Hz at 30 fps, 3 x 8 Hz at
+// 6 Hz) and is dropped when it lands within the fit's frequency resolution
+// of the trend (0 Hz) or of a lower harmonic kept; fitting it would make the
+// normal equations singular. Bit h-1 set = harmonic h kept.
+unsigned SeparableHarmonics(double f, double fps, int rows, int harmonics) {
+  const double resolution = fps / rows;
+  unsigned kept = 0;
+  for (int h = 1; h <= harmonics; ++h) {
+    const double alias = AliasedHz(h * f, fps);
+    bool separable = alias >= resolution;
+    for (int j = 1; j < h && separable; ++j)
+      if ((kept >> (j - 1)) & 1u) separable = std::abs(alias - AliasedHz(j * f, fps)) >= resolution;
+    if (separable) kept |= 1u << (h - 1);
+  }
+  return kept;
+}
+
 LocalFit FitLocally(const std::vector<Vec3>& path, int lo, int hi, int center, double fps, double f,
                     const FlappingHarmonicsConfig& config) {
   const int rows = hi - lo + 1;
   const int trend_terms = config.trend_degree + 1;
-  const int unknowns = trend_terms + 2 * config.harmonics;
+  const unsigned kept = SeparableHarmonics(f, fps, rows, config.harmonics);
+  int kept_count = 0;
+  for (int h = 1; h <= config.harmonics; ++h) kept_count += (kept >> (h - 1)) & 1u;
+  const int unknowns = trend_terms + 2 * kept_count;
   LocalFit fit;
   if (rows < unknowns + kMinSpareSamples) return fit;
   Normal normal = Normal::Zero(unknowns, unknowns);
@@ -53,9 +77,11 @@ LocalFit FitLocally(const std::vector<Vec3>& path, int lo, int hi, int center, d
     double power = 1.0;
     for (int d = 0; d < trend_terms; ++d, power *= u) a[d] = power;
     double ch = c1, sh = s1;
-    for (int h = 1; h <= config.harmonics; ++h) {
-      a[trend_terms + 2 * (h - 1)] = sh;
-      a[trend_terms + 2 * (h - 1) + 1] = ch;
+    for (int h = 1, column = trend_terms; h <= config.harmonics; ++h) {
+      if ((kept >> (h - 1)) & 1u) {
+        a[column++] = sh;
+        a[column++] = ch;
+      }
       const double next_c = ch * c1 - sh * s1;
       sh = sh * c1 + ch * s1;
       ch = next_c;
@@ -72,10 +98,11 @@ LocalFit FitLocally(const std::vector<Vec3>& path, int lo, int hi, int center, d
   if (solver.info() != Eigen::Success) return fit;
   const Rhs x = solver.solve(rhs);
   if (!x.allFinite()) return fit;
-  // Residual of a least-squares solution: |b|^2 - x . A^T b.
-  fit.cost = b_squared - x.cwiseProduct(rhs).sum();
+  // Residual variance (|b|^2 - x . A^T b over the degrees of freedom), so
+  // fits that keep different harmonics compare fairly.
+  fit.cost = (b_squared - x.cwiseProduct(rhs).sum()) / (rows - unknowns);
   // At the centre every sine is 0, every cosine 1.
-  for (int h = 1; h <= config.harmonics; ++h) fit.harmonics_at_center += x.row(trend_terms + 2 * (h - 1) + 1).transpose();
+  for (int i = 0; i < kept_count; ++i) fit.harmonics_at_center += x.row(trend_terms + 2 * i + 1).transpose();
   return fit;
 }
 

@@ -21,13 +21,22 @@ fwslam_add_gtest(test_preprocess_parts
   LIBS fwslam_preprocess fwslam_preprocess_testing opencv_imgproc
   LABELS preprocess)
 
+# fw_synth sequences read back, and the residual jitter of a stabilizer run
+# against their jitter-free path (shared by the tests and measure_stabilizer).
+add_library(fwslam_stabilizer_residual STATIC stabilizer_residual.cc rendered_sequence.cc)
+target_include_directories(fwslam_stabilizer_residual PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fwslam_stabilizer_residual PUBLIC fwslam_preprocess fwslam_preprocess_testing
+                      PRIVATE opencv_imgcodecs)
+
 # On the fw_synth sequences of tests/sequences.
 fwslam_add_gtest(test_preprocess_sequences
-  SOURCES test_rendered_sequences.cc rendered_sequence.cc
-  LIBS fwslam_preprocess fwslam_preprocess_testing opencv_imgproc opencv_imgcodecs opencv_features2d
+  SOURCES test_rendered_sequences.cc
+  LIBS fwslam_preprocess fwslam_preprocess_testing fwslam_stabilizer_residual opencv_imgproc opencv_imgcodecs
+       opencv_features2d
   LABELS preprocess)
 set_tests_properties(test_preprocess_sequences PROPERTIES
-  FIXTURES_REQUIRED "seq_straight_clean;seq_straight_flap6;seq_straight_flap8;seq_straight_flap10;seq_sharp_flap8")
+  FIXTURES_REQUIRED
+    "seq_straight_clean;seq_straight_flap6;seq_straight_flap8;seq_straight_flap10;seq_sharp_flap8;seq_wide_lens_drift")
 
 # fw_stabilize (Examples/Tools/fw_stabilize) end to end.
 fwslam_add_gtest(test_fw_stabilize
@@ -38,9 +47,5 @@ add_dependencies(test_fw_stabilize fw_stabilize)
 
 # Developer tool, not a test: splits the jitter the stabilizer leaves on a
 # fw_synth flight into filter and fit errors (see its header comment).
-add_library(fwslam_stabilizer_residual STATIC stabilizer_residual.cc rendered_sequence.cc)
-target_include_directories(fwslam_stabilizer_residual PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fwslam_stabilizer_residual PUBLIC fwslam_preprocess fwslam_preprocess_testing
-                      PRIVATE opencv_imgcodecs)
 add_executable(measure_stabilizer measure_stabilizer.cc)
 target_link_libraries(measure_stabilizer PRIVATE fwslam_stabilizer_residual)

@@ -1,4 +1,5 @@
-// measure_stabilizer SEQUENCE_DIR [--lookahead N] [--window S] [--harmonics N] [--periods P] [--dump FILE]
+// measure_stabilizer SEQUENCE_DIR [--lookahead N] [--window S] [--harmonics N] [--periods P]
+//                    [--flow-width PX] [--huber PX] [--dump FILE]
 //
 // Developer tool (not a test): runs the stabilizer with its defaults over a
 // fw_synth sequence and splits what it leaves of the true jitter into its
@@ -38,7 +39,7 @@ namespace fwslam {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: measure_stabilizer SEQUENCE_DIR [--lookahead N] [--window S] [--harmonics N] [--periods P] [--dump FILE]";
+    "usage: measure_stabilizer SEQUENCE_DIR [--lookahead N] [--window S] [--harmonics N] [--periods P] [--flow-width PX] [--huber PX] [--dump FILE]";
 
 int Run(int argc, char** argv) {
   if (argc < 2) throw Error(kUsage);
@@ -55,6 +56,10 @@ int Run(int argc, char** argv) {
       harmonics.harmonics = std::stoi(argv[i + 1]);
     } else if (flag == "--periods") {
       harmonics.periods = std::stod(argv[i + 1]);
+    } else if (flag == "--flow-width") {
+      config.flow_width_px = std::stoi(argv[i + 1]);
+    } else if (flag == "--huber") {
+      config.fit.huber_px = std::stod(argv[i + 1]);
     } else if (flag == "--dump") {
       dump_path = argv[i + 1];
     } else {

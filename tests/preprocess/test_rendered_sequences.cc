@@ -15,6 +15,7 @@
 #include "fwslam/preprocess/contrast_enhancer.h"
 #include "fwslam/preprocess/video_stabilizer.h"
 #include "rendered_sequence.h"
+#include "stabilizer_residual.h"
 #include "synthetic_rotation.h"
 
 namespace fwslam {
@@ -49,16 +50,9 @@ const SequenceRun& Stabilized(const std::string& name) {
 
 // RMS angle (deg) of the real and the virtual camera to the jitter-free path.
 void Residuals(const SequenceRun& run, double* before, double* after) {
-  double sum_before = 0.0, sum_after = 0.0;
-  for (const auto& frame : run.frames) {
-    const Mat3 R_w_smooth = run.seq.T_w_c_smooth[frame.index].linear();
-    const Mat3 R_w_real = run.seq.T_w_c[frame.index].linear();
-    const Mat3 R_w_virtual = R_w_real * frame.R_virtual_real.transpose();
-    sum_before += std::pow(testing::AngleDeg(R_w_smooth, R_w_real), 2);
-    sum_after += std::pow(testing::AngleDeg(R_w_smooth, R_w_virtual), 2);
-  }
-  *before = std::sqrt(sum_before / run.frames.size());
-  *after = std::sqrt(sum_after / run.frames.size());
+  const testing::JitterResidual residual = testing::MeasureResidual(run.seq, run.frames);
+  *before = residual.before_deg;
+  *after = residual.after_deg;
 }
 
 class FlappingSequence : public ::testing::TestWithParam<std::string> {};
@@ -95,6 +89,38 @@ TEST_P(FlappingSequence, FrequencyJitterAndPsnr) {
 // under 8 Hz flapping; the path filter must keep the turn and remove the jitter.
 INSTANTIATE_TEST_SUITE_P(Rendered, FlappingSequence,
                          ::testing::Values("straight_flap6", "straight_flap8", "straight_flap10", "sharp_flap8"));
+
+TEST(RenderedResidual, SharpTurnLeavesLittleOfTheJitter) {
+  // fw_synth's look: 110 deg turn under 8 Hz flapping. The path filter alone
+  // left 5.6 % here; with the flapping harmonics removed first, 2.9 %.
+  const SequenceRun& run = Stabilized("sharp_flap8");
+  const testing::JitterResidual residual = testing::MeasureResidual(run.seq, run.frames);
+  std::cout << "sharp_flap8: residual " << 100.0 * residual.Fraction() << " % of the jitter\n";
+  EXPECT_LT(residual.Fraction(), 0.035);
+}
+
+TEST(RenderedResidual, WideLensDriftingFlapLeavesLittleOfTheJitter) {
+  // Another look (wide distorted lens, lower flight over denser buildings,
+  // 6-10 Hz drifting within 6 s): the filter alone left 11.4 % of the
+  // jitter; with the harmonics 6.0 % over the flight, 5.2 % after its first
+  // second, where the first frames have almost no look-ahead and no
+  // frequency estimate yet.
+  const testing::RenderedSequence seq =
+      testing::LoadRenderedSequence(std::string(FWSLAM_TEST_DATA_DIR) + "/wide_lens_drift");
+  StabilizerConfig without_harmonics;
+  without_harmonics.harmonics.harmonics = 0;
+  const testing::StabilizedRun run = testing::RunStabilizer(seq, {});
+  const testing::StabilizedRun filter_only = testing::RunStabilizer(seq, without_harmonics);
+  ASSERT_EQ(run.frames.size(), seq.image_paths.size());
+  const testing::JitterResidual all = testing::MeasureResidual(seq, run.frames);
+  const testing::JitterResidual settled = testing::MeasureResidual(seq, run.frames, 1.0);
+  const testing::JitterResidual before = testing::MeasureResidual(seq, filter_only.frames);
+  std::cout << "wide_lens_drift: residual " << 100.0 * all.Fraction() << " % (from 1 s on "
+            << 100.0 * settled.Fraction() << " %), path filter alone " << 100.0 * before.Fraction() << " %\n";
+  EXPECT_LT(all.Fraction(), 0.065);
+  EXPECT_LT(settled.Fraction(), 0.055);
+  EXPECT_LT(all.Fraction(), 0.6 * before.Fraction());
+}
 
 class InterFrameRotation : public ::testing::TestWithParam<std::string> {};
 

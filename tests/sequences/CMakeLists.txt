@@ -15,6 +15,12 @@ fwslam_add_sequence_fixture(straight_dark_alternating --preset straight --width 
 fwslam_add_sequence_fixture(straight_dark_auto_exposure --preset straight --width 640 --height 360 --seconds 12
                             --illumination dark-alternating --dark-light 0.05 --dark-stretch 4 --auto-exposure 0.5
                             --auto-exposure-max-gain 4 --seed 21)
+# Not fw_synth's default look (issue #18, the stabilizer on footage it was not
+# tuned on): a wide, strongly distorted lens, a lower flight over denser
+# buildings, and a flapping frequency drifting over 6-10 Hz within 6 s.
+fwslam_add_sequence_fixture(wide_lens_drift --preset circle --seconds 8 --speed 20 --max-bank 45 --focal-ratio 0.55
+                            --distortion -0.22:0.06:0.0005:-0.0004:-0.005 --flap-hz 6:10 --flap-drift-period 6
+                            --altitude 16 --buildings 1.5 --seed 74)
 fwslam_add_sequence_fixture(sharp_flap8     --preset sharp --width 640 --height 360 --seconds 10 --flap-hz 7.8:8.2 --seed 41)
 # The start of the ORB-SLAM3 comparison's jittered circle (1280x720, its speed and bank).
 fwslam_add_sequence_fixture(circle_jitter_720 --preset circle --width 1280 --height 720 --seconds 1.2
