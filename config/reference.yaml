@@ -472,8 +472,10 @@ Stabilizer.min_flap_amplitude_deg: 0.15
 Stabilizer.min_peak_ratio: 6.0
 # Harmonics of the flapping frequency fitted locally and taken out of the path
 # before the filter, [0, 10] (0 = none); half-span of each local fit in
-# flapping periods, [1, 20] (flapping_harmonics.h).
-Stabilizer.flap_harmonics: 2
+# flapping periods, [1, 20] (flapping_harmonics.h). Default 0 (off): 2 halves
+# the jitter left, but a sharp-turn flight then initializes on a low-parallax
+# start whose scale collapses (docs/benchmarks.md, 2026-12-22).
+Stabilizer.flap_harmonics: 0
 Stabilizer.flap_harmonics_periods: 2.0
 # Cutoff f_c override, Hz (0 = the flapping estimate, Eqs. 6-7).
 Stabilizer.cutoff_hz: 0.0

@@ -93,8 +93,12 @@ INSTANTIATE_TEST_SUITE_P(Rendered, FlappingSequence,
 TEST(RenderedResidual, SharpTurnLeavesLittleOfTheJitter) {
   // fw_synth's look: 110 deg turn under 8 Hz flapping. The path filter alone
   // left 5.6 % here; with the flapping harmonics removed first, 2.9 %.
-  const SequenceRun& run = Stabilized("sharp_flap8");
-  const testing::JitterResidual residual = testing::MeasureResidual(run.seq, run.frames);
+  const testing::RenderedSequence seq =
+      testing::LoadRenderedSequence(std::string(FWSLAM_TEST_DATA_DIR) + "/sharp_flap8");
+  StabilizerConfig with_harmonics;
+  with_harmonics.harmonics.harmonics = 2;
+  const testing::StabilizedRun run = testing::RunStabilizer(seq, with_harmonics);
+  const testing::JitterResidual residual = testing::MeasureResidual(seq, run.frames);
   std::cout << "sharp_flap8: residual " << 100.0 * residual.Fraction() << " % of the jitter\n";
   EXPECT_LT(residual.Fraction(), 0.035);
 }
@@ -107,9 +111,10 @@ TEST(RenderedResidual, WideLensDriftingFlapLeavesLittleOfTheJitter) {
   // frequency estimate yet.
   const testing::RenderedSequence seq =
       testing::LoadRenderedSequence(std::string(FWSLAM_TEST_DATA_DIR) + "/wide_lens_drift");
-  StabilizerConfig without_harmonics;
+  StabilizerConfig without_harmonics, with_harmonics;
   without_harmonics.harmonics.harmonics = 0;
-  const testing::StabilizedRun run = testing::RunStabilizer(seq, {});
+  with_harmonics.harmonics.harmonics = 2;
+  const testing::StabilizedRun run = testing::RunStabilizer(seq, with_harmonics);
   const testing::StabilizedRun filter_only = testing::RunStabilizer(seq, without_harmonics);
   ASSERT_EQ(run.frames.size(), seq.image_paths.size());
   const testing::JitterResidual all = testing::MeasureResidual(seq, run.frames);

@@ -124,7 +124,9 @@ TEST(FlappingHarmonics, RemovesADriftingFlapWhereTheFilterAloneLeavesIt) {
   constexpr int kIndex = 56;
   constexpr double kEstimateHz = 8.0;
   const double filter_only = (FilterPathAt(path, kIndex, kFps, kEstimateHz, 1.0 / kEstimateHz) - trend[kIndex]).norm();
-  const std::vector<Vec3> cleaned = RemoveFlappingHarmonics(path, kFps, kEstimateHz, {});
+  FlappingHarmonicsConfig two;
+  two.harmonics = 2;
+  const std::vector<Vec3> cleaned = RemoveFlappingHarmonics(path, kFps, kEstimateHz, two);
   const double with_harmonics =
       (FilterPathAt(cleaned, kIndex, kFps, kEstimateHz, 1.0 / kEstimateHz) - trend[kIndex]).norm();
   EXPECT_LT(with_harmonics, 0.03 * kDeg);

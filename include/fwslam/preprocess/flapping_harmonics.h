@@ -29,8 +29,13 @@
 namespace fwslam {
 
 struct FlappingHarmonicsConfig {
-  int harmonics = 2;             ///< Harmonics of the flapping frequency fitted (1 = the fundamental
-                                 ///< only, 0 = none: the path filter sees the path as measured).
+  /// Harmonics of the flapping frequency fitted (1 = the fundamental only,
+  /// 0 = none: the path filter sees the path as measured). Off by default
+  /// for now: 2 halves the residual jitter (docs/benchmarks.md) but on
+  /// sharp_flap8 the smoother first frames let the monocular initializer
+  /// accept a low-parallax start whose scale then collapses (ATE 0.13 ->
+  /// 7.4 m); on once initialization refuses such starts (issue #18).
+  int harmonics = 0;
   int trend_degree = 1;          ///< Degree of the local trend polynomial.
   double periods = 2.0;          ///< Half-span of each local fit, flapping periods.
   double frequency_search = 0.25;///< The frequency is refined within +- this fraction of the estimate
