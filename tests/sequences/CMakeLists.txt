@@ -18,6 +18,12 @@ fwslam_add_sequence_fixture(straight_dark_alternating --preset straight --width 
 fwslam_add_sequence_fixture(straight_dark_auto_exposure --preset straight --width 640 --height 360 --seconds 12
                             --illumination dark-alternating --dark-light 0.05 --dark-stretch 4 --auto-exposure 0.5
                             --auto-exposure-max-gain 4 --seed 21)
+# Not fw_synth's default look (issue #18, the stabilizer on footage it was not
+# tuned on): a wide, strongly distorted lens, a lower flight over denser
+# buildings, and a flapping frequency drifting over 6-10 Hz within 6 s.
+fwslam_add_sequence_fixture(wide_lens_drift --preset circle --seconds 8 --speed 20 --max-bank 45 --focal-ratio 0.55
+                            --distortion -0.22:0.06:0.0005:-0.0004:-0.005 --flap-hz 6:10 --flap-drift-period 6
+                            --altitude 16 --building-density 1.5 --seed 74)
 fwslam_add_sequence_fixture(sharp_flap8     --preset sharp --width 640 --height 360 --seconds 10 --flap-hz 7.8:8.2 --seed 41)
 # Issue #18 (scale): a low flight (22 m) pitched 20 deg down, so that the horizon
 # enters the top of the frame with each wing beat, over clusters of 4-12 m

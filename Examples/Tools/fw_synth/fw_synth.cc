@@ -5,7 +5,8 @@
 //            --auto-exposure TAU_S --auto-exposure-max-gain G --flap-hz A:B --texture IMAGE...
 //            --altitude M --camera-pitch DEG --building-density N --building-height A:B
 //            --building-clusters R --focal-ratio F --distortion K1:K2[:P1:P2:K3]
-//            --flap-pitch DEG --objects SCALE --visibility M]
+//            --flap-pitch DEG --objects SCALE --visibility M --flap-drift-period S
+//            --clearance M --heave M --vibration DEG]
 // --altitude, --camera-pitch and the building flags shape the view: a low
 // flight pitched up a little brings the horizon into the frame at each wing
 // beat; --building-clusters R groups the buildings into blocks of radius R m.
@@ -24,6 +25,10 @@
 // amplitude and --objects scales the density of buildings, trees and poles
 // (0: bare ground, a near-planar scene); --visibility sets the haze's
 // e-folding distance (a long one keeps the far ground and the horizon textured).
+// --flap-drift-period sets the slowest period of the flapping frequency's
+// drift, --clearance how far below the path objects stay, --heave and
+// --vibration the flapping heave and the motor vibration amplitudes (so
+// their share in what the stabilizer leaves can be measured).
 
 #include <cstdio>
 #include <cstdlib>
@@ -41,7 +46,7 @@ constexpr const char* kUsage =
     "--auto-exposure-max-gain G --flap-hz A:B "
     "--texture IMAGE... --altitude M --camera-pitch DEG --building-density N --building-height A:B "
     "--building-clusters R --focal-ratio F --distortion K1:K2[:P1:P2:K3] --flap-pitch DEG --objects SCALE "
-    "--visibility M]";
+    "--visibility M --flap-drift-period S --clearance M --heave M --vibration DEG]";
 
 double ParseNumber(const std::string& flag, const std::string& text) {
   char* end = nullptr;
@@ -167,6 +172,14 @@ int main(int argc, char** argv) {
         options.pole_density *= scale;
       } else if (flag == "--visibility") {
         options.visibility_m = ParseNumber(flag, value());
+      } else if (flag == "--flap-drift-period") {
+        options.flap_drift_period_s = ParseNumber(flag, value());
+      } else if (flag == "--clearance") {
+        options.object_clearance_m = ParseNumber(flag, value());
+      } else if (flag == "--heave") {
+        options.flap_heave_m = ParseNumber(flag, value());
+      } else if (flag == "--vibration") {
+        options.vibration_deg = ParseNumber(flag, value());
       } else if (flag == "--texture") {
         options.textures.push_back(value());
         while (i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0) options.textures.push_back(args[++i]);
