@@ -31,7 +31,9 @@ namespace fs = std::filesystem;
 
 constexpr int kSequenceFrames = 300;       // 10 s at 30 fps.
 constexpr double kMinTrackedFraction = 0.95;
-constexpr double kMaxAtePathFraction = 0.01;  // ATE vs ground truth, fraction of the path length.
+// ATE vs ground truth, fraction of the path length: runs reach 0.035-0.05 m
+// of 91.8 m (0.04-0.06 %); 0.2 % catches a regression with a margin (issue #18).
+constexpr double kMaxAtePathFraction = 0.002;
 constexpr double kFlappingHz = 8.0;           // fw_synth --flap-hz 7.8:8.2.
 constexpr double kFlappingToleranceHz = 0.5;
 constexpr int kCorruptFrames = 90;            // Frames of the corrupt-image sequence ...
