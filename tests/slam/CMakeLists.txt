@@ -49,6 +49,13 @@ foreach(case CircleLoopIsClosedAndRemovesTheDrift ThreadedRunKeepsOneConsistentM
   set_tests_properties(test_slam_loop_closing_${case} PROPERTIES TIMEOUT ${loop_timeout} LABELS e2e
                        FIXTURES_REQUIRED "seq_circle_loop;seq_straight_clean;seq_circle_loop_jitter;seq_figure8_jitter")
 endforeach()
+# The threaded runs (the loop found by the last keyframes of a flight that ends
+# over its start) run alone, with the cores a user's run has: beside another
+# threaded test under ctest -j2 the mapper made 105 keyframes instead of 108
+# and one run of three missed the loop (fresh-clone CI, 2026-12-22).
+set_tests_properties(test_slam_loop_closing_JitteredCircleClosesTheLoopInEveryThreadedRun
+                     test_slam_loop_closing_FigureEightClosesTheLoopAtItsCrossing
+                     test_slam_loop_closing_ThreadedRunKeepsOneConsistentMap PROPERTIES RUN_SERIAL TRUE)
 
 # Issue #17: the atlas file (save, read back, load, relocalize into it, bad files).
 fwslam_add_gtest(test_slam_atlas_file SOURCES test_atlas_file.cc LIBS fwslam_config fwslam_slam fwslam_io
