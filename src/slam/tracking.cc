@@ -2,6 +2,8 @@
 
 #include "fwslam/slam/tracking.h"
 
+#include <limits>
+
 #include <vector>
 
 #include "fwslam/core/error.h"
@@ -196,6 +198,11 @@ std::optional<Tracking::Step> Tracking::RelocalizeIntoLoadedMaps(Frame& frame) {
   atlas_->SetActiveMap(map->Id());
   if (map != empty && empty->NumKeyFrames() == 0) atlas_->EraseMap(empty->Id());
   relocalize_into_loaded_maps_ = false;
+  // A loaded map is not young: the scale check's young-map drop must not
+  // apply to it, and nothing observed before belongs to it.
+  scale_monitor_.Reset();
+  map_initialized_at_ = -std::numeric_limits<double>::infinity();
+  odometry_.Reset();
   reference_keyframe_ = std::move(found);
   if (!frame_tracker_.TrackLocalMap(frame, options_.recovered_radius_factor, {}, &reference_keyframe_)) {
     // Not confirmed by the local map: stay in the loaded map, lost for now.
