@@ -92,7 +92,8 @@ set(FWSLAM_MODULES
     slam
     config
     synth
-    app)
+    app
+    viewer)
 foreach(module ${FWSLAM_MODULES})
   add_subdirectory(src/${module})
 endforeach()

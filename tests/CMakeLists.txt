@@ -25,6 +25,7 @@ set(FWSLAM_TEST_DIRS
     config
     synth
     app
+    viewer
     evaluation
     vocabulary
     module_direction

@@ -6,9 +6,13 @@
 // loop after the current frame; the frames the stabilizer still holds are
 // tracked and everything is written, then the exit status tells the signal.
 
+#include <fcntl.h>
+#include <poll.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <csignal>
 #include <cstdio>
@@ -32,11 +36,14 @@
 #include "fwslam/io/image_sequence.h"
 #include "fwslam/io/ply_writer.h"
 #include "fwslam/io/trajectory_io.h"
+#include "fwslam/app/front_end_record.h"
+#include "fwslam/app/html_report.h"
 #include "fwslam/app/run_stats.h"
 #include "fwslam/io/sequence_prefetcher.h"
 #include "fwslam/config/settings.h"
 #include "fwslam/config/system_settings.h"
 #include "fwslam/slam/system.h"
+#include "fwslam/viewer/viewer.h"
 
 namespace {
 
@@ -45,7 +52,8 @@ namespace fs = std::filesystem;
 constexpr const char* kUsage =
     "usage: mono_fw VOCABULARY SETTINGS SEQUENCE [--out DIR] [--no-stabilizer] [--no-enhancer]\n"
     "               [--max-frames N] [--realtime] [--save-frames] [--load-map FILE]\n"
-    "               [--save-map FILE] [--localization] [--quiet]\n"
+    "               [--save-map FILE] [--localization] [--viewer [HOST:]PORT]\n"
+    "               [--viewer-hold SECONDS] [--no-report] [--quiet]\n"
     "\n"
     "  VOCABULARY  bag-of-words vocabulary (Vocabulary/fw_orb_vocab.bin)\n"
     "  SETTINGS    ORB-SLAM3 monocular settings file (+ Stabilizer.*, Enhancer.*, System.*;\n"
@@ -68,12 +76,19 @@ constexpr const char* kUsage =
     "                   by Ctrl-C or SIGTERM (System.SaveAtlasToFile)\n"
     "  --localization   track against the loaded maps only, adding nothing to them; where\n"
     "                   they are out of view, visual odometry (System.localizationOnly)\n"
+    "  --viewer [HOST:]PORT  serve a live web viewer of the run (the maps in 3D, the current\n"
+    "                   frame) on HOST:PORT; HOST 127.0.0.1 unless given, PORT 0: any free\n"
+    "                   port; the address is printed on stderr. Read-only.\n"
+    "  --viewer-hold SECONDS  after the run, keep serving the final map this long (Ctrl-C ends it)\n"
+    "  --no-report      do not write DIR/report.html\n"
     "  --quiet          no progress line (it is shown only when stderr is a terminal)\n"
     "\n"
     "Writes DIR/CameraTrajectory.txt (TUM, real camera pose of every frame tracked in the map\n"
     "with the most frames), DIR/KeyFrameTrajectory.txt (TUM), DIR/MapPoints.ply (ASCII, world\n"
     "frame), DIR/stats.json (per frame and summary) and, for every other map of the run,\n"
-    "DIR/CameraTrajectory_map<ID>.txt and DIR/KeyFrameTrajectory_map<ID>.txt. A frame that\n"
+    "DIR/CameraTrajectory_map<ID>.txt and DIR/KeyFrameTrajectory_map<ID>.txt, and\n"
+    "DIR/report.html (scripts/report.py: plots of the run, with the sequence's groundtruth.txt\n"
+    "or gps.csv when it has one; DIR/report_frames/ holds its frame pairs). A frame that\n"
     "cannot be decoded is reported and skipped. Ctrl-C or SIGTERM stops after the current\n"
     "frame and still writes every output (a second Ctrl-C, a second or more later, aborts at\n"
     "once, without them).\n"
@@ -89,9 +104,28 @@ constexpr size_t kPrefetchFrames = 2;        ///< Decoded frames waiting ahead o
 constexpr double kMsPerSecond = 1000.0;
 
 // The only global state: written by the signal handler only, read by
-// the frame loop (sig_atomic_t is what a handler may write).
+// the frame loop (sig_atomic_t is what a handler may write), and the stop
+// pipe the handler writes to (made once, by InstallStopHandlers).
 volatile std::sig_atomic_t stop_signal = 0;
 volatile std::sig_atomic_t first_signal_s = 0;  ///< CLOCK_MONOTONIC seconds of the first signal.
+/// The write end of a pipe the handler writes a byte to, so that a wait
+/// (--viewer-hold) ends at a signal without polling; -1 until made.
+volatile std::sig_atomic_t stop_pipe_write = -1;
+
+int stop_pipe_read = -1;  ///< The read end (main thread only).
+
+/// Waits up to `seconds` or until a stop signal (one that came earlier counts).
+void WaitForStopSignal(double seconds) {
+  if (stop_signal != 0 || stop_pipe_read < 0) return;
+  pollfd fd{stop_pipe_read, POLLIN, 0};
+  const fwslam::Timer waited;
+  for (;;) {
+    const double left_ms = seconds * 1000.0 - waited.ElapsedMs();
+    if (left_ms <= 0 || stop_signal != 0) return;
+    const int ready = poll(&fd, 1, static_cast<int>(std::min(left_ms, 1e9)));
+    if (ready != 0 && !(ready < 0 && errno == EINTR)) return;  // A signal's byte, or an error.
+  }
+}
 
 /// A repeat within this time is the same request (GNU timeout, for one,
 /// signals the child and then its whole process group), not a second Ctrl-C.
@@ -106,6 +140,10 @@ extern "C" void OnStopSignal(int signal) {
   if (stop_signal == 0) {
     stop_signal = signal;
     first_signal_s = static_cast<std::sig_atomic_t>(now.tv_sec);
+    if (stop_pipe_write >= 0) {
+      const char byte = 1;
+      [[maybe_unused]] const ssize_t written = write(stop_pipe_write, &byte, 1);
+    }
   } else if (now.tv_sec - first_signal_s > kSecondSignalAfter_s) {
     std::signal(signal, SIG_DFL);
     std::raise(signal);
@@ -113,6 +151,11 @@ extern "C" void OnStopSignal(int signal) {
 }
 
 void InstallStopHandlers() {
+  int ends[2];
+  if (stop_pipe_read < 0 && pipe2(ends, O_CLOEXEC | O_NONBLOCK) == 0) {
+    stop_pipe_read = ends[0];
+    stop_pipe_write = ends[1];
+  }
   struct sigaction action {};
   action.sa_handler = OnStopSignal;
   sigemptyset(&action.sa_mask);
@@ -133,6 +176,13 @@ class UsageError : public fwslam::Error {
   using fwslam::Error::Error;
 };
 
+/// A bad value of an option whose mistake one line says in full (--viewer):
+/// reported without the usage text.
+class ValueError : public UsageError {
+ public:
+  using UsageError::UsageError;
+};
+
 struct Arguments {
   std::string vocabulary;
   std::string settings;
@@ -144,10 +194,13 @@ struct Arguments {
   bool save_frames = false;
   bool realtime = false;
   bool quiet = false;
+  bool report = true;
   bool help = false;
   bool localization = false;
   std::optional<std::string> load_map;  ///< Set: wins over System.LoadAtlasFromFile.
   std::optional<std::string> save_map;  ///< Set: wins over System.SaveAtlasToFile.
+  std::optional<fwslam::ViewerAddress> viewer;  ///< --viewer.
+  double viewer_hold_s = 0.0;                   ///< --viewer-hold.
 };
 
 long ParseFrameCount(const std::string& text) {
@@ -160,6 +213,20 @@ long ParseFrameCount(const std::string& text) {
   }
   if (used != text.size() || text.empty() || value < 1) {
     throw UsageError("--max-frames: expected a positive integer, got '" + text + "'");
+  }
+  return value;
+}
+
+double ParseSeconds(const std::string& option, const std::string& text) {
+  size_t used = 0;
+  double value = -1;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || !(value >= 0) || !std::isfinite(value)) {
+    throw ValueError(option + ": expected seconds >= 0, got '" + text + "'");
   }
   return value;
 }
@@ -195,6 +262,18 @@ Arguments Parse(int argc, char** argv) {
     } else if (arg == "--save-map") {
       args.save_map = value();
       if (args.save_map->empty()) throw UsageError("--save-map: empty file name");
+    } else if (arg == "--viewer") {
+      try {
+        args.viewer = fwslam::ParseViewerAddress(value());
+      } catch (const UsageError&) {
+        throw;
+      } catch (const fwslam::Error& e) {
+        throw ValueError("--viewer " + std::string(e.what()));
+      }
+    } else if (arg == "--viewer-hold") {
+      args.viewer_hold_s = ParseSeconds(arg, value());
+    } else if (arg == "--no-report") {
+      args.report = false;
     } else if (arg == "--quiet") {
       args.quiet = true;
     } else if (arg.size() > 1 && arg[0] == '-') {
@@ -212,6 +291,7 @@ Arguments Parse(int argc, char** argv) {
   args.settings = positional[1];
   args.sequence = positional[2];
   if (args.out.empty()) throw UsageError("--out: empty folder name");
+  if (args.viewer_hold_s > 0 && !args.viewer) throw ValueError("--viewer-hold needs --viewer");
   return args;
 }
 
@@ -320,6 +400,44 @@ class FrameSaver {
   bool failed_ = false;
 };
 
+constexpr const char* kReportFrames = "report_frames";  ///< The report's frame pairs, in DIR.
+constexpr const char* kPython = "/usr/bin/python3";      ///< Debian's, with numpy and matplotlib.
+
+/// scripts/report.py of the source tree mono_fw was built from, or
+/// $FWSLAM_REPORT_SCRIPT.
+std::string ReportScript() {
+  const char* script = std::getenv("FWSLAM_REPORT_SCRIPT");
+  return script && *script ? script : FWSLAM_REPORT_SCRIPT;
+}
+
+/// The sequence's own ground truth (or else GPS) for the report's ATE.
+std::vector<std::string> ReportReference(const std::string& sequence) {
+  std::error_code error;
+  const fs::path dir(sequence);
+  if (fs::is_regular_file(dir / "groundtruth.txt", error)) return {"--gt", (dir / "groundtruth.txt").string()};
+  if (fs::is_regular_file(dir / "gps.csv", error)) {
+    std::vector<std::string> args = {"--gps", (dir / "gps.csv").string()};
+    // fw_geodetic beside this executable turns GPS into metres.
+    const fs::path tool = fs::read_symlink("/proc/self/exe", error).parent_path() / "fw_geodetic";
+    if (!error && fs::exists(tool, error)) args.insert(args.end(), {"--geodetic-tool", tool.string()});
+    return args;
+  }
+  return {};
+}
+
+/// The viewer's line of the end-of-run summary: what it sent and what it cost
+/// the tracking thread per frame.
+std::string FormatViewerStatistics(const fwslam::ViewerStatistics& s) {
+  char line[320];
+  const fwslam::StageStatistics& caller = s.caller;
+  std::snprintf(line, sizeof(line),
+                "viewer      %zu frame and %zu map messages sent; in the tracking thread %.3f ms per frame "
+                "(median; %.3f ms with a page open, %zu frames)\n",
+                s.frames_sent, s.maps_sent, caller.Median("observe"), caller.Median("observe_open"),
+                caller.Count("observe_open"));
+  return line;
+}
+
 int Run(const Arguments& args) {
   InstallStopHandlers();
   const fwslam::Settings settings = fwslam::LoadSettings(args.settings);
@@ -363,10 +481,35 @@ int Run(const Arguments& args) {
   info.max_frames = args.max_frames;
   info.live_camera = system_settings.system.live_camera;
   info.sequence_frames = sequence->size();
+  info.sequence_path = args.sequence;
   std::optional<FrameSaver> saver;
-  if (args.save_frames) {
-    saver.emplace(fs::path(args.out) / "frames", info.pushed);
-    system.SetPreprocessedFrameObserver([&saver](const fwslam::PreprocessedFrame& frame) { (*saver)(frame); });
+  if (args.save_frames) saver.emplace(fs::path(args.out) / "frames", info.pushed);
+  // The report's front-end figures and a few frame pairs (a quarter, half and
+  // three quarters in).
+  fwslam::FrontEndRecorder::Options recorder_options;
+  for (const double at : {0.25, 0.5, 0.75}) recorder_options.pair_frames.push_back(static_cast<int>(at * n));
+  fwslam::FrontEndRecorder recorder(*system_settings.camera, system_settings.preprocess.stabilizer_enable,
+                                    recorder_options);
+  info.front_end = &recorder;
+  system.SetPreprocessedFrameObserver([&saver, &recorder](const fwslam::PreprocessedFrame& frame) {
+    recorder.OnPreprocessed(frame);
+    if (saver) (*saver)(frame);
+  });
+
+  // The viewer binds its port before the first frame: a port in use is an
+  // error before any work.
+  std::optional<fwslam::Viewer> viewer;
+  if (args.viewer) {
+    fwslam::ViewerOptions viewer_options;
+    viewer_options.address = *args.viewer;
+    try {
+      viewer.emplace(viewer_options, system);
+    } catch (const fwslam::Error& e) {
+      throw fwslam::Error(std::string("--viewer: ") + e.what());
+    }
+    std::cerr << "mono_fw: viewer at " << viewer->Url()
+              << (args.viewer->IsLoopback() ? "" : " (served to the network; read-only)") << '\n';
+    system.SetTrackedFrameObserver([&viewer](const fwslam::TrackedFrameView& view) { viewer->OnTrackedFrame(view); });
   }
 
   ProgressLine progress(!args.quiet && isatty(STDERR_FILENO) == 1);
@@ -399,6 +542,7 @@ int Run(const Arguments& args) {
         throw fwslam::Error(sequence->FrameName(i) + ": " + e.what());
       }
       if (args.realtime) info.lateness_ms.push_back(pacer.WaitFor(sequence->timestamp(i)));
+      recorder.OnInput(static_cast<int>(info.pushed.size()), image);
       info.pushed.push_back(i);  // Before the push: the frame saver looks its number up.
       system.TrackMonocular(image, sequence->timestamp(i));
       progress.Update(i + 1, n, system, wall.ElapsedMs() / kMsPerSecond, i + 1 == n);
@@ -419,6 +563,7 @@ int Run(const Arguments& args) {
   }
   system.Shutdown();
   info.wall_s = wall.ElapsedMs() / kMsPerSecond;
+  if (viewer) viewer->Finish(info.stopped_by.empty() ? "finished" : "stopped by " + info.stopped_by);
 
   const fs::path out(args.out);
   // Each output is written on its own: one that fails (a full disk, a folder
@@ -453,9 +598,26 @@ int Run(const Arguments& args) {
     fwslam::WritePointCloudPly(path, system.Snapshot(main_map).points,
                                "FW-ORB-SLAM map points of the main map (most frames), world frame");
   });
+  try {
+    info.frame_pairs = fwslam::WriteFramePairs(args.out, kReportFrames, recorder, info);
+    if (!info.frame_pairs.empty()) written.push_back((out / kReportFrames).string() + "/");
+  } catch (const std::exception& e) {
+    write_errors.push_back(e.what());
+  }
   const fwslam::RunSummary summary = fwslam::SummarizeRun(system, info);
   write(out / "stats.json",
         [&](const std::string& path) { fwslam::WriteRunStatsJson(path, system, info, summary); });
+  if (args.report) {
+    const fwslam::HtmlReportResult report =
+        fwslam::WriteHtmlReport(kPython, ReportScript(), args.out, ReportReference(args.sequence));
+    if (report.status == fwslam::HtmlReportResult::Status::kWritten) {
+      written.push_back((out / "report.html").string());
+    } else if (report.status == fwslam::HtmlReportResult::Status::kUnavailable) {
+      std::cerr << "mono_fw: warning: report.html not written: " << report.message << '\n';
+    } else {
+      write_errors.push_back((out / "report.html").string() + ": " + report.message);
+    }
+  }
   // The map file last (the largest): the other outputs are written even when it fails.
   if (!save_map.empty()) write(save_map, [&](const std::string& path) { system.SaveAtlas(path); });
 
@@ -464,15 +626,26 @@ int Run(const Arguments& args) {
   std::cout << "outputs    ";
   for (const std::string& path : written) std::cout << ' ' << path;
   std::cout << (saver ? " " + (out / "frames").string() + "/" : "") << '\n';
+  if (viewer) std::cout << FormatViewerStatistics(viewer->Statistics());
   for (const std::string& error : write_errors) std::cerr << "mono_fw: " << error << '\n';
+  int status = 0;
   if (!run_error.empty()) {
     std::cerr << "mono_fw: " << run_error << "; stopped after " << info.pushed.size()
               << " frames, their outputs are written\n";
-    return kExitFailure;
+    status = kExitFailure;
+  } else if (!write_errors.empty()) {
+    status = kExitFailure;
+  } else if (stop_signal != 0) {
+    status = kExitSignalBase + stop_signal;
   }
-  if (!write_errors.empty()) return kExitFailure;
-  const int signal = stop_signal;
-  return signal != 0 ? kExitSignalBase + signal : 0;
+  // The hold only for a run that was not stopped: a Ctrl-C during it ends the
+  // wait, not the run, so the exit status stays the run's.
+  if (viewer && args.viewer_hold_s > 0 && stop_signal == 0) {
+    std::cerr << "mono_fw: viewer: serving the final map at " << viewer->Url() << " for " << args.viewer_hold_s
+              << " s (Ctrl-C ends it)\n";
+    WaitForStopSignal(args.viewer_hold_s);
+  }
+  return status;
 }
 
 }  // namespace
@@ -488,6 +661,9 @@ int main(int argc, char** argv) {
   Arguments args;
   try {
     args = Parse(argc, argv);
+  } catch (const ValueError& e) {
+    std::cerr << "mono_fw: " << e.what() << '\n';
+    return kExitUsage;
   } catch (const UsageError& e) {
     std::cerr << "mono_fw: " << e.what() << '\n' << kUsage;
     return kExitUsage;

@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <map>
 #include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
 
 #include "fwslam/core/error.h"
 #include "fwslam/core/realtime_pacer.h"
@@ -15,6 +19,62 @@ namespace {
 
 constexpr int kStatsVersion = 1;
 constexpr double kPercent = 100.0;
+constexpr double kDegPerRad = 57.29577951308232;
+constexpr int kPairJpegQuality = 85;
+
+void WriteVector(JsonWriter& json, const std::string& key, const Vec3& v) {
+  json.Key(key).BeginArray().Value(v.x()).Value(v.y()).Value(v.z()).EndArray();
+}
+
+/// Axis-angle of a rotation, degrees.
+Vec3 RotationVectorDeg(const Mat3& R) {
+  const Eigen::AngleAxisd aa(R);
+  return kDegPerRad * aa.angle() * aa.axis();
+}
+
+/// The front-end's record of a frame, by push number.
+using SamplesByIndex = std::map<int, const FrontEndSample*>;
+
+void WriteFrontEnd(JsonWriter& json, const SamplesByIndex& samples, int index) {
+  const auto it = samples.find(index);
+  json.Key("front_end");
+  if (it == samples.end()) {
+    json.Null();
+    return;
+  }
+  const FrontEndSample& s = *it->second;
+  json.BeginObject();
+  WriteVector(json, "correction_deg", kDegPerRad * s.correction_rad);
+  json.Field("cutoff_hz", s.cutoff_hz);
+  // The camera's rotation from the previous frame, as measured (raw) and as
+  // the virtual camera turns after the correction: R_vr(t) R_cur_prev R_vr(t-1)^T.
+  const auto previous = samples.find(index - 1);
+  json.Key("rotation_deg");
+  if (s.rotation_valid && previous != samples.end()) {
+    const Mat3 stabilized = s.R_virtual_real * s.R_cur_prev * previous->second->R_virtual_real.transpose();
+    json.BeginObject();
+    WriteVector(json, "raw", RotationVectorDeg(s.R_cur_prev));
+    WriteVector(json, "stabilized", RotationVectorDeg(stabilized));
+    json.EndObject();
+  } else {
+    json.Null();
+  }
+  json.Key("psnr_db");
+  if (s.psnr_raw_db && s.psnr_stabilized_db) {
+    json.BeginObject().Field("raw", *s.psnr_raw_db).Field("stabilized", *s.psnr_stabilized_db).EndObject();
+  } else {
+    json.Null();
+  }
+  json.EndObject();
+}
+
+/// The timestamp of keyframe `id` in any map, if it is still there.
+std::optional<double> KeyFrameTimestamp(const System& system, KeyFrameId id) {
+  for (const std::shared_ptr<Map>& map : system.GetAtlas().GetAllMaps()) {
+    if (map->HasKeyFrame(id)) return map->GetKeyFrame(id)->Timestamp();
+  }
+  return std::nullopt;
+}
 
 /// Sequence index of push number `push`; the push number itself if unknown.
 size_t SequenceIndex(const RunInfo& info, int push) {
@@ -29,7 +89,7 @@ void WritePairs(JsonWriter& json, const std::string& key,
   json.EndObject();
 }
 
-void WriteSummary(JsonWriter& json, const RunInfo& info, const RunSummary& s) {
+void WriteSummary(JsonWriter& json, const System& system, const RunInfo& info, const RunSummary& s) {
   json.Key("summary").BeginObject();
   json.Field("frames", s.frames)
       .Field("sequence_frames", info.sequence_frames)
@@ -67,6 +127,27 @@ void WriteSummary(JsonWriter& json, const RunInfo& info, const RunSummary& s) {
         .EndObject();
   }
   json.EndArray();
+  // For the report's timeline and timing plots.
+  const SystemSummary system_summary = system.Summary();
+  json.Key("loop_events").BeginArray();
+  for (const LoopRecord& loop : system_summary.loops) {
+    json.BeginObject()
+        .Field("current_keyframe", loop.current.value())
+        .Field("loop_keyframe", loop.loop.value());
+    json.Key("timestamp");
+    if (const std::optional<double> t = KeyFrameTimestamp(system, loop.current)) {
+      json.Value(*t);
+    } else {
+      json.Null();
+    }
+    json.Field("scale", loop.scale).Field("matches", loop.matches).Field("correction_ms", loop.correction_ms);
+    json.EndObject();
+  }
+  json.EndArray();
+  json.Key("mapping_total_ms").BeginArray();
+  for (const double ms : system_summary.mapping.Samples("total")) json.Value(ms);
+  json.EndArray();
+  json.Field("camera_fps", info.camera_fps);
   WritePairs(json, "loop_mean_ms", s.loop_mean_ms);
   WritePairs(json, "loop_correction_mean_ms", s.loop_correction_mean_ms);
   json.Field("wall_s", s.wall_s).Field("fps", s.fps);
@@ -85,7 +166,7 @@ void WriteSummary(JsonWriter& json, const RunInfo& info, const RunSummary& s) {
   json.EndObject();
 }
 
-void WriteFrame(JsonWriter& json, const RunInfo& info, const TrackedFrame& frame) {
+void WriteFrame(JsonWriter& json, const RunInfo& info, const SamplesByIndex& samples, const TrackedFrame& frame) {
   json.BeginObject()
       .Field("index", SequenceIndex(info, frame.index))
       .Field("timestamp", frame.timestamp)
@@ -104,7 +185,8 @@ void WriteFrame(JsonWriter& json, const RunInfo& info, const TrackedFrame& frame
   } else {
     json.Null();
   }
-  json.Field("features", frame.num_features)
+  json.Field("relocalized", frame.relocalized)
+      .Field("features", frame.num_features)
       .Field("map_matches", frame.num_map_matches)
       .Field("flapping_hz", frame.flapping_hz)
       .Field("rotation_prior", frame.rotation_prior_used)
@@ -123,6 +205,9 @@ void WriteFrame(JsonWriter& json, const RunInfo& info, const TrackedFrame& frame
   json.Key("times_ms").BeginObject();
   for (const auto& [stage, ms] : frame.times.Entries()) json.Field(stage, ms);
   json.EndObject();
+  const auto push = static_cast<size_t>(frame.index);
+  if (info.realtime && push < info.lateness_ms.size()) json.Field("late_ms", info.lateness_ms[push]);
+  WriteFrontEnd(json, samples, frame.index);
   json.EndObject();
 }
 
@@ -206,7 +291,8 @@ void WriteRunStatsJson(const std::string& path, const System& system, const RunI
       .Field("version", kStatsVersion)
       .Field("settings", info.settings_path)
       .Field("vocabulary", info.vocabulary_path)
-      .Field("sequence", info.sequence);
+      .Field("sequence", info.sequence)
+      .Field("sequence_path", info.sequence_path);
   json.Key("options")
       .BeginObject()
       .Field("stabilizer", info.stabilizer)
@@ -214,17 +300,64 @@ void WriteRunStatsJson(const std::string& path, const System& system, const RunI
       .Field("max_frames", info.max_frames)
       .Field("live_camera", info.live_camera)
       .EndObject();
-  WriteSummary(json, info, summary);
+  WriteSummary(json, system, info, summary);
   json.Key("skipped").BeginArray();
   for (const SkippedFrame& skipped : info.skipped) {
     json.BeginObject().Field("index", skipped.index).Field("reason", skipped.reason).EndObject();
   }
   json.EndArray();
+  SamplesByIndex samples;
+  if (info.front_end) {
+    for (const FrontEndSample& sample : info.front_end->Samples()) samples[sample.index] = &sample;
+  }
   json.Key("frames").BeginArray();
-  for (const TrackedFrame& frame : system.GetTrackedFrames()) WriteFrame(json, info, frame);
+  for (const TrackedFrame& frame : system.GetTrackedFrames()) WriteFrame(json, info, samples, frame);
+  json.EndArray();
+  json.Key("front_end").BeginObject();
+  if (info.front_end) {
+    json.Field("psnr_every", info.front_end->GetOptions().psnr_every)
+        .Field("crop_fraction", info.front_end->GetOptions().crop_fraction);
+  }
+  json.EndObject();
+  json.Key("frame_pairs").BeginArray();
+  for (const FramePairFiles& pair : info.frame_pairs) {
+    json.BeginObject().Field("index", pair.index).Field("raw", pair.raw).Field("front_end", pair.front_end).EndObject();
+  }
   json.EndArray();
   json.EndObject();
   WriteFileAtomically(path, out.str());
+}
+
+std::vector<FramePairFiles> WriteFramePairs(const std::string& dir, const std::string& subfolder,
+                                            const FrontEndRecorder& recorder, const RunInfo& info) {
+  namespace fs = std::filesystem;
+  std::vector<FramePairFiles> files;
+  std::error_code error;
+  fs::remove_all(fs::path(dir) / subfolder, error);  // An earlier run's pairs.
+  const std::vector<FramePair> pairs = recorder.Pairs();
+  if (pairs.empty()) return files;
+  fs::create_directories(fs::path(dir) / subfolder, error);
+  if (error) ThrowInputError((fs::path(dir) / subfolder).string(), "cannot create the folder (" + error.message() + ")");
+  for (const FramePair& pair : pairs) {
+    FramePairFiles entry;
+    entry.index = SequenceIndex(info, pair.index);
+    char name[32];
+    std::snprintf(name, sizeof(name), "%06zu", entry.index);
+    entry.raw = subfolder + "/" + name + "_raw.jpg";
+    entry.front_end = subfolder + "/" + name + "_front_end.jpg";
+    for (const auto& [file, image] : {std::pair{entry.raw, pair.raw}, std::pair{entry.front_end, pair.front_end}}) {
+      const std::string path = (fs::path(dir) / file).string();
+      bool ok = false;
+      try {
+        ok = cv::imwrite(path, image, {cv::IMWRITE_JPEG_QUALITY, kPairJpegQuality});
+      } catch (const cv::Exception&) {
+        ok = false;
+      }
+      if (!ok) ThrowInputError(path, "cannot write the frame");
+    }
+    files.push_back(entry);
+  }
+  return files;
 }
 
 std::vector<std::string> ScaleWarnings(const RunSummary& s) {

@@ -52,6 +52,11 @@ size_t StageStatistics::Count(const std::string& stage) const {
   return it == samples_.end() ? 0 : it->second.size();
 }
 
+std::vector<double> StageStatistics::Samples(const std::string& stage) const {
+  const auto it = samples_.find(stage);
+  return it == samples_.end() ? std::vector<double>{} : it->second;
+}
+
 double Median(std::vector<double> values) {
   if (values.empty()) return 0.0;
   const size_t mid = values.size() / 2;

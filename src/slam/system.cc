@@ -53,7 +53,16 @@ std::optional<SE3> System::TrackReleased(std::vector<ExtractedFrame> frames) {
   std::optional<SE3> pose;
   for (ExtractedFrame& frame : frames) {
     if (observer_) observer_(frame.input);
-    tracked_frames_.push_back(tracking_->Track(std::move(frame)));
+    if (!tracked_observer_) {
+      tracked_frames_.push_back(tracking_->Track(std::move(frame)));
+    } else {
+      const PreprocessedFrame input = frame.input;  // Image headers only: Track takes the frame.
+      tracked_frames_.push_back(tracking_->Track(std::move(frame)));
+      const TrackedFrame& result = tracked_frames_.back();
+      const std::optional<Frame>& last = tracking_->LastFrame();
+      const bool kept = result.T_c_w && last && last->Timestamp() == result.timestamp;
+      tracked_observer_(TrackedFrameView{input, result, kept ? &*last : nullptr});
+    }
     pose = tracked_frames_.back().T_c_w;
   }
   return pose;
@@ -195,6 +204,28 @@ MapSnapshot System::Snapshot(MapId map) const {
     if (!point->IsBad()) snapshot.points.push_back(point->Position());
   }
   return snapshot;
+}
+
+MapGraphSnapshot System::MapGraph(MapId map, int min_covisibility_weight) const {
+  MapGraphSnapshot graph;
+  const std::shared_ptr<Map> chosen = atlas_->GetMap(map);
+  graph.id = chosen->Id();
+  for (const std::shared_ptr<KeyFrame>& keyframe : chosen->GetAllKeyFrames()) {
+    KeyFrameNode node;
+    node.id = keyframe->Id();
+    node.timestamp = keyframe->Timestamp();
+    node.T_w_c = RealFromVirtual(keyframe->T_c_w(), keyframe->R_virtual_real()).inverse();
+    if (const std::shared_ptr<KeyFrame> parent = keyframe->GetParent()) node.parent = parent->Id();
+    for (const auto& [other, weight] : keyframe->GetConnectionWeights()) {
+      if (weight >= min_covisibility_weight) node.covisibles.emplace_back(other, weight);
+    }
+    for (const std::shared_ptr<KeyFrame>& other : keyframe->GetLoopEdges()) node.loops.push_back(other->Id());
+    graph.keyframes.push_back(std::move(node));
+  }
+  for (const std::shared_ptr<MapPoint>& point : chosen->GetAllMapPoints()) {
+    if (!point->IsBad()) graph.points.push_back(point->Position());
+  }
+  return graph;
 }
 
 void System::SaveTrajectoryTUM(const std::string& path) const { WriteTumTrajectory(path, GetTrajectory()); }

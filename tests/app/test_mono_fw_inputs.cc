@@ -6,6 +6,11 @@
 // images, copies of the repository's settings and vocabulary), so no rendered
 // sequence is needed; SLAM does not initialize on them and need not.
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>
@@ -221,6 +226,43 @@ TEST_F(MonoFwInputs, BadCommandLinePrintsUsage) {
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_EQ(help.out.rfind("usage: mono_fw VOCABULARY SETTINGS SEQUENCE", 0), 0u);
   EXPECT_EQ(help.err, "");
+}
+
+// Issue #19: a bad --viewer value is one line (exit 2, no usage text); a port
+// in use is one line and exit 1 before any frame (no output written).
+TEST_F(MonoFwInputs, BadViewerAddressIsOneLine) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--viewer", "localhost:99999"},
+       "--viewer 'localhost:99999': the port must be 0-65535 (expected PORT, HOST:PORT or [IPV6]:PORT)"},
+      {{"--viewer", "web"}, "--viewer 'web': the port 'web' is not a number (expected PORT, HOST:PORT or [IPV6]:PORT)"},
+      {{"--viewer", "a b:80"},
+       "--viewer 'a b:80': the host 'a b' has a character other than letters, digits, '.' and '-' (expected PORT, "
+       "HOST:PORT or [IPV6]:PORT)"},
+      {{"--viewer-hold", "5"}, "--viewer-hold needs --viewer"},
+      {{"--viewer", "8080", "--viewer-hold", "-1"}, "--viewer-hold: expected seconds >= 0, got '-1'"},
+  };
+  for (const auto& [options, message] : cases) {
+    std::vector<std::string> args = {VocabularyPath(), SettingsPath(), sequence_, "--out", dir_ + "/out"};
+    args.insert(args.end(), options.begin(), options.end());
+    ExpectError(args, kExitUsage, message);
+  }
+}
+
+TEST_F(MonoFwInputs, ViewerPortInUseFailsBeforeAnyFrame) {
+  const int listener = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(bind(listener, reinterpret_cast<sockaddr*>(&address), sizeof(address)), 0);
+  ASSERT_EQ(listen(listener, 1), 0);
+  socklen_t length = sizeof(address);
+  getsockname(listener, reinterpret_cast<sockaddr*>(&address), &length);
+  const int port = ntohs(address.sin_port);
+  const std::string out = dir_ + "/out";
+  ExpectError({VocabularyPath(), SettingsPath(), sequence_, "--out", out, "--viewer", "127.0.0.1:" + std::to_string(port)},
+              kExitFailure, "--viewer: cannot listen on 127.0.0.1:" + std::to_string(port) + " (the port is in use)");
+  EXPECT_FALSE(fs::exists(out + "/stats.json")) << "nothing processed";
+  close(listener);
 }
 
 /// Noise images, so that ORB finds features; fixed seed.

@@ -7,10 +7,19 @@
 //
 // stats.json (version 1):
 //   "settings", "vocabulary", "sequence" (ImageSequence::Describe()),
-//   "options" {stabilizer, enhancer, max_frames},
-//   "summary" {see RunSummary, same names}, "skipped" [{index, reason}],
-//   "frames" [{index, timestamp, state, tracked, features, map_matches,
-//              flapping_hz, map_keyframes, map_points, times_ms {stage: ms}}].
+//   "sequence_path", "options" {stabilizer, enhancer, max_frames, live_camera},
+//   "summary" {see RunSummary, same names; plus camera_fps, loop_events
+//              [{current_keyframe, loop_keyframe, timestamp, scale, matches,
+//              correction_ms}] and mapping_total_ms (per keyframe mapped)},
+//   "skipped" [{index, reason}],
+//   "frames" [{index, timestamp, state, tracked, map, pose_source, relocalized,
+//              features, map_matches, flapping_hz, rotation_prior,
+//              map_keyframes, map_points, scale_check, times_ms {stage: ms},
+//              late_ms (realtime runs), front_end {correction_deg [x,y,z],
+//              cutoff_hz, rotation_deg {raw [x,y,z], stabilized [x,y,z]} | null,
+//              psnr_db {raw, stabilized} | null (sampled pairs)}}],
+//   "front_end" {psnr_every, crop_fraction},
+//   "frame_pairs" [{index, raw, front_end}] (files beside stats.json).
 // Frame "index" is the frame's position in the sequence (0-based); numbers
 // that do not exist are null (no initialization: initialization_frame null).
 
@@ -20,6 +29,7 @@
 #include <utility>
 #include <vector>
 
+#include "fwslam/app/front_end_record.h"
 #include "fwslam/core/realtime_pacer.h"
 #include "fwslam/slam/system.h"
 
@@ -28,6 +38,13 @@ namespace fwslam {
 struct SkippedFrame {
   size_t index = 0;    ///< Position in the sequence.
   std::string reason;  ///< One line naming the file (ImageSequence::Frame::error).
+};
+
+/// A raw / front-end frame pair written for the report.
+struct FramePairFiles {
+  size_t index = 0;       ///< Position in the sequence.
+  std::string raw;        ///< File name, relative to the output folder.
+  std::string front_end;
 };
 
 /// What the caller of System knows about a run.
@@ -49,6 +66,10 @@ struct RunInfo {
   bool realtime = false;      ///< Frames handed at the camera's pace (mono_fw --realtime).
   double camera_fps = 30.0;   ///< The settings' Camera.fps (the camera buffer's frame period).
   std::vector<double> lateness_ms;  ///< With realtime: how late each pushed frame was handed, ms.
+  std::string sequence_path;  ///< As given on the command line.
+  /// The front-end's per-frame record (null: none kept).
+  const FrontEndRecorder* front_end = nullptr;
+  std::vector<FramePairFiles> frame_pairs;
 };
 
 /// The figures of a run, as stats.json's "summary" names them.
@@ -96,6 +117,12 @@ RunSummary SummarizeRun(const System& system, const RunInfo& info);
 /// Writes stats.json; throws Error("<path>: ...") when it cannot.
 void WriteRunStatsJson(const std::string& path, const System& system, const RunInfo& info,
                        const RunSummary& summary);
+
+/// Writes the recorder's frame pairs as JPEGs into `dir`/`subfolder`
+/// (NNNNNN_raw.jpg, NNNNNN_front_end.jpg, NNNNNN the sequence index); returns
+/// them, or throws Error("<path>: ...") when one cannot be written.
+std::vector<FramePairFiles> WriteFramePairs(const std::string& dir, const std::string& subfolder,
+                                            const FrontEndRecorder& recorder, const RunInfo& info);
 
 /// The end-of-run summary, a few lines for stdout.
 std::string FormatRunSummary(const RunSummary& summary);

@@ -44,6 +44,8 @@ class StageStatistics {
   double Median(const std::string& stage) const;
   double Mean(const std::string& stage) const;
   size_t Count(const std::string& stage) const;
+  /// Every sample of `stage` in the order added (empty when never recorded).
+  std::vector<double> Samples(const std::string& stage) const;
 
  private:
   std::vector<std::string> order_;

@@ -45,6 +45,18 @@ namespace fwslam {
 /// caller's thread; it must not throw.
 using PreprocessedFrameObserver = std::function<void(const PreprocessedFrame&)>;
 
+/// A frame just tracked, for a live view (System::SetTrackedFrameObserver).
+struct TrackedFrameView {
+  const PreprocessedFrame& input;  ///< What ORB saw: the stabilized + enhanced image.
+  const TrackedFrame& result;
+  /// The tracked frame itself (its keypoints and map-point matches after the
+  /// last pose optimization); null when the frame was not tracked.
+  const Frame* frame = nullptr;
+};
+/// Sees every frame right after it is tracked, in the caller's thread; it
+/// must not throw, and should return quickly (tracking waits for it).
+using TrackedFrameObserver = std::function<void(const TrackedFrameView&)>;
+
 class System {
  public:
   /// Throws Error on invalid settings, or Error("<path>: <problem>") when a
@@ -99,6 +111,8 @@ class System {
   /// Calls `observer` with every frame that leaves the preprocessing chain
   /// (the stabilized + enhanced image ORB sees), in the caller's thread.
   void SetPreprocessedFrameObserver(PreprocessedFrameObserver observer) { observer_ = std::move(observer); }
+  /// Calls `observer` with every frame right after it is tracked (a live viewer).
+  void SetTrackedFrameObserver(TrackedFrameObserver observer) { tracked_observer_ = std::move(observer); }
 
   TrackingState GetTrackingState() const { return tracking_->State(); }
   /// Frames pushed so far.
@@ -112,6 +126,12 @@ class System {
   MapSnapshot ActiveMapSnapshot() const;
   /// The same of any map (throws Error for an unknown id).
   MapSnapshot Snapshot(MapId map) const;
+  /// A map's keyframes with their spanning-tree, loop and covisibility edges
+  /// (those of at least `min_covisibility_weight` shared points) and its
+  /// points (throws Error for an unknown id). Reads the Atlas and the map
+  /// under their own mutexes only, so another thread (a viewer) may call it
+  /// while the System runs.
+  MapGraphSnapshot MapGraph(MapId map, int min_covisibility_weight) const;
 
   /// Null when constructed without a vocabulary.
   const std::shared_ptr<const OrbVocabulary>& GetVocabulary() const { return vocabulary_; }
@@ -135,6 +155,7 @@ class System {
   std::unique_ptr<Tracking> tracking_;
   std::unique_ptr<FrontEnd> front_end_;
   PreprocessedFrameObserver observer_;  ///< Empty: none.
+  TrackedFrameObserver tracked_observer_;  ///< Empty: none.
   bool shut_down_ = false;
   int frames_pushed_ = 0;
   /// System.liveCamera, threaded: whether the frames fall behind the camera,

@@ -5,6 +5,8 @@
 // never reaches into Tracking, LocalMapping, LoopClosing or the Atlas.
 
 #include <cstddef>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "fwslam/core/timer.h"
@@ -40,6 +42,24 @@ struct MapSnapshot {
   MapId id;
   std::vector<StampedPose> keyframes;  ///< Real camera poses, by keyframe id.
   std::vector<Vec3> points;            ///< World positions of the valid (not bad) points.
+};
+
+/// One keyframe of a map and its edges, for a viewer (System::MapGraph).
+struct KeyFrameNode {
+  KeyFrameId id;
+  double timestamp = 0.0;
+  SE3 T_w_c = SE3::Identity();     ///< The real camera's pose.
+  std::optional<KeyFrameId> parent;  ///< Spanning-tree parent (none for the root).
+  /// Covisible keyframes sharing at least the asked number of points, with that number.
+  std::vector<std::pair<KeyFrameId, int>> covisibles;
+  std::vector<KeyFrameId> loops;   ///< Loop edges (KeyFrame::GetLoopEdges).
+};
+
+/// A map's keyframes, the graph between them and its valid points.
+struct MapGraphSnapshot {
+  MapId id;
+  std::vector<KeyFrameNode> keyframes;  ///< By increasing id.
+  std::vector<Vec3> points;             ///< World positions of the valid (not bad) points.
 };
 
 }  // namespace fwslam

@@ -89,6 +89,9 @@ class Tracking {
 
   TrackingState State() const { return state_; }
   const TrajectoryRecorder& Trajectory() const { return recorder_; }
+  /// The last frame kept for the motion model (the frame just tracked while
+  /// the state is OK or recently lost); read-only, for a live view.
+  const std::optional<Frame>& LastFrame() const { return last_frame_; }
   /// Number of times a map was initialized (1 for a run that never lost track).
   int NumInitializations() const { return num_initializations_; }
   /// Index of the first frame tracked after the first initialization (-1 if none).
