@@ -23,9 +23,11 @@
 # Usage: scripts/run_benchmark.sh [--full | --orbslam3-bar] [--out DIR]
 #                                 [--seconds S] [--flights A,B,...]
 #                                 [--set KEY=VALUE ...]
-#   --out DIR   keeps everything there (sequences, trajectories, JSON);
-#               without it a temporary folder is used and only results.json
-#               (results_bar.json) is copied to the current folder.
+#   --out DIR   keeps everything there (sequences, trajectories, JSON, each
+#               run's report.html, linked from the summary); without it a
+#               temporary folder is used and only results.json
+#               (results_bar.json) and the reports (./benchmark_reports/) are
+#               copied to the current folder.
 #   --seconds S flight duration in paper mode (default 15; --full: Table II).
 #   --flights   a subset, e.g. FW-01,FW-04 (bar: straight,circle,
 #               straight-jitter,circle-jitter).
@@ -230,9 +232,12 @@ echo
 echo "== $(nproc) cores, load average $load_start at the start, $load_end at the end; $((SECONDS - start_s)) s"
 echo
 list="$(IFS=,; echo "${names[*]}")"
+copy_reports=()
+[[ "$keep" == 0 ]] && copy_reports=(--copy-reports "$PWD/benchmark_reports")
 "$python" "$root/scripts/fwslam_eval/benchmark.py" "$kind" --out "$out" --flights "$list" --modes "$modes" \
   --info "load_average_start=$load_start" --info "load_average_end=$load_end" \
-  --info "cores=$(nproc)" --info "benchmark_seconds=$((SECONDS - start_s))" --info "full=$full"
+  --info "cores=$(nproc)" --info "benchmark_seconds=$((SECONDS - start_s))" --info "full=$full" \
+  "${copy_reports[@]}"
 results="$out/results.json"
 [[ "$kind" == bar ]] && results="$out/results_bar.json"
 if [[ "$keep" == 0 ]]; then

@@ -14,6 +14,7 @@ Layout under DIR (written by run_benchmark.sh):
   FLIGHT/MODE/CameraTrajectory.txt
   FLIGHT/MODE/time.txt         bash `time` of the run: wall, user, system s
   FLIGHT/MODE/ate_gt.json, ate_gps.json
+  FLIGHT/MODE/report.html      mono_fw's report of the run (linked from the summary)
 
 A run counts as failed (the paper's 'x') when it tracked fewer than
 TRACKING_FAILED_BELOW of the frames in its final map.
@@ -22,6 +23,7 @@ TRACKING_FAILED_BELOW of the frames in its final map.
 import argparse
 import json
 import os
+import shutil
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -348,8 +350,29 @@ def collect_flight(out_dir: str, name: str, modes) -> dict:
         run["untracked_frames"] = untracked_spans(frame_times, tracked)
         run["scale_drift"] = (trajectory_scale_drift(traj, os.path.join(seq, "groundtruth.txt"))
                               if len(tracked) > 1 else None)
+        report = os.path.join(run_dir, "report.html")
+        run["report"] = report if os.path.exists(report) else None
         flight["runs"][mode] = run
     return flight
+
+
+def report_links(flights: dict, copy_to=None) -> str:
+    """The summary's list of each run's report.html; with `copy_to`, the reports
+    are copied there first (as FLIGHT_MODE.html) and those copies are linked."""
+    lines = []
+    for name, flight in flights.items():
+        for mode, run in flight["runs"].items():
+            report = run.get("report")
+            if not report:
+                lines.append(f"  {name} {mode}: no report.html")
+                continue
+            if copy_to:
+                os.makedirs(copy_to, exist_ok=True)
+                copy = os.path.join(copy_to, f"{name}_{mode}.html")
+                shutil.copyfile(report, copy)
+                report = run["report"] = copy
+            lines.append(f"  {name} {mode}: file://{os.path.abspath(report)}")
+    return "Reports (each run's report.html):\n" + "\n".join(lines) if lines else ""
 
 
 def collect(out_dir: str, names, modes) -> dict:
@@ -366,6 +389,8 @@ def parse_args(argv):
                         help="comma-separated front-end modes (none, stab, full)")
     parser.add_argument("--info", action="append", default=[], metavar="KEY=VALUE",
                         help="extra fields for results.json (machine load, command line)")
+    parser.add_argument("--copy-reports", metavar="DIR",
+                        help="copy each run's report.html into DIR and link the copies")
     return parser.parse_args(argv)
 
 
@@ -386,6 +411,9 @@ def main(argv=None) -> int:
         notes = drift_notes(flights)
         if notes:
             text += "\n\n" + notes
+        links = report_links(flights, args.copy_reports)
+        if links:
+            text += "\n\n" + links
         results = {"kind": args.kind, "tracking_failed_below": TRACKING_FAILED_BELOW,
                    "info": dict(kv.split("=", 1) for kv in args.info if "=" in kv),
                    "flights": flights}

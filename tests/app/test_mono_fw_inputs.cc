@@ -325,5 +325,43 @@ TEST_F(MonoFwInputs, ImageFolderRuns) {
   EXPECT_EQ(v[4], "true");
 }
 
+// report.html: written next to the other outputs; without matplotlib (report.py
+// exits 3) one warning line and the run's status; a failing script is one
+// error line and exit 1, every other output still written.
+TEST_F(MonoFwInputs, ReportIsWrittenOrItsAbsenceIsOneLine) {
+  const std::string folder = dir_ + "/pictures";
+  fs::create_directories(folder);
+  const std::vector<cv::Mat> images = NoiseImages(6);
+  for (size_t i = 0; i < images.size(); ++i) cv::imwrite(folder + "/shot_" + std::to_string(i) + ".jpg", images[i]);
+  const std::vector<std::string> args = {VocabularyPath(), SettingsPath(), folder, "--no-stabilizer"};
+  auto run = [&](const std::string& out, const std::string& script) {
+    std::vector<std::string> full = args;
+    full.insert(full.end(), {"--out", out});
+    const std::string env = script.empty() ? "" : "FWSLAM_REPORT_SCRIPT=" + ShellQuote(script) + " ";
+    return RunCommand(env + MonoFwCommand(full), dir_);
+  };
+  const CommandResult real = run(dir_ + "/real", "");
+  ASSERT_EQ(real.exit_code, 0) << real.err;
+  EXPECT_EQ(real.err, "");
+  EXPECT_TRUE(fs::is_regular_file(dir_ + "/real/report.html"));
+  EXPECT_NE(real.out.find(dir_ + "/real/report.html"), std::string::npos) << real.out;
+
+  const std::string missing = dir_ + "/no_matplotlib.py";
+  WriteText(missing, "import sys\nprint('report.py: matplotlib is missing', file=sys.stderr)\nsys.exit(3)\n");
+  const CommandResult unavailable = run(dir_ + "/unavailable", missing);
+  EXPECT_EQ(unavailable.exit_code, 0);
+  EXPECT_EQ(unavailable.err, "mono_fw: warning: report.html not written: report.py: matplotlib is missing\n");
+  EXPECT_FALSE(fs::exists(dir_ + "/unavailable/report.html"));
+
+  const std::string failing = dir_ + "/failing.py";
+  WriteText(failing, "import sys\nprint('Traceback ...', file=sys.stderr)\nprint('ValueError: bad', file=sys.stderr)\n"
+                     "sys.exit(1)\n");
+  const CommandResult failed = run(dir_ + "/failed", failing);
+  EXPECT_EQ(failed.exit_code, kExitFailure);
+  EXPECT_EQ(failed.err, "mono_fw: " + dir_ + "/failed/report.html: ValueError: bad\n");
+  EXPECT_TRUE(fs::is_regular_file(dir_ + "/failed/stats.json"));
+  EXPECT_TRUE(fs::is_regular_file(dir_ + "/failed/CameraTrajectory.txt"));
+}
+
 }  // namespace
 }  // namespace fwslam::test

@@ -1,6 +1,6 @@
 """scripts/fwslam_eval/benchmark.py (the tables of scripts/run_benchmark.sh):
 stats.json figures, crashed runs, untracked spans, failure marks, table layout, results.json,
-and run_benchmark.sh's argument errors."""
+the links to each run's report.html, and run_benchmark.sh's argument errors."""
 
 import json
 import os
@@ -232,6 +232,26 @@ class CollectTest(EvalTestCase):
         self.assertEqual(fps_row.split(), ["FW-01", "20.0", "25.0", "40.0", "20.0", "0.5", "0.3", "80.0"])
         self.assertAlmostEqual(flight["runs"]["full"]["cpu_s"], 0.8)
         self.assertAlmostEqual(flight["runs"]["full"]["process_wall_s"], 0.61)
+
+    def test_summary_links_each_runs_report(self):
+        write(self.path("FW-01/full/report.html"), "<html>full</html>")
+        write(self.path("FW-01/stab/report.html"), "<html>stab</html>")
+        result = subprocess.run([PYTHON, BENCHMARK, "paper", "--out", self.dir, "--flights", "FW-01"],
+                                capture_output=True, text=True, check=False)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        lines = result.stdout.splitlines()
+        self.assertIn("Reports (each run's report.html):", lines)
+        self.assertIn(f"  FW-01 full: file://{self.path('FW-01/full/report.html')}", lines)
+        self.assertIn(f"  FW-01 stab: file://{self.path('FW-01/stab/report.html')}", lines)
+        self.assertIn("  FW-01 none: no report.html", lines)
+        # Without --out, run_benchmark.sh has them copied out of its temporary folder.
+        copies = self.path("copies")
+        result = subprocess.run([PYTHON, BENCHMARK, "paper", "--out", self.dir, "--flights", "FW-01",
+                                 "--copy-reports", copies], capture_output=True, text=True, check=False)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertIn(f"  FW-01 full: file://{os.path.join(copies, 'FW-01_full.html')}", result.stdout.splitlines())
+        with open(os.path.join(copies, "FW-01_stab.html"), encoding="utf-8") as f:
+            self.assertEqual(f.read(), "<html>stab</html>")
 
     def test_bar_table_beside_orbslam3(self):
         result = subprocess.run([PYTHON, BENCHMARK, "bar", "--out", self.dir, "--flights", "FW-01",
