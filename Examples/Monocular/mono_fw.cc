@@ -428,13 +428,16 @@ std::vector<std::string> ReportReference(const std::string& sequence) {
 /// The viewer's line of the end-of-run summary: what it sent and what it cost
 /// the tracking thread per frame.
 std::string FormatViewerStatistics(const fwslam::ViewerStatistics& s) {
-  char line[320];
+  char line[400];
   const fwslam::StageStatistics& caller = s.caller;
+  const fwslam::StageStatistics& producer = s.producer;
   std::snprintf(line, sizeof(line),
-                "viewer      %zu frame and %zu map messages sent; in the tracking thread %.3f ms per frame "
-                "(median; %.3f ms with a page open, %zu frames)\n",
+                "viewer      %zu frame and %zu map messages sent; tracking thread %.3f ms per frame (median; "
+                "with a page open: median %.3f, mean %.3f ms over %zu frames); viewer thread %.2f ms per frame "
+                "message, %.2f ms per map message (medians)\n",
                 s.frames_sent, s.maps_sent, caller.Median("observe"), caller.Median("observe_open"),
-                caller.Count("observe_open"));
+                caller.Mean("observe_open"), caller.Count("observe_open"), producer.Median("frame"),
+                producer.Median("map"));
   return line;
 }
 
