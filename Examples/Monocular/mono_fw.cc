@@ -44,6 +44,7 @@
 #include "fwslam/config/system_settings.h"
 #include "fwslam/slam/system.h"
 #include "fwslam/viewer/viewer.h"
+#include "mono_fw_outputs.h"
 
 namespace {
 
@@ -99,7 +100,6 @@ constexpr const char* kUsage =
 constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitSignalBase = 128;  ///< Shell convention: 128 + signal number.
-constexpr double kProgressInterval_s = 0.1;  ///< Progress line refresh period, s.
 constexpr size_t kPrefetchFrames = 2;        ///< Decoded frames waiting ahead of the tracker.
 constexpr double kMsPerSecond = 1000.0;
 
@@ -295,151 +295,16 @@ Arguments Parse(int argc, char** argv) {
   return args;
 }
 
-/// Creates the output folder and proves it writable before any work is done.
-void PrepareOutputFolder(const std::string& dir) {
-  std::error_code error;
-  if (fs::exists(dir, error) && !fs::is_directory(dir, error)) {
-    fwslam::ThrowInputError(dir, "output path is not a folder");
-  }
-  fs::create_directories(dir, error);
-  if (error) fwslam::ThrowInputError(dir, "cannot create the output folder (" + error.message() + ")");
-  const fs::path probe = fs::path(dir) / ".mono_fw_write_test";
-  {
-    std::ofstream out(probe);
-    if (!out || !(out << "x") || !out.flush()) {
-      fwslam::ThrowInputError(dir, "output folder is not writable");
-    }
-  }
-  fs::remove(probe, error);
-}
-
-/// Proves at start-up that the map file can be written (its folder exists
-/// and takes files), as the output folder is proved writable.
-void PrepareMapFile(const std::string& path) {
-  const std::string probe = path + ".tmp";
-  {
-    std::ofstream out(probe, std::ios::binary);
-    if (!out || !(out << "x") || !out.flush()) fwslam::ThrowInputError(path, "the map file cannot be written");
-  }
-  std::error_code error;
-  fs::remove(probe, error);
-}
-
-/// Removes the per-map trajectories an earlier run left in the output folder,
-/// so that the folder shows this run's maps only.
-void RemoveStaleMapTrajectories(const fs::path& dir) {
-  std::error_code error;
-  for (const fs::directory_entry& entry : fs::directory_iterator(dir, error)) {
-    const std::string name = entry.path().filename().string();
-    const bool ours = name.rfind("CameraTrajectory_map", 0) == 0 || name.rfind("KeyFrameTrajectory_map", 0) == 0;
-    if (ours && entry.path().extension() == ".txt") fs::remove(entry.path(), error);
-  }
-}
-
-/// One line rewritten in place on the terminal.
-class ProgressLine {
- public:
-  explicit ProgressLine(bool enabled) : enabled_(enabled) {}
-  void Update(size_t done, size_t total, const fwslam::System& system, double elapsed_s, bool force) {
-    if (!enabled_ || (!force && last_.ElapsedMs() < kProgressInterval_s * kMsPerSecond)) return;
-    last_.Restart();
-    const auto& frames = system.GetTrackedFrames();
-    const size_t keyframes = frames.empty() ? 0 : frames.back().map_keyframes;
-    const size_t points = frames.empty() ? 0 : frames.back().map_points;
-    const double fps = elapsed_s > 0 ? static_cast<double>(done) / elapsed_s : 0.0;
-    std::fprintf(stderr, "\rframe %zu/%zu  %5.1f FPS  %-15s  keyframes %zu  map points %zu   ", done, total,
-                 fps, fwslam::ToString(system.GetTrackingState()), keyframes, points);
-    std::fflush(stderr);
-    shown_ = true;
-  }
-  /// Ends the line so later output starts on a fresh one.
-  void Finish() {
-    if (shown_) std::fputc('\n', stderr);
-    shown_ = false;
-  }
-
- private:
-  const bool enabled_;
-  bool shown_ = false;
-  fwslam::Timer last_;
-};
-
-/// --save-frames: writes each preprocessed frame as DIR/frames/NNNNNN.png. A
-/// write failure is reported once and ends the saving, not the run (the SLAM
-/// outputs still matter more than the frames).
-class FrameSaver {
- public:
-  /// `pushed` maps push order to the sequence's frame numbers.
-  FrameSaver(const fs::path& dir, const std::vector<size_t>& pushed) : dir_(dir), pushed_(pushed) {
-    std::error_code error;
-    fs::create_directories(dir_, error);
-    if (error) fwslam::ThrowInputError(dir_.string(), "cannot create the frames folder (" + error.message() + ")");
-  }
-  void operator()(const fwslam::PreprocessedFrame& frame) {
-    if (failed_) return;
-    const size_t index = static_cast<size_t>(frame.index) < pushed_.size() ? pushed_[frame.index] : frame.index;
-    char name[32];
-    std::snprintf(name, sizeof(name), "%06zu.png", index);
-    const std::string path = (dir_ / name).string();
-    bool ok = false;
-    try {
-      ok = cv::imwrite(path, frame.colour.empty() ? frame.grey : frame.colour);
-    } catch (const cv::Exception&) {
-      ok = false;
-    }
-    if (!ok) {
-      failed_ = true;
-      std::cerr << "mono_fw: warning: " << path << ": cannot write the frame; --save-frames stops here\n";
-    }
-  }
-  bool Failed() const { return failed_; }
-
- private:
-  const fs::path dir_;
-  const std::vector<size_t>& pushed_;
-  bool failed_ = false;
-};
-
-constexpr const char* kReportFrames = "report_frames";  ///< The report's frame pairs, in DIR.
-constexpr const char* kPython = "/usr/bin/python3";      ///< Debian's, with numpy and matplotlib.
-
-/// scripts/report.py of the source tree mono_fw was built from, or
-/// $FWSLAM_REPORT_SCRIPT.
-std::string ReportScript() {
-  const char* script = std::getenv("FWSLAM_REPORT_SCRIPT");
-  return script && *script ? script : FWSLAM_REPORT_SCRIPT;
-}
-
-/// The sequence's own ground truth (or else GPS) for the report's ATE.
-std::vector<std::string> ReportReference(const std::string& sequence) {
-  std::error_code error;
-  const fs::path dir(sequence);
-  if (fs::is_regular_file(dir / "groundtruth.txt", error)) return {"--gt", (dir / "groundtruth.txt").string()};
-  if (fs::is_regular_file(dir / "gps.csv", error)) {
-    std::vector<std::string> args = {"--gps", (dir / "gps.csv").string()};
-    // fw_geodetic beside this executable turns GPS into metres.
-    const fs::path tool = fs::read_symlink("/proc/self/exe", error).parent_path() / "fw_geodetic";
-    if (!error && fs::exists(tool, error)) args.insert(args.end(), {"--geodetic-tool", tool.string()});
-    return args;
-  }
-  return {};
-}
-
-/// The viewer's line of the end-of-run summary: what it sent and what it cost
-/// the tracking thread per frame.
-std::string FormatViewerStatistics(const fwslam::ViewerStatistics& s) {
-  char line[400];
-  const fwslam::StageStatistics& caller = s.caller;
-  const fwslam::StageStatistics& producer = s.producer;
-  std::snprintf(line, sizeof(line),
-                "viewer      %zu frame and %zu map messages sent; tracking thread %.3f ms per frame (median; "
-                "with a page open: median %.3f, mean %.3f ms over %zu frames); viewer thread %.2f ms per frame "
-                "message, %.2f ms per map message (medians)\n",
-                s.frames_sent, s.maps_sent, caller.Median("observe"), caller.Median("observe_open"),
-                caller.Mean("observe_open"), caller.Count("observe_open"), producer.Median("frame"),
-                producer.Median("map"));
-  return line;
-}
+using fwslam::mono_fw::FormatViewerStatistics;
+using fwslam::mono_fw::FrameSaver;
+using fwslam::mono_fw::kPython;
+using fwslam::mono_fw::kReportFrames;
+using fwslam::mono_fw::PrepareMapFile;
+using fwslam::mono_fw::PrepareOutputFolder;
+using fwslam::mono_fw::ProgressLine;
+using fwslam::mono_fw::RemoveStaleMapTrajectories;
+using fwslam::mono_fw::ReportReference;
+using fwslam::mono_fw::ReportScript;
 
 int Run(const Arguments& args) {
   InstallStopHandlers();

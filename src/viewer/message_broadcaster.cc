@@ -53,11 +53,6 @@ bool MessageBroadcaster::Stopped() const {
   return stopped_;
 }
 
-size_t MessageBroadcaster::Readers() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return readers_;
-}
-
 bool MessageBroadcaster::WaitForNoReaders(std::chrono::milliseconds timeout) {
   std::unique_lock<std::mutex> lock(mutex_);
   return changed_.wait_for(lock, timeout, [this] { return readers_ == 0; });

@@ -8,6 +8,7 @@
 
 #include "fwslam/core/error.h"
 #include "fwslam/core/thread_name.h"
+#include "fwslam/core/thread_priority.h"
 #include "fwslam/map/frame.h"
 
 namespace fwslam {
@@ -18,6 +19,8 @@ constexpr size_t kMapChannel = 1;
 constexpr size_t kChannels = 2;
 constexpr size_t kFpsWindow = 30;  ///< Calls over which the FPS is measured.
 constexpr double kMsPerSecond = 1000.0;
+/// The viewer threads' nice value above the caller's (the page can wait).
+constexpr int kViewerNice = 10;
 
 std::vector<cv::Point2f> MatchedKeypoints(const Frame& frame) {
   std::vector<cv::Point2f> points;
@@ -47,6 +50,8 @@ Viewer::Viewer(const ViewerOptions& options, const System& system)
   recent_ms_.reserve(kFpsWindow);
   producer_ = std::thread([this] {
     NameCurrentThread("fw_viewer");
+    // Below tracking: what it does can wait for the cores.
+    LowerCurrentThreadPriority(kViewerNice);
     Produce();
   });
 }
@@ -100,12 +105,15 @@ void Viewer::OnTrackedFrame(const TrackedFrameView& view) {
   last_.keypoints.clear();
 
   const bool open = broadcaster_.Readers() > 0;
+  double summary_ms = -1.0;
   const bool frame_due = open && now_ms - last_frame_sent_ms_ >= kMsPerSecond / options_.frame_rate_hz;
   if (frame_due) {
     last_frame_sent_ms_ = now_ms;
     if (now_ms - last_summary_ms_ >= kMsPerSecond / options_.map_rate_hz) {
       last_summary_ms_ = now_ms;
+      const Timer summary_timer;
       const SystemSummary summary = system_.Summary();
+      summary_ms = summary_timer.ElapsedMs();
       loops_ = summary.loops.size();
       maps_ = summary.maps;
       initializations_ = summary.initializations;
@@ -118,19 +126,23 @@ void Viewer::OnTrackedFrame(const TrackedFrameView& view) {
     state.initializations = initializations_;
     state.relocalizations = relocalizations_;
     if (view.frame) last_.keypoints = MatchedKeypoints(*view.frame);
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
+    // No notify: the producer looks at the mailbox at the frame rate. A
+    // notify is a system call, and on a loaded machine returning from it
+    // cost the tracking thread 2-25 ms about one time in three (measured).
+    std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
+    if (lock.owns_lock()) {
       pending_ = last_;  // A newer frame replaces one the producer has not taken.
+    } else {
+      ++frames_dropped_;  // The producer holds the mailbox this instant: tracking does not wait.
     }
-    wake_.notify_one();
   }
   const double ms = cost.ElapsedMs();
   StageTimes times;
   times.Add("observe", ms);
   if (open) times.Add("observe_open", ms);
-  std::lock_guard<std::mutex> lock(mutex_);
-  ++statistics_.frames_seen;
-  statistics_.caller.Add(times);
+  if (summary_ms >= 0) times.Add("summary", summary_ms);
+  ++frames_seen_;
+  caller_statistics_.Add(times);
 }
 
 void Viewer::Finish(const std::string& outcome) {
@@ -151,14 +163,23 @@ void Viewer::Finish(const std::string& outcome) {
 }
 
 ViewerStatistics Viewer::Statistics() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return statistics_;
+  ViewerStatistics copy;
+  {
+    std::lock_guard<std::mutex> lock(statistics_mutex_);
+    copy = statistics_;
+  }
+  copy.frames_seen = frames_seen_;
+  copy.frames_dropped = frames_dropped_;
+  copy.caller = caller_statistics_;
+  return copy;
 }
 
 void Viewer::Produce() {
   using Clock = std::chrono::steady_clock;
   const auto map_period =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options_.map_rate_hz));
+  const auto frame_period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options_.frame_rate_hz));
   Clock::time_point next_map = Clock::now();
   bool finished = false;
   std::unique_lock<std::mutex> lock(mutex_);
@@ -167,7 +188,9 @@ void Viewer::Produce() {
       wake_.wait(lock, [this] { return stop_; });
       break;
     }
-    wake_.wait_until(lock, next_map, [this] { return stop_ || pending_ || finish_; });
+    // Woken by Finish() and Stop(); frames are looked for at the frame rate.
+    wake_.wait_until(lock, std::min(next_map, Clock::now() + frame_period),
+                     [this] { return stop_ || pending_ || finish_; });
     if (stop_) break;
     std::optional<FrameJob> job = std::move(pending_);
     pending_.reset();
@@ -212,7 +235,7 @@ void Viewer::PublishFrame(FrameJob job) {
   broadcaster_.Publish(kFrameChannel, ServerSentEvent("frame", EncodeFrameMessage(state)));
   StageTimes times;
   times.Add("frame", timer.ElapsedMs());
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(statistics_mutex_);
   ++statistics_.frames_sent;
   statistics_.producer.Add(times);
 }
@@ -249,7 +272,7 @@ void Viewer::PublishMaps() {
   broadcaster_.Publish(kMapChannel, ServerSentEvent("map", EncodeMapMessage(maps)));
   StageTimes times;
   times.Add("map", timer.ElapsedMs());
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(statistics_mutex_);
   ++statistics_.maps_sent;
   statistics_.producer.Add(times);
 }

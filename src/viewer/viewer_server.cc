@@ -11,6 +11,7 @@
 
 #include "fwslam/core/error.h"
 #include "fwslam/core/thread_name.h"
+#include "fwslam/core/thread_priority.h"
 #include "fwslam/viewer/web_assets.h"
 
 namespace fwslam {
@@ -23,6 +24,8 @@ constexpr size_t kConnectionThreads = 8;
 constexpr std::chrono::milliseconds kKeepAlive{1000};
 /// A page that stops reading for this long is dropped (it reconnects by itself).
 constexpr time_t kWriteTimeout_s = 3;
+/// The server threads' nice value above the caller's (the page can wait).
+constexpr int kServerNice = 10;
 
 /// httplib routes by regular expression: a literal path.
 std::string LiteralPattern(std::string_view path) {
@@ -109,6 +112,8 @@ ViewerServer::ViewerServer(const ViewerAddress& address, MessageBroadcaster& bro
   }
   impl_->listener = std::thread([this] {
     NameCurrentThread("fw_viewer_http");
+    // Below tracking, as the producer; the connection threads it starts inherit it.
+    LowerCurrentThreadPriority(kServerNice);
     impl_->server.listen_after_bind();
     impl_->listener_done = true;
   });

@@ -6,6 +6,7 @@
 // producer never waits for a reader: Publish holds the mutex only to swap a
 // pointer, and readers copy the pointer out before writing to their socket.
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -39,8 +40,9 @@ class MessageBroadcaster {
   void Stop();
   bool Stopped() const;
 
-  /// Readers registered with a Reader, for "is any page open".
-  size_t Readers() const;
+  /// Readers registered with a Reader, for "is any page open". Lock-free,
+  /// so a producer asking never waits for a reader.
+  size_t Readers() const { return readers_.load(std::memory_order_relaxed); }
   /// Waits up to `timeout` until no Reader is left (after Stop(), while the
   /// open streams end); returns whether none is.
   bool WaitForNoReaders(std::chrono::milliseconds timeout);
@@ -64,7 +66,7 @@ class MessageBroadcaster {
   std::vector<Message> latest_;      ///< Guarded by mutex_.
   std::vector<uint64_t> versions_;   ///< Guarded by mutex_; 0: nothing published yet.
   bool stopped_ = false;             ///< Guarded by mutex_.
-  size_t readers_ = 0;               ///< Guarded by mutex_.
+  std::atomic<size_t> readers_{0};   ///< Changed under mutex_ (WaitForNoReaders' predicate), read without it.
 };
 
 }  // namespace fwslam

@@ -9,8 +9,12 @@
 //    also copies the matched keypoints and hands the frame (image headers,
 //    no pixels copied) to the producer thread through a one-slot mailbox
 //    that a newer frame overwrites, and at most map_rate_hz times a second it
-//    reads System::Summary() for the counters.
-//  - The producer thread fw_viewer downscales the image and encodes it as
+//    reads System::Summary() for the counters. It never waits for the
+//    producer and makes no system call: the mailbox is taken with try_lock
+//    (a frame that finds it busy is dropped, counted in
+//    ViewerStatistics::frames_dropped) and not signalled; the producer looks
+//    at it at the frame rate.
+//  - The producer thread fw_viewer (niced below tracking) downscales the image and encodes it as
 //    JPEG, reads the maps (System::MapGraph, under the maps' own mutexes) at
 //    most map_rate_hz times a second while a page is open, and publishes the
 //    messages (viewer_messages.h) to the MessageBroadcaster, from which every
@@ -56,8 +60,10 @@ struct ViewerStatistics {
   size_t frames_seen = 0;   ///< OnTrackedFrame calls.
   size_t frames_sent = 0;   ///< Frame messages published.
   size_t maps_sent = 0;     ///< Map messages published.
-  /// Per frame, in the caller's thread: "observe" (every call) and
-  /// "observe_open" (the calls while a page was open), ms.
+  size_t frames_dropped = 0;  ///< Frames due that found the mailbox busy.
+  /// Per frame, in the caller's thread: "observe" (every call),
+  /// "observe_open" (the calls while a page was open) and "summary" (the
+  /// System::Summary() calls among them), ms.
   StageStatistics caller;
   /// Per message, in the producer thread: "frame" and "map" (read, encode,
   /// publish), ms.
@@ -86,7 +92,7 @@ class Viewer {
   void Finish(const std::string& outcome);
   /// Ends the streams and the threads. Idempotent.
   void Stop();
-  /// A copy, safe while the viewer runs.
+  /// A copy; in the caller's thread (the one calling OnTrackedFrame).
   ViewerStatistics Statistics() const;
 
  private:
@@ -117,15 +123,20 @@ class Viewer {
   FrameJob last_;                  ///< The last frame seen (no keypoints unless sent).
   size_t loops_ = 0, maps_ = 0;
   int initializations_ = 0, relocalizations_ = 0;
+  size_t frames_seen_ = 0;
+  size_t frames_dropped_ = 0;
+  StageStatistics caller_statistics_;
 
+  /// The mailbox's: the caller only try_locks it.
   mutable std::mutex mutex_;
-  std::condition_variable wake_;      ///< Producer: a job, finish or stop.
+  std::condition_variable wake_;      ///< Producer: finish or stop (frames: its timed wait).
   std::condition_variable finished_;  ///< Finish(): the producer published the last messages.
   std::optional<FrameJob> pending_;   ///< Guarded by mutex_.
   std::optional<FrameJob> finish_;    ///< Guarded by mutex_: the last frame, on Finish().
   bool finish_done_ = false;          ///< Guarded by mutex_.
   bool stop_ = false;                 ///< Guarded by mutex_.
-  ViewerStatistics statistics_;       ///< Guarded by mutex_.
+  mutable std::mutex statistics_mutex_;
+  ViewerStatistics statistics_;       ///< The producer's part; guarded by statistics_mutex_.
   std::thread producer_;              ///< fw_viewer.
   bool stopped_ = false;              ///< Stop() ran (caller's thread).
 
