@@ -21,7 +21,7 @@ add_test(NAME viewer_browser
                  ${CMAKE_BINARY_DIR}/test_data/viewer_browser ${CMAKE_BINARY_DIR}/test_artifacts/viewer 300)
 math(EXPR viewer_browser_timeout "300 * ${FWSLAM_TEST_TIMEOUT_SCALE}")
 set_tests_properties(viewer_browser PROPERTIES
-    ENVIRONMENT "FWSLAM_NODE_MODULES=${FWSLAM_BROWSER_TESTS}/node_modules"
+    ENVIRONMENT "FWSLAM_NODE_MODULES=${FWSLAM_BROWSER_TESTS}/node_modules;FWSLAM_TIMEOUT_SCALE=${FWSLAM_TEST_TIMEOUT_SCALE}"
     FIXTURES_REQUIRED seq_straight_flap8
     LABELS "e2e;browser"
     RUN_SERIAL TRUE

@@ -21,6 +21,8 @@ const { chromium } = require(modules ? path.join(modules, 'playwright-core') : '
 
 const [monoFw, vocabulary, settings, sequence, out, artifacts, frames] = process.argv.slice(2);
 const CHROMIUM = process.env.FWSLAM_CHROMIUM || '/usr/bin/chromium';
+// Sanitizer builds run mono_fw 2-15x slower (FWSLAM_TEST_TIMEOUT_SCALE in CMake).
+const SCALE = Number(process.env.FWSLAM_TIMEOUT_SCALE || '1');
 const BACKGROUND = [0x10, 0x14, 0x18];  // viewer.js BACKGROUND.
 // The plots report.py writes for a run with ground truth, stabilizer on.
 const REPORT_PLOTS = ['trajectory', 'error', 'timeline', 'features', 'flapping', 'correction', 'spectrum',
@@ -48,7 +50,7 @@ function waitFor(predicate, timeoutMs, what) {
       } catch (error) {
         return reject(error);
       }
-      if (Date.now() - start > timeoutMs) return reject(new Error(`timed out waiting for ${what}`));
+      if (Date.now() - start > timeoutMs * SCALE) return reject(new Error(`timed out waiting for ${what}`));
       setTimeout(poll, 100);
     };
     poll();
