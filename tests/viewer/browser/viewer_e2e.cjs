@@ -110,8 +110,7 @@ async function pixelsAt(page, png, positions) {
   }, { data: png.toString('base64'), positions });
 }
 
-async function checkViewer(browser, url, run) {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+async function checkViewer(page, url, run) {
   const errors = collectErrors(page);
   const opened = Date.now();
   await page.goto(url);
@@ -195,6 +194,8 @@ async function main() {
   // mono_fw at a lower priority: on the test's 2 cores it would otherwise
   // starve the page it serves (a viewer normally runs on another computer).
   const browser = await launchBrowser();
+  // The page's tab too: opening one takes seconds on a loaded machine.
+  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
   console.log(`browser: started in ${Date.now() - started} ms`);
   const child = spawn('nice', ['-n', '10', monoFw, vocabulary, settings, sequence, '--out', out, '--max-frames', frames,
     '--realtime', '--viewer', '127.0.0.1:0', '--viewer-hold', '60', '--quiet'], { stdio: ['ignore', 'pipe', 'pipe'] });
@@ -211,7 +212,7 @@ async function main() {
   if (url === true) throw new Error(`mono_fw exited before serving: ${run.stderr}`);
   console.log(`viewer: ${url} after ${Date.now() - started} ms`);
   try {
-    await checkViewer(browser, url, run);
+    await checkViewer(page, url, run);
     await waitFor(() => /serving the final map/.test(run.stderr), 30000, 'the hold');
     const stopping = Date.now();
     child.kill('SIGINT');
