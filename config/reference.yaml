@@ -208,9 +208,12 @@ LoopClosing.searchRadiusFactor: 10
 LoopClosing.minMemberInliers: 10
 LoopClosing.minTotalMatches: 40
 # The loop's scale is the median depth ratio (current map over loop side) of
-# the verified matches whose keypoint has a point of its own, over the
-# window: at least this many (>= 1; default 12).
+# the verified matches whose keypoint, or else the nearest keypoint within
+# scalePairRadius x the image width ([0, 0.5]; 0: the same keypoint only;
+# default 0.02), has a point of its own, over the window and the hypothesis'
+# earlier sightings: at least this many (>= 1; default 12).
 LoopClosing.minScalePairs: 12
+LoopClosing.scalePairRadius: 0.02
 # Besides the database's candidates, the old keyframe nearest to where the map
 # puts the keyframe is verified: within nearbyDistanceRatio x the keyframe's
 # median scene depth (>= 0; 0: off; default 0.5), looking within

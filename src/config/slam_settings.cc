@@ -163,6 +163,7 @@ void ReadLoopClosingOptions(SettingsReader& reader, LoopClosingOptions* o) {
       .Read("LoopClosing.chi2Threshold", &o->chi2_threshold)
       .Read("LoopClosing.minPnPInliers", &o->min_pnp_inliers)
       .Read("LoopClosing.minScalePairs", &o->min_scale_pairs)
+      .Read("LoopClosing.scalePairRadius", &o->scale_pair_radius)
       .Read("LoopClosing.searchRadiusFactor", &o->search_radius_factor)
       .Read("LoopClosing.minTotalMatches", &o->min_total_matches)
       .Read("LoopClosing.covisibleChecks", &o->covisible_checks)

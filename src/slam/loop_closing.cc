@@ -92,16 +92,17 @@ void LoopClosing::ProcessOne(const MappedKeyFrame& input) {
     }
     candidate.keyframe->SetProtected(true);
     Verified trial;
-    if (Verify(*input.map, keyframe, candidate.keyframe, std::nullopt, &trial) &&
+    if (Verify(*input.map, keyframe, candidate.keyframe, std::nullopt, {}, &trial) &&
         IsPlausibleDrift(*input.map, *keyframe, trial)) {
       const int confirmations = candidate.consistency + trial.agreeing;
-      if (confirmations >= needed) {
+      if (trial.complete && confirmations >= needed) {
         verified = std::move(trial);
         found = true;
         break;
       }
       if (!hypothesis_ || confirmations > hypothesis_->confirmations)
-        hypothesis_ = Hypothesis{candidate.keyframe, trial.S_c_w.inverse() * Sim3(keyframe->T_c_w()), confirmations, 0};
+        hypothesis_ = Hypothesis{candidate.keyframe, trial.S_c_w.inverse() * Sim3(keyframe->T_c_w()), confirmations, 0,
+                                 trial.scale_ratios};
     }
     candidate.keyframe->SetProtected(false);
   }
@@ -133,15 +134,17 @@ bool LoopClosing::ConfirmHypothesis(const Map& map, const std::shared_ptr<KeyFra
   }
   const Sim3 S_k_loop = Sim3(keyframe->T_c_w()) * hypothesis_->S_loop_current.inverse();
   Verified trial;
-  if (!Verify(map, keyframe, hypothesis_->loop, S_k_loop.ToSE3(), &trial) ||
+  if (!Verify(map, keyframe, hypothesis_->loop, S_k_loop.ToSE3(), hypothesis_->scale_ratios, &trial) ||
       !IsPlausibleDrift(map, *keyframe, trial)) {
     if (++hypothesis_->failures >= options_.hypothesis_max_failures) hypothesis_.reset();
     return false;
   }
   hypothesis_->confirmations += 1 + trial.agreeing;
+  hypothesis_->scale_ratios.insert(hypothesis_->scale_ratios.end(), trial.scale_ratios.begin(),
+                                   trial.scale_ratios.end());
   hypothesis_->S_loop_current = trial.S_c_w.inverse() * Sim3(keyframe->T_c_w());
   hypothesis_->failures = 0;
-  if (hypothesis_->confirmations < options_.consistent_keyframes - 1) return false;
+  if (!trial.complete || hypothesis_->confirmations < options_.consistent_keyframes - 1) return false;
   trial.loop->SetProtected(true);
   *out = std::move(trial);
   return true;

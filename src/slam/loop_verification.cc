@@ -17,7 +17,10 @@
 //     to the seed in the current map, gets guided matches by projection of the
 //     loop neighbourhood's points and its own motion-only BA, twice;
 //  4. the scale (the drift between the two ends) from the depths of the points
-//     both maps have, over the whole window;
+//     both maps have at (or next to) the same keypoints, over the whole window
+//     and a hypothesis' earlier sightings; without enough of them, or with too
+//     few matches in all, the place is seen but the verification is partial: a
+//     confirmation of a hypothesis, never a correction;
 //  5. the neighbourhood must be consistent: the window keyframe with most
 //     inliers is the anchor; every other window keyframe verified on its own
 //     points must sit where the anchor's pose and the current map's relative
@@ -146,24 +149,55 @@ SE3 PosePredictedFrom(const KeyFrame& member, const KeyFrame& anchor, const SE3&
   return T_member_anchor * T_anchor_loop;
 }
 
-/// The scale of the loop: per pair (a window keyframe's own point, the
-/// loop-side point matched to the same keypoint), the point's depth in the
-/// current map over its depth from the loop side; the median ignores the young
-/// points of the current side that were triangulated wrong.
-std::optional<double> LoopScale(const std::vector<LoopWindowMember>& members, int min_pairs) {
+/// The scale pairs of a window: per verified loop-side match, the depth in
+/// the current map of the window keyframe's own point at that keypoint, or
+/// else at the nearest keypoint with a point within `radius_px` (the first
+/// keyframe back over a place has few points of its own there, but the ground
+/// next to a matched keypoint is at nearly its depth), over the loop-side
+/// point's depth. Independent of the scale assumed for placing the window
+/// (each depth under its member's own pose).
+std::vector<double> ScaleRatios(const std::vector<LoopWindowMember>& members, double radius_px) {
   std::vector<double> ratios;
   for (const LoopWindowMember& member : members) {
     if (member.inliers == 0) continue;
-    const SE3 T_c_w = member.keyframe->T_c_w();
+    const KeyFrame& keyframe = *member.keyframe;
+    const SE3 T_c_w = keyframe.T_c_w();
+    std::vector<std::pair<cv::Point2f, double>> own_depths;  // Keypoint, depth of its own point.
+    std::vector<double> depth_at(member.matches.size(), 0.0);
+    for (size_t i = 0; i < member.matches.size(); ++i) {
+      const std::shared_ptr<MapPoint> own = keyframe.GetMapPoint(i);
+      if (!own || own->IsBad() || own == member.matches[i]) continue;
+      const double z = (T_c_w * own->Position()).z();
+      if (z <= 0) continue;
+      depth_at[i] = z;
+      own_depths.emplace_back(keyframe.UndistortedKeypoint(i).pt, z);
+    }
     for (size_t i = 0; i < member.matches.size(); ++i) {
       const std::shared_ptr<MapPoint>& loop_point = member.matches[i];
-      const std::shared_ptr<MapPoint> own = member.keyframe->GetMapPoint(i);
-      if (!loop_point || !own || own->IsBad() || own == loop_point) continue;
-      const double depth_own = (T_c_w * own->Position()).z();
+      if (!loop_point) continue;
       const double depth_loop = (member.T_loop * loop_point->Position()).z();
-      if (depth_own > 0 && depth_loop > 0) ratios.push_back(depth_own / depth_loop);
+      if (depth_loop <= 0) continue;
+      double depth_own = depth_at[i];
+      if (depth_own <= 0) {
+        const cv::Point2f& at = keyframe.UndistortedKeypoint(i).pt;
+        double best = radius_px * radius_px;
+        for (const auto& [pt, z] : own_depths) {
+          const double d2 = (pt.x - at.x) * (pt.x - at.x) + (pt.y - at.y) * (pt.y - at.y);
+          if (d2 <= best) {
+            best = d2;
+            depth_own = z;
+          }
+        }
+      }
+      if (depth_own > 0) ratios.push_back(depth_own / depth_loop);
     }
   }
+  return ratios;
+}
+
+/// The scale of the loop (the drift between its two ends): the median ratio,
+/// which ignores the young points of the current side triangulated wrong.
+std::optional<double> LoopScale(std::vector<double> ratios, int min_pairs) {
   if (static_cast<int>(ratios.size()) < min_pairs) return std::nullopt;
   std::nth_element(ratios.begin(), ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2), ratios.end());
   return ratios[ratios.size() / 2];
@@ -191,7 +225,7 @@ double RotationAngleDeg(const Mat3& R) {
 
 bool LoopClosing::Verify(const Map& map, const std::shared_ptr<KeyFrame>& keyframe,
                          const std::shared_ptr<KeyFrame>& candidate, const std::optional<SE3>& predicted,
-                         Verified* out) {
+                         const std::vector<double>& earlier_scale_ratios, Verified* out) {
   if (candidate->IsBad()) return false;
   // The window: the keyframe first, then its best covisibles.
   std::vector<LoopWindowMember> members;
@@ -252,6 +286,7 @@ bool LoopClosing::Verify(const Map& map, const std::shared_ptr<KeyFrame>& keyfra
   // loop neighbourhood's points and motion-only BA, twice (the second search,
   // under the refined pose and the normal radius, finds what the first missed).
   const std::vector<std::shared_ptr<MapPoint>> loop_points = LoopSidePoints(candidate, members);
+  std::optional<Verified> best;
   for (const Seed& seed : seeds) {
     const KeyFrame& seed_keyframe = *members[seed.member].keyframe;
     // The seed's own keyframe first: if it is not verified, the others,
@@ -295,14 +330,21 @@ bool LoopClosing::Verify(const Map& map, const std::shared_ptr<KeyFrame>& keyfra
       member.inliers = inliers;
       member.T_loop = T;
     }
-    if (AcceptWindow(keyframe, candidate, members, loop_points, out)) return true;
+    Verified trial;
+    if (!AcceptWindow(keyframe, candidate, members, loop_points, earlier_scale_ratios, &trial)) continue;
+    // A complete verification from a later seed is worth more than a partial one.
+    if (trial.complete || !best || trial.num_matches > best->num_matches) best = std::move(trial);
+    if (best->complete) break;
   }
-  return false;
+  if (!best) return false;
+  *out = std::move(*best);
+  return true;
 }
 
 bool LoopClosing::AcceptWindow(const std::shared_ptr<KeyFrame>& keyframe, const std::shared_ptr<KeyFrame>& candidate,
                                std::vector<LoopWindowMember>& members,
-                               const std::vector<std::shared_ptr<MapPoint>>& loop_points, Verified* out) const {
+                               const std::vector<std::shared_ptr<MapPoint>>& loop_points,
+                               const std::vector<double>& earlier_scale_ratios, Verified* out) const {
   // The anchor: the window keyframe verified on most points.
   size_t anchor = 0;
   for (size_t m = 1; m < members.size(); ++m) {
@@ -310,9 +352,15 @@ bool LoopClosing::AcceptWindow(const std::shared_ptr<KeyFrame>& keyframe, const 
   }
   if (members[anchor].inliers < options_.min_pnp_inliers) return false;
 
-  // 4. The scale over the window.
-  const std::optional<double> scale = LoopScale(members, options_.min_scale_pairs);
-  if (!scale) return false;
+  // 4. The scale over the window and the hypothesis' earlier sightings
+  // (unknown: 1 for placing the window, and the verification is partial).
+  const ImageBounds& bounds = keyframe->Features().Bounds();
+  const double radius_px = options_.scale_pair_radius * (bounds.max_x - bounds.min_x);
+  std::vector<double> ratios = ScaleRatios(members, radius_px);
+  std::vector<double> pooled = earlier_scale_ratios;
+  pooled.insert(pooled.end(), ratios.begin(), ratios.end());
+  const std::optional<double> known_scale = LoopScale(std::move(pooled), options_.min_scale_pairs);
+  const double scale = known_scale.value_or(1.0);
 
   // 5. Consistency of the neighbourhood: the other verified window keyframes
   // where the anchor puts them. One verified on covisible_min_matches points of
@@ -324,7 +372,7 @@ bool LoopClosing::AcceptWindow(const std::shared_ptr<KeyFrame>& keyframe, const 
   for (size_t m = 0; m < members.size(); ++m) {
     const LoopWindowMember& member = members[m];
     if (m == anchor || member.inliers == 0) continue;
-    const SE3 T_expected = PosePredictedFrom(*member.keyframe, *anchor_member.keyframe, anchor_member.T_loop, *scale);
+    const SE3 T_expected = PosePredictedFrom(*member.keyframe, *anchor_member.keyframe, anchor_member.T_loop, scale);
     const double rotation_deg = RotationAngleDeg((member.T_loop * T_expected.inverse()).rotation());
     const double shift = (member.T_loop.inverse().translation() - T_expected.inverse().translation()).norm();
     const bool agrees = rotation_deg <= options_.window_max_rotation_deg &&
@@ -335,19 +383,22 @@ bool LoopClosing::AcceptWindow(const std::shared_ptr<KeyFrame>& keyframe, const 
     total += member.inliers;
     if (strong) ++agreeing;
   }
-  if (total < options_.min_total_matches) return false;
+  const bool complete = known_scale && total >= options_.min_total_matches;
+  if (!complete && anchor_member.inliers < options_.covisible_min_matches) return false;
 
   // The current keyframe in the loop side's world, scaled to the current map's
   // units (x_current = s (R x_loop_world + t); Sim3::ToSE3 gives the SE3 pose back).
   const SE3 T_loop = anchor == 0 ? anchor_member.T_loop
-                                 : PosePredictedFrom(*keyframe, *anchor_member.keyframe, anchor_member.T_loop, *scale);
+                                 : PosePredictedFrom(*keyframe, *anchor_member.keyframe, anchor_member.T_loop, scale);
   out->loop = candidate;
-  out->S_c_w = Sim3(T_loop.rotation(), *scale * T_loop.translation(), *scale);
-  out->scale = *scale;
+  out->S_c_w = Sim3(T_loop.rotation(), scale * T_loop.translation(), scale);
+  out->scale = scale;
+  out->complete = complete;
   out->matches = members.front().matches;
   out->loop_points = loop_points;
   out->num_matches = total;
   out->agreeing = agreeing;
+  out->scale_ratios = std::move(ratios);
   return true;
 }
 

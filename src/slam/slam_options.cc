@@ -104,6 +104,7 @@ OptionProblems LoopClosingOptions::Problems() const {
   c.Require(min_pnp_inliers <= min_bow_matches, "LoopClosing.minPnPInliers",
             "must be <= LoopClosing.minBowMatches (" + std::to_string(min_bow_matches) + ")");
   c.RequireIn(min_scale_pairs, 1, kMaxCount, "LoopClosing.minScalePairs");
+  c.RequireIn(scale_pair_radius, 0.0, 0.5, "LoopClosing.scalePairRadius");
   c.RequireIn(search_radius_factor, 1e-3, 1e3, "LoopClosing.searchRadiusFactor");
   c.RequireIn(min_total_matches, 3, kMaxCount, "LoopClosing.minTotalMatches");
   c.Require(min_total_matches >= min_pnp_inliers, "LoopClosing.minTotalMatches",

@@ -117,6 +117,15 @@ class LoopClosing {
     double scale = 1.0;
     int num_matches = 0;  ///< Inliers of the anchor (the most-verified window keyframe) and of those agreeing.
     int agreeing = 0;     ///< Other window keyframes verified where the anchor puts them.
+    /// Fit for a correction: the scale is known and the matches are enough.
+    /// False: the place is seen (a strong anchor, no window keyframe placed
+    /// elsewhere) but the scale pairs or the total are short (the first
+    /// keyframe back over a place has few points of its own there): one
+    /// confirmation of a hypothesis, scale 1 until a complete verification.
+    bool complete = true;
+    /// This window's scale pairs (loop_verification.cc, LoopScale): a
+    /// hypothesis pools them over its sightings.
+    std::vector<double> scale_ratios;
   };
   /// A loop verified by a keyframe but not yet confirmed often enough: the
   /// next keyframes check it where it predicts them, without the database.
@@ -125,6 +134,7 @@ class LoopClosing {
     Sim3 S_loop_current;  ///< The current map's world into the loop side's (x_loop = S x_current).
     int confirmations = 0;
     int failures = 0;     ///< Consecutive keyframes that did not verify it.
+    std::vector<double> scale_ratios;  ///< The scale pairs of its sightings so far.
   };
 
   void Run();
@@ -137,12 +147,13 @@ class LoopClosing {
   /// Step 2 on one candidate (loop_verification.cc): the geometry of the
   /// keyframe's window against the candidate's neighbourhood; `predicted`:
   /// the keyframe's pose in the loop side's world a hypothesis predicts.
+  /// `earlier_scale_ratios`: the hypothesis' scale pairs, pooled with the window's.
   bool Verify(const Map& map, const std::shared_ptr<KeyFrame>& keyframe, const std::shared_ptr<KeyFrame>& candidate,
-              const std::optional<SE3>& predicted, Verified* out);
+              const std::optional<SE3>& predicted, const std::vector<double>& earlier_scale_ratios, Verified* out);
   /// The anchor, the scale and the neighbourhood's consistency of a refined window.
   bool AcceptWindow(const std::shared_ptr<KeyFrame>& keyframe, const std::shared_ptr<KeyFrame>& candidate,
-                    std::vector<LoopWindowMember>& members,
-                    const std::vector<std::shared_ptr<MapPoint>>& loop_points, Verified* out) const;
+                    std::vector<LoopWindowMember>& members, const std::vector<std::shared_ptr<MapPoint>>& loop_points,
+                    const std::vector<double>& earlier_scale_ratios, Verified* out) const;
   /// Whether the correction's jump of the keyframe's camera centre fits the
   /// drift the path since the loop keyframe can have (max_drift_ratio).
   bool IsPlausibleDrift(const Map& map, const KeyFrame& keyframe, const Verified& loop) const;

@@ -209,6 +209,11 @@ struct LoopClosingOptions {
   /// weighs the current side's young points as much as the old map: 0.151 vs
   /// 0.118 m ATE on the test circle, 0.12 vs 0.07 m on the 460 m circle.)
   int min_scale_pairs = 12;
+  /// A matched keypoint without a point of its own pairs with the nearest one
+  /// that has a point within this fraction of the image width (the ground next
+  /// to it is at nearly its depth; 0: exact keypoints only). The first
+  /// keyframes back over the jittered test circle's start have 0-6 exact pairs.
+  double scale_pair_radius = 0.02;
   /// The window (ORB-SLAM3 v1.0 matches neighbourhoods, not single
   /// keyframes): the keyframe and its best `covisible_checks` covisibles are
   /// each verified against the candidate's neighbourhood; a window keyframe
