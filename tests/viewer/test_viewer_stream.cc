@@ -152,9 +152,12 @@ TEST(ViewerServer, SlowPageDoesNotBlockTheProducerNorTheOtherPages) {
   const double publishing_ms = all.ElapsedMs();
   std::printf("viewer stream: %d x %zu KB published in %.1f ms, slowest Publish %.3f ms\n", kMessages,
               kBytes / 1024, publishing_ms, slowest_ms);
-  // Publish swaps a pointer under a mutex: microseconds. 20 ms would mean it
-  // waited for a socket.
-  EXPECT_LT(slowest_ms, 20.0);
+  // Publish swaps a pointer under a mutex (microseconds; tens of ms when the
+  // loaded test machine deschedules this thread). Had it waited for the slow
+  // page, one call would have taken the server's write timeout (3 s), after
+  // which the page is dropped.
+  EXPECT_LT(slowest_ms, 1000.0);
+  EXPECT_LT(publishing_ms, 3000.0);
   EXPECT_TRUE(fast.ReadUntil("{\"seq\":" + std::to_string(kMessages) + ",", milliseconds(10000)))
       << "the fast page gets the newest message";
   EXPECT_NE(fast.Start().find("Content-Type: text/event-stream"), std::string::npos) << fast.Start();
