@@ -239,6 +239,23 @@ LoopClosing.globalBAIterations: 10
 LoopClosing.queueCapacity: 8
 
 #------------------------------------------------------------------------------
+# MapMerging (ORB-SLAM3's welding, in the loop thread; needs the vocabulary)
+#------------------------------------------------------------------------------
+# When the active map reaches ground another map of the Atlas holds (after a
+# stretch where tracking was lost, or a flight that started away from a loaded
+# map), the active map is merged into the other one: LoopClosing's place
+# recognition and verification (its keys above) without the drift bound, then
+# the active map moved by the Sim(3), the seam's duplicated points fused, a
+# welding BA and the essential graph. ORB-SLAM3 has no switch (0/1; default 1).
+MapMerging.enable: 1
+# The seam on each side: the keyframe and at most this many of its best
+# covisibles (>= 1; default 15).
+MapMerging.windowKeyFrames: 15
+# LM iterations of the welding BA over the active map's seam keyframes and
+# their points, the other map fixed (>= 1; default 10).
+MapMerging.weldBAIterations: 10
+
+#------------------------------------------------------------------------------
 # Tracking (ORB-SLAM3's tracking thread; include/fwslam/slam/slam_options.h)
 #------------------------------------------------------------------------------
 # Keypoints a frame needs to start or complete the monocular initialization:

@@ -28,12 +28,14 @@ prefix="${FWSLAM_SANITIZE_BUILD_PREFIX:-$root/build-}"
 # the two-view std::async, BlockingQueue, the Map / KeyFrameDatabase
 # concurrency tests, PreprocessingStage alone (test_preprocess_enhance),
 # OneAheadStage alone (test_core), both pipeline stages on a real sequence
-# (test_slam_deterministic's pipelined run) and mono_fw's SequencePrefetcher
-# (test_io). test_slam_jitter starts no thread of ours and is left to the ASan
+# (test_slam_deterministic's pipelined run), mono_fw's SequencePrefetcher
+# (test_io) and a map merge in the loop thread while Tracking and
+# LocalMapping run (test_slam_map_merging's threaded case). test_slam_jitter starts no thread of ours and is left to the ASan
 # build.
-tsan_tests='^(test_core|test_io|test_preprocess_enhance|test_map_concurrency|test_place_recognition_concurrency|test_slam_system|test_slam_deterministic|test_slam_straight_clean|test_slam_relocalization|test_slam_loop_closing_ThreadedRunKeepsOneConsistentMap)$'
+tsan_tests='^(test_core|test_io|test_preprocess_enhance|test_map_concurrency|test_place_recognition_concurrency|test_slam_system|test_slam_deterministic|test_slam_straight_clean|test_slam_relocalization|test_slam_loop_closing_ThreadedRunKeepsOneConsistentMap|test_slam_map_merging_ThreadedRunMergesTheMapsAcrossTheGap)$'
 tsan_targets=(fw_synth test_core test_io test_preprocess_enhance test_map_concurrency test_place_recognition_concurrency
-              test_slam_system test_slam_deterministic test_slam_straight_clean test_slam_relocalization test_slam_loop_closing)
+              test_slam_system test_slam_deterministic test_slam_straight_clean test_slam_relocalization test_slam_loop_closing
+              test_slam_map_merging)
 
 # Runtime options. Every process (a test or a tool a test starts) writes its
 # reports to <build>/sanitizer_reports/<tool>.<pid> (log_path, set per build),
@@ -113,7 +115,7 @@ run_one() {
 # run takes the sequences the asan run rendered (same source and seeds) and
 # skips those fixtures' setup (-FS); sequences asan did not render (tsan run
 # alone, or a render that failed) are rendered under TSan as usual.
-tsan_sequences=(straight_clean straight_flap8)
+tsan_sequences=(straight_clean straight_flap8 circle_gap_jitter)
 reuse_sequences() {
   local asan_log="${prefix}asan/sanitizer_ctest.log" reused=() seq
   for seq in "${tsan_sequences[@]}"; do

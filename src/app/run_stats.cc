@@ -69,6 +69,22 @@ void WriteSummary(JsonWriter& json, const RunInfo& info, const RunSummary& s) {
   json.EndArray();
   WritePairs(json, "loop_mean_ms", s.loop_mean_ms);
   WritePairs(json, "loop_correction_mean_ms", s.loop_correction_mean_ms);
+  json.Field("merges", s.merges.size());
+  json.Key("merge_events").BeginArray();
+  for (const MergeRecord& m : s.merges) {
+    json.BeginObject()
+        .Field("current", m.current.value())
+        .Field("other", m.other.value())
+        .Field("merged_map", m.merged.value())
+        .Field("into_map", m.into.value())
+        .Field("scale", m.scale)
+        .Field("matches", m.matches)
+        .Field("keyframes_moved", m.keyframes_moved)
+        .Field("ms", m.ms)
+        .EndObject();
+  }
+  json.EndArray();
+  WritePairs(json, "merge_mean_ms", s.merge_mean_ms);
   json.Field("wall_s", s.wall_s).Field("fps", s.fps);
   json.Field("realtime", s.realtime)
       .Field("late_median_ms", s.lateness.median_ms)
@@ -175,6 +191,10 @@ RunSummary SummarizeRun(const System& system, const RunInfo& info) {
   const StageStatistics& correction_stats = summary.loop_corrections;
   for (const std::string& stage : correction_stats.Stages())
     s.loop_correction_mean_ms.emplace_back(stage, correction_stats.Mean(stage));
+
+  s.merges = summary.merges;
+  for (const std::string& stage : summary.map_merging.Stages())
+    s.merge_mean_ms.emplace_back(stage, summary.map_merging.Mean(stage));
 
   const MapId main_map = system.MainMapId();
   s.main_map = main_map.value();
@@ -286,6 +306,21 @@ std::string FormatRunSummary(const RunSummary& s) {
     }
     if (!s.loop_correction_mean_ms.empty()) text << "; per correction:";
     for (const auto& [stage, ms] : s.loop_correction_mean_ms) {
+      std::snprintf(line, sizeof(line), " %s %.1f", stage.c_str(), ms);
+      text << line;
+    }
+    text << '\n';
+  }
+  if (!s.merges.empty()) {
+    text << "merges      " << s.merges.size() << " (";
+    for (size_t m = 0; m < s.merges.size(); ++m) {
+      std::snprintf(line, sizeof(line), "%smap %llu into map %llu", m > 0 ? ", " : "",
+                    static_cast<unsigned long long>(s.merges[m].merged.value()),
+                    static_cast<unsigned long long>(s.merges[m].into.value()));
+      text << line;
+    }
+    text << "); mean ms per merge:";
+    for (const auto& [stage, ms] : s.merge_mean_ms) {
       std::snprintf(line, sizeof(line), " %s %.1f", stage.c_str(), ms);
       text << line;
     }

@@ -55,6 +55,7 @@ void Settings::Check() const {
     tracking.Check();
     mapping.Check();
     loop_closing.Check();
+    merging.Check();
     matcher.Check();
     preprocess.Check();
   } catch (const Error& e) {
@@ -93,6 +94,7 @@ Settings LoadSettings(const std::string& path, const CameraFactory& cameras) {
   ReadORBextractorConfig(reader, &settings.orb);
   ReadSystemConfig(reader, &settings.system);
   ReadLoopClosingOptions(reader, &settings.loop_closing);
+  ReadMapMergingOptions(reader, &settings.merging);
   ReadTrackingOptions(reader, &settings.tracking);
   ReadLocalMappingOptions(reader, &settings.mapping);
   ReadORBmatcherOptions(reader, &settings.matcher);
@@ -150,6 +152,7 @@ std::string DescribeSettings(const Settings& settings) {
       << " essentialMinWeight=" << loop.essential_min_weight
       << " poseGraphIterations=" << loop.pose_graph_iterations << " globalBA=" << loop.global_ba
       << " globalBAIterations=" << loop.global_ba_iterations << "\n";
+  out << DescribeMapMergingOptions(settings.merging);
   out << DescribeTrackingOptions(settings.tracking) << DescribeLocalMappingOptions(settings.mapping)
       << DescribeORBmatcherOptions(settings.matcher);
   out << DescribePreprocessorConfig(settings.preprocess);

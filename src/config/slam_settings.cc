@@ -12,6 +12,13 @@ namespace {
 // The key of every field of a section, in the struct's order: the one table
 // both the reader and the log line use.
 template <typename Visit>
+void MapMergingKeys(MapMergingOptions* o, Visit&& visit) {
+  visit("MapMerging.enable", &o->enable);
+  visit("MapMerging.windowKeyFrames", &o->window_keyframes);
+  visit("MapMerging.weldBAIterations", &o->weld_ba_iterations);
+}
+
+template <typename Visit>
 void TrackingKeys(TrackingOptions* o, Visit&& visit) {
   visit("Tracking.initMinFeatures", &o->init_min_features);
   visit("Tracking.initMinMatches", &o->init_min_matches);
@@ -184,6 +191,12 @@ void ReadLoopClosingOptions(SettingsReader& reader, LoopClosingOptions* o) {
       .Finish();
 }
 
+void ReadMapMergingOptions(SettingsReader& reader, MapMergingOptions* o) {
+  SectionReader<MapMergingOptions> section(reader, o);
+  MapMergingKeys(o, [&section](const char* key, auto* field) { section.Read(key, field); });
+  section.Finish();
+}
+
 void ReadORBmatcherOptions(SettingsReader& reader, ORBmatcherOptions* o) {
   SectionReader<ORBmatcherOptions> section(reader, o);
   ORBmatcherKeys(o, [&section](const char* key, auto* field) { section.Read(key, field); });
@@ -197,6 +210,10 @@ std::string DescribeTrackingOptions(const TrackingOptions& options) {
 std::string DescribeLocalMappingOptions(const LocalMappingOptions& options) {
   return DescribeChanged("LocalMapping", options,
                          [](LocalMappingOptions* o, auto&& visit) { LocalMappingKeys(o, visit); });
+}
+
+std::string DescribeMapMergingOptions(const MapMergingOptions& options) {
+  return DescribeChanged("MapMerging", options, [](MapMergingOptions* o, auto&& visit) { MapMergingKeys(o, visit); });
 }
 
 std::string DescribeORBmatcherOptions(const ORBmatcherOptions& options) {

@@ -12,6 +12,7 @@ SystemSettings ToSystemSettings(const Settings& settings) {
   out.tracking = settings.tracking;
   out.mapping = settings.mapping;
   out.loop_closing = settings.loop_closing;
+  out.merging = settings.merging;
   out.matcher = settings.matcher;
   ApplyDerivedOptions(&out);
   return out;

@@ -91,6 +91,21 @@ void Atlas::EraseMap(MapId id) {
   maps_.erase(it);
 }
 
+void Atlas::RemoveMergedMap(MapId merged, MapId survivor) {
+  std::lock_guard<std::mutex> lock(atlas_mutex_);
+  const auto merged_it = maps_.find(merged);
+  const auto survivor_it = maps_.find(survivor);
+  if (merged_it == maps_.end() || survivor_it == maps_.end()) {
+    throw Error("Atlas: no map " + std::to_string((merged_it == maps_.end() ? merged : survivor).value()));
+  }
+  if (merged_it->second->MergedInto() != survivor_it->second) {
+    throw Error("Atlas: map " + std::to_string(merged.value()) + " was not merged into map " +
+                std::to_string(survivor.value()));
+  }
+  if (active_ == merged_it->second) active_ = survivor_it->second;
+  maps_.erase(merged_it);
+}
+
 size_t Atlas::NumKeyFrames() const {
   size_t total = 0;
   for (const std::shared_ptr<Map>& map : GetAllMaps()) total += map->NumKeyFrames();

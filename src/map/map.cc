@@ -1,5 +1,6 @@
 #include "fwslam/map/map.h"
 
+#include <algorithm>
 #include <set>
 #include <string>
 
@@ -326,6 +327,72 @@ void Map::Clear() {
   // Mark everything bad so Frames still holding points see it.
   for (const auto& [id, point] : points) point->MarkBad(nullptr);
   for (const auto& [id, keyframe] : keyframes) keyframe->MarkBad();
+}
+
+void Map::MergeInto(const std::shared_ptr<Map>& survivor) {
+  if (!survivor || survivor.get() == this) throw Error("Map::MergeInto: map " + std::to_string(id_.value()) +
+                                                       " cannot be merged into itself or a null map");
+  std::lock_guard<std::mutex> graph(graph_mutex_);
+  std::lock_guard<std::mutex> survivor_graph(survivor->graph_mutex_);
+  std::lock_guard<std::mutex> containers(map_mutex_);
+  std::lock_guard<std::mutex> survivor_containers(survivor->map_mutex_);
+  if (merged_into_) throw Error("Map::MergeInto: map " + std::to_string(id_.value()) + " was merged already");
+  if (survivor->merged_into_) {
+    throw Error("Map::MergeInto: map " + std::to_string(survivor->id_.value()) + " was merged itself");
+  }
+  // Checked before anything moves, so a failure leaves both maps as they were.
+  for (const auto& [id, keyframe] : keyframes_) {
+    if (survivor->keyframes_.count(id) || survivor->erased_keyframes_.count(id)) {
+      throw Error("Map::MergeInto: keyframe " + std::to_string(id.value()) + " is in both maps");
+    }
+  }
+  for (const auto& [id, record] : erased_keyframes_) {
+    if (survivor->keyframes_.count(id) || survivor->erased_keyframes_.count(id)) {
+      throw Error("Map::MergeInto: keyframe " + std::to_string(id.value()) + " is in both maps");
+    }
+  }
+  for (const auto& [id, point] : map_points_) {
+    if (survivor->map_points_.count(id)) {
+      throw Error("Map::MergeInto: map point " + std::to_string(id.value()) + " is in both maps");
+    }
+  }
+  survivor->keyframes_.merge(keyframes_);
+  survivor->map_points_.merge(map_points_);
+  survivor->erased_keyframes_.merge(erased_keyframes_);
+  if (!survivor->root_) survivor->root_ = root_;
+  std::vector<MapId>& absorbed = survivor->absorbed_;
+  absorbed.push_back(id_);
+  absorbed.insert(absorbed.end(), absorbed_.begin(), absorbed_.end());
+  std::sort(absorbed.begin(), absorbed.end());
+  keyframes_.clear();
+  map_points_.clear();
+  erased_keyframes_.clear();
+  root_.reset();
+  merged_into_ = survivor;
+}
+
+std::shared_ptr<Map> Map::MergedInto() const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  return merged_into_;
+}
+
+bool Map::Absorbed(MapId id) const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  return std::binary_search(absorbed_.begin(), absorbed_.end(), id);
+}
+
+std::vector<MapId> Map::AbsorbedMaps() const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  return absorbed_;
+}
+
+std::shared_ptr<Map> SurvivingMap(std::shared_ptr<Map> map) {
+  while (map) {
+    std::shared_ptr<Map> next = map->MergedInto();
+    if (!next) break;
+    map = std::move(next);
+  }
+  return map;
 }
 
 }  // namespace fwslam

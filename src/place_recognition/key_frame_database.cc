@@ -192,4 +192,16 @@ std::vector<PlaceCandidate> KeyFrameDatabase::DetectLoopCandidates(const KeyFram
   return GroupAndSelect(ScoreSharingKeyFrames(bow->bow, excluded, min_score));
 }
 
+std::vector<PlaceCandidate> KeyFrameDatabase::DetectMergeCandidates(const KeyFrame& keyframe, double min_score,
+                                                                    const std::vector<KeyFrameId>& own_map) const {
+  const std::shared_ptr<const BowFeatures> bow = GetBow(keyframe.Id());
+  if (!bow) {
+    throw Error("KeyFrameDatabase::DetectMergeCandidates: keyframe " + std::to_string(keyframe.Id().value()) +
+                " is not in the database");
+  }
+  std::vector<KeyFrameId> excluded = own_map;
+  excluded.push_back(keyframe.Id());
+  return GroupAndSelect(ScoreSharingKeyFrames(bow->bow, excluded, min_score));
+}
+
 }  // namespace fwslam

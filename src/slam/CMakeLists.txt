@@ -4,14 +4,17 @@
 fwslam_add_module(slam
   SOURCES
     atlas_file.cc
+    essential_graph.cc
     front_end.cc
     frame_tracker.cc
     keyframe_inserter.cc
     local_mapping.cc
     loop_closing.cc
     loop_correction.cc
+    loop_merging.cc
     loop_verification.cc
     map_data_codec.cc
+    map_merging.cc
     map_optimization.cc
     monocular_initializer.cc
     motion_model.cc

@@ -86,10 +86,12 @@ StageStatistics LocalMapping::Statistics() const {
 }
 
 void LocalMapping::ProcessOne(const MappedKeyFrame& input) {
-  Map& map = *input.map;
   const std::shared_ptr<KeyFrame>& keyframe = input.keyframe;
   StageTimes times;
   std::unique_lock<std::mutex> not_paused(pause_mutex_);
+  // Resolved once unpaused: a map merge moves queued keyframes into the merged map.
+  const std::shared_ptr<Map> surviving = SurvivingMap(input.map);
+  Map& map = *surviving;
   // Started: from here on a correction finds it mapped, not pending.
   if (threaded_) ForgetPending(keyframe);
   Timer total;

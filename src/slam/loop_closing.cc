@@ -1,6 +1,7 @@
 // LoopClosing: the thread and the detection (place candidates and their
-// consistency). The verification is in loop_verification.cc, the correction
-// in loop_correction.cc.
+// consistency, for loops and for merges). The verification is in
+// loop_verification.cc, the correction in loop_correction.cc, the merge's side
+// in loop_merging.cc.
 
 #include "fwslam/slam/loop_closing.h"
 
@@ -14,13 +15,16 @@
 namespace fwslam {
 
 LoopClosing::LoopClosing(const LoopClosingOptions& options, const ORBmatcherOptions& matcher, bool threaded,
-                         std::shared_ptr<KeyFrameDatabase> database, MapperControl* mapper)
+                         std::shared_ptr<KeyFrameDatabase> database, MapperControl* mapper,
+                         std::shared_ptr<Atlas> atlas, const MapMergingOptions& merging)
     : options_(options),
       database_(std::move(database)),
       matcher_(matcher),
       mapper_(mapper),
+      atlas_(std::move(atlas)),
       queue_(options.queue_capacity) {
   options_.Check();
+  if (atlas_ && merging.enable) merging_.emplace(merging, options_, matcher, atlas_, mapper_);
   if (threaded) thread_ = std::thread([this] { Run(); });
 }
 
@@ -65,55 +69,44 @@ void LoopClosing::ProcessOne(const MappedKeyFrame& input) {
   const std::shared_ptr<KeyFrame>& keyframe = input.keyframe;
   if (!options_.enable || !database_ || !keyframe || keyframe->IsBad() || !database_->Contains(keyframe->Id()))
     return;
+  // Queued before a merge: the keyframe is in the merged map now.
+  const std::shared_ptr<Map> map = SurvivingMap(input.map);
   Timer total;
   Timer timer;
   StageTimes times;
   // The keyframe must not be culled while it is matched and corrected.
   keyframe->SetProtected(true);
   ++keyframes_since_loop_;
-  const std::vector<Candidate> candidates = DetectLoop(*input.map, keyframe);
-  times.Add("detect", timer.ElapsedMs());
-  timer.Restart();
-  // A geometrically verified candidate needs consistent_keyframes - 1 more
-  // confirmations: window keyframes that agree with it, earlier keyframes
-  // that found its group, or the next keyframes verifying it as a hypothesis.
-  const int needed = options_.consistent_keyframes - 1;
+  // Merges first (ORB-SLAM3 too): a place of another map, then of this one.
   Verified verified;
-  bool found = hypothesis_ && ConfirmHypothesis(*input.map, keyframe, &verified);
-  // Verifying costs ~10 ms a candidate: of the places seen for the first
-  // time only the best-scoring one is tried.
-  bool first_sighting_tried = false;
-  for (const Candidate& candidate : candidates) {
-    if (found) break;
-    if (hypothesis_ && candidate.keyframe == hypothesis_->loop) continue;  // Just tried where it predicts.
-    if (candidate.consistency == 0 && !candidate.nearby) {
-      if (first_sighting_tried) continue;
-      first_sighting_tried = true;
-    }
-    candidate.keyframe->SetProtected(true);
-    Verified trial;
-    if (Verify(*input.map, keyframe, candidate.keyframe, std::nullopt, &trial) &&
-        IsPlausibleDrift(*input.map, *keyframe, trial)) {
-      const int confirmations = candidate.consistency + trial.agreeing;
-      if (confirmations >= needed) {
-        verified = std::move(trial);
-        found = true;
-        break;
-      }
-      if (!hypothesis_ || confirmations > hypothesis_->confirmations)
-        hypothesis_ = Hypothesis{candidate.keyframe, trial.S_c_w.inverse() * Sim3(keyframe->T_c_w()), confirmations, 0};
-    }
-    candidate.keyframe->SetProtected(false);
-  }
-  times.Add("verify", timer.ElapsedMs());
-  if (found) {
+  bool merge = false;
+  if (merging_ && OtherMapsToMerge(map)) {
+    merge = VerifyCandidates(*map, keyframe, DetectPlaces(*map, keyframe, merge_search_), merge_search_, &verified);
+    times.Add("merge_search", timer.ElapsedMs());
     timer.Restart();
-    StageTimes correction = CorrectLoop(*input.map, keyframe, verified);
-    if (options_.global_ba) correction.Add("global_ba", GlobalBundleAdjustment(*input.map));
+  }
+  bool found = merge;
+  if (!merge) {
+    const std::vector<Candidate> candidates = DetectPlaces(*map, keyframe, loop_search_);
+    times.Add("detect", timer.ElapsedMs());
+    timer.Restart();
+    found = VerifyCandidates(*map, keyframe, candidates, loop_search_, &verified);
+    times.Add("verify", timer.ElapsedMs());
+  }
+  if (merge) {
+    timer.Restart();
+    MergeMaps(map, keyframe, verified);
+    verified.loop->SetProtected(false);
+    times.Add("merge", timer.ElapsedMs());
+  } else if (found) {
+    timer.Restart();
+    StageTimes correction = CorrectLoop(*map, keyframe, verified);
+    if (options_.global_ba) correction.Add("global_ba", GlobalBundleAdjustment(*map));
     verified.loop->SetProtected(false);
     times.Add("correct", timer.ElapsedMs());
-    groups_.clear();  // The map moved: old groups are no evidence for the next keyframes.
-    hypothesis_.reset();
+    // The map moved: old groups are no evidence for the next keyframes.
+    loop_search_.groups.clear();
+    loop_search_.hypothesis.reset();
     keyframes_since_loop_ = 0;
     std::lock_guard<std::mutex> lock(stats_mutex_);
     correction_stats_.Add(correction);
@@ -126,22 +119,62 @@ void LoopClosing::ProcessOne(const MappedKeyFrame& input) {
   stats_.Add(times);
 }
 
-bool LoopClosing::ConfirmHypothesis(const Map& map, const std::shared_ptr<KeyFrame>& keyframe, Verified* out) {
-  if (hypothesis_->loop->IsBad() || !map.HasKeyFrame(hypothesis_->loop->Id())) {
-    hypothesis_.reset();
+bool LoopClosing::VerifyCandidates(const Map& map, const std::shared_ptr<KeyFrame>& keyframe,
+                                   const std::vector<Candidate>& candidates, PlaceSearch& search, Verified* out) {
+  // A geometrically verified candidate needs consistent_keyframes - 1 more
+  // confirmations: window keyframes that agree with it, earlier keyframes
+  // that found its group, or the next keyframes verifying it as a hypothesis.
+  const int needed = options_.consistent_keyframes - 1;
+  bool found = search.hypothesis && ConfirmHypothesis(map, keyframe, search, out);
+  // Verifying costs ~10 ms a candidate: of the places seen for the first
+  // time only the best-scoring one is tried.
+  bool first_sighting_tried = false;
+  for (const Candidate& candidate : candidates) {
+    if (found) break;
+    if (search.hypothesis && candidate.keyframe == search.hypothesis->loop) continue;  // Just tried where it predicts.
+    if (candidate.consistency == 0 && !candidate.nearby) {
+      if (first_sighting_tried) continue;
+      first_sighting_tried = true;
+    }
+    candidate.keyframe->SetProtected(true);
+    Verified trial;
+    // Across maps the alignment is free (another map's frame and scale): no drift bound.
+    if (Verify(map, keyframe, candidate.keyframe, std::nullopt, &trial) &&
+        (search.across_maps || IsPlausibleDrift(map, *keyframe, trial))) {
+      const int confirmations = candidate.consistency + trial.agreeing;
+      if (confirmations >= needed) {
+        *out = std::move(trial);
+        found = true;
+        break;
+      }
+      if (!search.hypothesis || confirmations > search.hypothesis->confirmations)
+        search.hypothesis =
+            Hypothesis{candidate.keyframe, trial.S_c_w.inverse() * Sim3(keyframe->T_c_w()), confirmations, 0};
+    }
+    candidate.keyframe->SetProtected(false);
+  }
+  return found;
+}
+
+bool LoopClosing::ConfirmHypothesis(const Map& map, const std::shared_ptr<KeyFrame>& keyframe, PlaceSearch& search,
+                                    Verified* out) {
+  std::optional<Hypothesis>& hypothesis = search.hypothesis;
+  // A loop's other end is in the keyframe's map, a merge's in another one.
+  if (hypothesis->loop->IsBad() || map.HasKeyFrame(hypothesis->loop->Id()) == search.across_maps) {
+    hypothesis.reset();
     return false;
   }
-  const Sim3 S_k_loop = Sim3(keyframe->T_c_w()) * hypothesis_->S_loop_current.inverse();
+  const Sim3 S_k_loop = Sim3(keyframe->T_c_w()) * hypothesis->S_loop_current.inverse();
   Verified trial;
-  if (!Verify(map, keyframe, hypothesis_->loop, S_k_loop.ToSE3(), &trial) ||
-      !IsPlausibleDrift(map, *keyframe, trial)) {
-    if (++hypothesis_->failures >= options_.hypothesis_max_failures) hypothesis_.reset();
+  if (!Verify(map, keyframe, hypothesis->loop, S_k_loop.ToSE3(), &trial) ||
+      (!search.across_maps && !IsPlausibleDrift(map, *keyframe, trial))) {
+    if (++hypothesis->failures >= options_.hypothesis_max_failures) hypothesis.reset();
     return false;
   }
-  hypothesis_->confirmations += 1 + trial.agreeing;
-  hypothesis_->S_loop_current = trial.S_c_w.inverse() * Sim3(keyframe->T_c_w());
-  hypothesis_->failures = 0;
-  if (hypothesis_->confirmations < options_.consistent_keyframes - 1) return false;
+  hypothesis->confirmations += 1 + trial.agreeing;
+  hypothesis->S_loop_current = trial.S_c_w.inverse() * Sim3(keyframe->T_c_w());
+  hypothesis->failures = 0;
+  if (hypothesis->confirmations < options_.consistent_keyframes - 1) return false;
   trial.loop->SetProtected(true);
   *out = std::move(trial);
   return true;
@@ -172,16 +205,18 @@ std::shared_ptr<KeyFrame> LoopClosing::NearbyKeyFrame(const Map& map, const KeyF
   return nearest;
 }
 
-std::vector<LoopClosing::Candidate> LoopClosing::DetectLoop(const Map& map,
-                                                            const std::shared_ptr<KeyFrame>& keyframe) {
-  if (map.Id() != groups_map_) {
-    groups_.clear();
-    hypothesis_.reset();
-    groups_map_ = map.Id();
+std::vector<LoopClosing::Candidate> LoopClosing::DetectPlaces(const Map& map,
+                                                              const std::shared_ptr<KeyFrame>& keyframe,
+                                                              PlaceSearch& search) {
+  if (map.Id() != search.map) {
+    search.groups.clear();
+    search.hypothesis.reset();
+    search.map = map.Id();
   }
+  // Another map's place is no recent past: a merge needs no keyframes since the last correction.
   if (static_cast<int>(map.NumKeyFrames()) < options_.min_map_keyframes ||
-      keyframes_since_loop_ <= options_.min_keyframes_since_loop) {
-    groups_.clear();
+      (!search.across_maps && keyframes_since_loop_ <= options_.min_keyframes_since_loop)) {
+    search.groups.clear();
     return {};
   }
   // A true loop must look at least as similar as the keyframe's weakest covisible.
@@ -191,7 +226,14 @@ std::vector<LoopClosing::Candidate> LoopClosing::DetectLoop(const Map& map,
     const std::shared_ptr<const BowFeatures> other = database_->GetBow(covisible->Id());
     if (other) min_score = std::min(min_score, bow::Score(bow->bow, other->bow));
   }
-  std::vector<PlaceCandidate> places = database_->DetectLoopCandidates(*keyframe, min_score);
+  std::vector<PlaceCandidate> places;
+  if (search.across_maps) {
+    std::vector<KeyFrameId> own_map;
+    for (const std::shared_ptr<KeyFrame>& own : map.GetAllKeyFrames()) own_map.push_back(own->Id());
+    places = database_->DetectMergeCandidates(*keyframe, min_score, own_map);
+  } else {
+    places = database_->DetectLoopCandidates(*keyframe, min_score);
+  }
   // The database leaves out the keyframe's covisibles; a candidate connected
   // to one of them is the recent past seen from a little further, not a loop
   // (and correcting it would move keyframes on both sides of the "loop").
@@ -201,33 +243,35 @@ std::vector<LoopClosing::Candidate> LoopClosing::DetectLoop(const Map& map,
   // Consistency: how many consecutive earlier keyframes kept a group that
   // shares a keyframe with the candidate's group (it and its covisibles).
   std::vector<Group> groups;
-  std::vector<bool> extended(groups_.size(), false);
+  std::vector<bool> extended(search.groups.size(), false);
   std::vector<Candidate> candidates;
   for (const PlaceCandidate& place : places) {
     const std::shared_ptr<KeyFrame>& candidate = place.keyframe;
-    // Other maps are for map merging, not for this map's loops.
-    if (!candidate || candidate->IsBad() || !map.HasKeyFrame(candidate->Id())) continue;
+    // Loops in this map, merges with the others.
+    if (!candidate || candidate->IsBad() || map.HasKeyFrame(candidate->Id()) == search.across_maps) continue;
     Group group;
     group.members.insert(candidate->Id());
     for (const std::shared_ptr<KeyFrame>& covisible : candidate->GetCovisibles()) group.members.insert(covisible->Id());
     if (std::any_of(group.members.begin(), group.members.end(), [&](KeyFrameId id) { return near.count(id) > 0; }))
       continue;
     int consistency = 0;
-    for (size_t g = 0; g < groups_.size(); ++g) {
+    for (size_t g = 0; g < search.groups.size(); ++g) {
+      const Group& previous = search.groups[g];
       const bool shares = std::any_of(group.members.begin(), group.members.end(),
-                                      [&](KeyFrameId id) { return groups_[g].members.count(id) > 0; });
+                                      [&](KeyFrameId id) { return previous.members.count(id) > 0; });
       if (!shares) continue;
-      consistency = std::max(consistency, groups_[g].consistency + 1);
+      consistency = std::max(consistency, previous.consistency + 1);
       if (!extended[g]) {
-        groups.push_back({group.members, groups_[g].consistency + 1});
+        groups.push_back({group.members, previous.consistency + 1});
         extended[g] = true;
       }
     }
     if (consistency == 0) groups.push_back({group.members, 0});
     candidates.push_back({candidate, consistency});
   }
-  groups_ = std::move(groups);
-  if (const std::shared_ptr<KeyFrame> nearby = NearbyKeyFrame(map, *keyframe, near)) {
+  search.groups = std::move(groups);
+  // The map's own poses say nothing about where another map is.
+  if (const std::shared_ptr<KeyFrame> nearby = search.across_maps ? nullptr : NearbyKeyFrame(map, *keyframe, near)) {
     const bool listed = std::any_of(candidates.begin(), candidates.end(),
                                     [&](const Candidate& c) { return c.keyframe == nearby; });
     if (!listed) candidates.push_back({nearby, 0, true});

@@ -208,7 +208,7 @@ bool LoopClosing::Verify(const Map& map, const std::shared_ptr<KeyFrame>& keyfra
   // first; the map's own pose of the keyframe (same map: the loop side is
   // off by the drift alone), searched within the pixels that drift can move
   // a point (prior_drift_ratio of the path since the loop keyframe, at the
-  // scene's median depth).
+  // scene's median depth; a candidate of another map has no such pose).
   struct Seed {
     size_t member;
     SE3 T_loop;
@@ -241,7 +241,7 @@ bool LoopClosing::Verify(const Map& map, const std::shared_ptr<KeyFrame>& keyfra
       seeds.push_back({m, T, std::move(matches), options_.search_radius_factor});
     }
     const double depth = keyframe->SceneDepthQuantile(0.5);
-    if (options_.prior_drift_ratio > 0 && depth > 0) {
+    if (options_.prior_drift_ratio > 0 && depth > 0 && map.HasKeyFrame(candidate->Id())) {
       const double drift_px = keyframe->Intrinsics().fx * options_.prior_drift_ratio *
                               PathSinceLoop(map, *keyframe, *candidate) / depth;
       seeds.push_back({0, keyframe->T_c_w(), {}, std::max(options_.search_radius_factor, drift_px)});

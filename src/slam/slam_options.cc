@@ -128,6 +128,13 @@ OptionProblems LoopClosingOptions::Problems() const {
   return c.Problems();
 }
 
+OptionProblems MapMergingOptions::Problems() const {
+  OptionChecker c;
+  c.RequireIn(window_keyframes, 1, 1000, "MapMerging.windowKeyFrames");
+  c.RequireIn(weld_ba_iterations, 1, 1000, "MapMerging.weldBAIterations");
+  return c.Problems();
+}
+
 void SystemSettings::Check() const {
   if (!camera) throw Error("SystemSettings: no camera model");
   if (camera->width <= 0 || camera->height <= 0) throw Error("SystemSettings: camera size must be positive");
@@ -138,6 +145,7 @@ void SystemSettings::Check() const {
   tracking.Check();
   mapping.Check();
   loop_closing.Check();
+  merging.Check();
   matcher.Check();
 }
 

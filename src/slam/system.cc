@@ -25,7 +25,7 @@ System::System(const std::string& vocabulary_path, const SystemSettings& setting
       settings_.mapping, settings_.matcher, threaded,
       [this](MappedKeyFrame keyframe) { loop_closing_->InsertKeyFrame(std::move(keyframe)); }, database_);
   loop_closing_ = std::make_unique<LoopClosing>(settings_.loop_closing, settings_.matcher, threaded, database_,
-                                                local_mapping_.get());
+                                                local_mapping_.get(), atlas_, settings_.merging);
   tracking_ = std::make_unique<Tracking>(settings_, atlas_, *local_mapping_, database_);
   front_end_ = std::make_unique<FrontEnd>(settings_.preprocess, *settings_.camera, settings_.fps, settings_.orb,
                                           settings_.system.pipeline_preprocessing,
@@ -150,11 +150,11 @@ std::vector<StampedPose> System::GetKeyFrameTrajectory(MapId map) const {
 
 MapId System::MainMapId() const {
   const TrajectoryRecorder& recorder = tracking_->Trajectory();
-  const MapId active = atlas_->ActiveMap()->Id();
-  MapId main = active;
-  size_t most = recorder.NumTracked(active);
+  const std::shared_ptr<Map> active = atlas_->ActiveMap();
+  MapId main = active->Id();
+  size_t most = recorder.NumTracked(*active);
   for (const std::shared_ptr<Map>& map : atlas_->GetAllMaps()) {
-    const size_t tracked = recorder.NumTracked(map->Id());
+    const size_t tracked = recorder.NumTracked(*map);
     if (tracked > most) {
       most = tracked;
       main = map->Id();
@@ -176,6 +176,8 @@ SystemSummary System::Summary() const {
   s.loop_closing = loop_closing_->Statistics();
   s.loop_corrections = loop_closing_->CorrectionStatistics();
   s.loops = loop_closing_->Loops();
+  s.map_merging = loop_closing_->MergeStatistics();
+  s.merges = loop_closing_->Merges();
   s.scale_collapses = tracking_->ScaleCollapses();
   s.maps = atlas_->NumMaps();
   const std::shared_ptr<Map> active = atlas_->ActiveMap();

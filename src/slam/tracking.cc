@@ -113,7 +113,7 @@ TrackedFrame Tracking::Track(ExtractedFrame extracted) {
   // takes the lock itself: no lock there.
   std::unique_lock<std::mutex> snapshot;
   if (!deterministic_ && state_ != TrackingState::kNotInitialized && state_ != TrackingState::kLost)
-    snapshot = std::unique_lock<std::mutex>(atlas_->ActiveMap()->UpdateMutex());
+    snapshot = LockActiveMap();
   if (last_frame_) FollowMapCorrection(*last_frame_, last_frame_reference_, last_frame_offset_);
 
   Step step = state_ == TrackingState::kNotInitialized || state_ == TrackingState::kLost
@@ -142,6 +142,16 @@ TrackedFrame Tracking::Track(ExtractedFrame extracted) {
   motion_model_.SetMeasuredRotation(std::nullopt);
   stats_.Add(result.times);
   return result;
+}
+
+std::unique_lock<std::mutex> Tracking::LockActiveMap() const {
+  for (;;) {
+    const std::shared_ptr<Map> map = atlas_->ActiveMap();
+    std::unique_lock<std::mutex> lock(map->UpdateMutex());
+    // A merge switches the active map under the old one's lock: if it did
+    // while we waited, the merged map is the one to hold.
+    if (atlas_->ActiveMap() == map) return lock;
+  }
 }
 
 RotationPrior Tracking::CurrentRotationPrior() const {
@@ -357,9 +367,13 @@ void Tracking::FollowMapCorrection(Frame& frame, const std::shared_ptr<KeyFrame>
                                    const KeyFrameOffset& offset) {
   const std::shared_ptr<Map> map = atlas_->ActiveMap();
   const int changes = map->BigChangeCount();
-  const bool moved = map->Id() == big_change_map_ && changes != big_changes_seen_;
+  // The map tracked so far was merged into the active one: moved into its frame.
+  const bool merged = map->Id() != big_change_map_ && map->Absorbed(big_change_map_);
+  const bool moved = (map->Id() == big_change_map_ && changes != big_changes_seen_) || merged;
   big_change_map_ = map->Id();
   big_changes_seen_ = changes;
+  // A map that absorbed another is no young map (CheckScale's drop).
+  if (merged) map_initialized_at_ = -std::numeric_limits<double>::infinity();
   if (!moved || !reference || !frame.HasPose()) return;
   frame.SetPose(offset.Apply(*reference));
   motion_model_.ScaleTranslation(offset.ScaleChange(*reference));
@@ -369,7 +383,7 @@ void Tracking::HandleLost(double timestamp, bool drop) {
   const std::shared_ptr<Map> map = atlas_->ActiveMap();
   if (drop || static_cast<int>(map->NumKeyFrames()) < options_.reset_max_keyframes) {
     // Too small to keep: its frames leave the trajectory with it.
-    recorder_.ForgetMap(map->Id());
+    recorder_.ForgetMap(*map);
     if (database_) {
       for (const std::shared_ptr<KeyFrame>& keyframe : map->GetAllKeyFrames()) database_->Erase(keyframe->Id());
     }

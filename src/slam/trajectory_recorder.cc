@@ -24,22 +24,26 @@ void TrajectoryRecorder::MarkTracked(size_t index, MapId map, const KeyFrame& re
   record.offset = KeyFrameOffset::Measure(T_c_w, reference);
 }
 
-void TrajectoryRecorder::ForgetMap(MapId map) {
+bool TrajectoryRecorder::BelongsTo(const FrameRecord& record, const Map& map) {
+  return record.map == map.Id() || map.Absorbed(record.map);
+}
+
+void TrajectoryRecorder::ForgetMap(const Map& map) {
   for (FrameRecord& record : records_) {
-    if (record.map == map) record.tracked = false;
+    if (record.tracked && BelongsTo(record, map)) record.tracked = false;
   }
 }
 
-size_t TrajectoryRecorder::NumTracked(MapId map) const {
+size_t TrajectoryRecorder::NumTracked(const Map& map) const {
   size_t count = 0;
-  for (const FrameRecord& record : records_) count += record.tracked && record.map == map ? 1 : 0;
+  for (const FrameRecord& record : records_) count += record.tracked && BelongsTo(record, map) ? 1 : 0;
   return count;
 }
 
 std::vector<StampedPose> TrajectoryRecorder::CameraTrajectory(const Map& map) const {
   std::vector<StampedPose> poses;
   for (const FrameRecord& record : records_) {
-    if (!record.tracked || record.map != map.Id()) continue;
+    if (!record.tracked || !BelongsTo(record, map)) continue;
     const std::optional<KeyFramePoseAndScale> reference = map.ResolveKeyFrame(record.reference);
     if (!reference) continue;  // Only a map cleared since (its records are untracked by then).
     const SE3 T_virtual_w = record.offset.Apply(*reference);

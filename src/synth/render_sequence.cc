@@ -173,7 +173,9 @@ SequenceSummary RenderSequence(const SynthOptions& options, const std::string& o
        << "duration_s" << trajectory.Duration() << "path_length_m" << trajectory.PathLength() << "speed_mps"
        << trajectory.Speed() << "altitude_m" << options.altitude_m << "altitude_wave_m" << options.altitude_wave_m
        << "camera_pitch_deg" << options.camera_pitch_deg << "altitude_wave_period_s" << options.altitude_wave_period_s
-       << "focal_ratio" << options.focal_ratio << "max_bank_deg" << options.max_bank_deg;
+       << "focal_ratio" << options.focal_ratio << "max_bank_deg" << options.max_bank_deg << "circle_laps"
+       << options.circle_laps << "blackout_start_s" << options.blackout_start_s << "blackout_duration_s"
+       << options.blackout_duration_s;
   meta << "camera" << "{" << "fx" << k.fx << "fy" << k.fy << "cx" << k.cx << "cy" << k.cy << "k1" << options.k1
        << "k2" << options.k2 << "p1" << options.p1 << "p2" << options.p2 << "k3" << options.k3 << "}";
   meta << "jitter_enabled" << static_cast<int>(options.jitter) << "jitter_composition" << kJitterComposition

@@ -71,6 +71,7 @@ void SynthOptions::Check() const {
           "altitude_wave_m must be in [0, altitude / 2)");
   Require(altitude_wave_period_s > 0, "altitude_wave_period_s must be positive");
   Require(max_bank_deg > 1 && max_bank_deg < 80, "max_bank_deg must be in (1, 80)");
+  Require(std::isfinite(circle_laps) && circle_laps > 0 && circle_laps <= 10, "circle_laps must be in (0, 10]");
   Require(std::isfinite(flap_hz_min) && std::isfinite(flap_hz_max) && flap_hz_min > 0,
           "flapping frequency must be positive");
   Require(flap_hz_min <= flap_hz_max, "flap-hz A:B needs A <= B");
@@ -94,6 +95,8 @@ void SynthOptions::Check() const {
   Require(noise_read_dn >= 0 && noise_shot_gain >= 0, "noise parameters must be >= 0");
   Require(vignetting >= 0 && vignetting < 1, "vignetting must be in [0, 1)");
   Require(visibility_m > 0, "visibility_m must be positive");
+  Require(std::isfinite(blackout_start_s) && std::isfinite(blackout_duration_s) && blackout_start_s >= 0 &&
+              blackout_duration_s >= 0, "blackout START:DURATION needs START >= 0 and DURATION >= 0 s");
   for (const std::string& texture : textures) {
     Require(std::ifstream(texture).good(), "cannot read texture '" + texture + "'");
   }

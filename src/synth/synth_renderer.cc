@@ -443,15 +443,19 @@ cv::Mat SynthRenderer::RenderFrame(int index, int* subexposures) const {
   const int n = SubexposureCount(t);
   if (subexposures != nullptr) *subexposures = n;
   const double exposure = options_.exposure_ms * 1e-3;
+  // A black frame is the sensor's read noise alone: no scene to draw.
+  const bool black = options_.InBlackout(t);
   // Motion blur: the scene is drawn once at the mid-exposure pose; each
   // sub-exposure view is that canvas moved by the homography the ground plane
   // induces between the two poses (exact for the ground; for objects the
   // parallax of a few cm of travel is far below a pixel).
   const SE3 T_mid = trajectory_.TruePose(t);
   cv::Mat canvas, warped;
-  RenderCanvas(T_mid, t, &canvas);
+  if (!black) RenderCanvas(T_mid, t, &canvas);
   cv::Mat sum(canvas_size_, CV_32FC3, cv::Scalar::all(0));
-  if (n == 1) {
+  if (black) {
+    // Left at zero signal.
+  } else if (n == 1) {
     canvas.convertTo(sum, CV_32FC3);
   } else {
     for (int k = 0; k < n; ++k) {

@@ -66,7 +66,7 @@ SynthTrajectory::SynthTrajectory(const SynthOptions& options) : options_(options
   // slope is 15/8); a circle too short for a full turn flies part of one.
   max_curvature_ = kGravity * std::tan(options_.max_bank_deg * kDeg) / (speed_ * speed_);
   if (circle_) {
-    circle_curvature_ = std::min(2 * kPi / length_, max_curvature_);
+    circle_curvature_ = std::min(options_.circle_laps * 2 * kPi / length_, max_curvature_);
   } else if (figure8_) {
     // Each half turns a full 2 pi: the heading's integral over the first half
     // loses 2 w SmootherStepIntegral(1/2) to the roll reversal.

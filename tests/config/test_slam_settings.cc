@@ -1,5 +1,5 @@
 // The SLAM sections of a settings file: Tracking.*, LocalMapping.*,
-// ORBmatcher.* (a fixture of non-default values each, every field checked),
+// ORBmatcher.*, MapMerging.* (a fixture of non-default values each, every field checked),
 // the values ToSystemSettings derives, the one error that names every bad key,
 // and config/reference.yaml as the documentation of every key at its default.
 #include <gtest/gtest.h>
@@ -129,6 +129,29 @@ TEST(SlamSettings, ORBmatcherSectionEveryField) {
   EXPECT_EQ(o.epipole_min_distance_px, 12.0);
   EXPECT_EQ(o.triangulation_keypoints_per_cell, 3.0);
   EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+}
+
+TEST(SlamSettings, MapMergingSectionEveryField) {
+  const Settings s = LoadSettings(kData + "map_merging.yaml");
+  const MapMergingOptions& o = s.merging;
+  EXPECT_FALSE(o.enable);
+  EXPECT_EQ(o.window_keyframes, 9);
+  EXPECT_EQ(o.weld_ba_iterations, 6);
+  EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+  EXPECT_FALSE(ToSystemSettings(s).merging.enable);
+  EXPECT_NE(DescribeSettings(s).find("  MapMerging: enable=0 windowKeyFrames=9 weldBAIterations=6\n"),
+            std::string::npos)
+      << DescribeSettings(s);
+  const std::string bad = WriteTemp("bad_merging.yaml", kMinimalCamera + "MapMerging.windowKeyFrames: 0\n");
+  EXPECT_EQ(test::ErrorMessage([&] { LoadSettings(bad); }),
+            bad + ": key 'MapMerging.windowKeyFrames': value 0 must be in [1, 1000]");
+}
+
+void ExpectDefaults(const MapMergingOptions& o) {
+  const MapMergingOptions d;
+  EXPECT_EQ(o.enable, d.enable);
+  EXPECT_EQ(o.window_keyframes, d.window_keyframes);
+  EXPECT_EQ(o.weld_ba_iterations, d.weld_ba_iterations);
 }
 
 void ExpectDefaults(const TrackingOptions& o) {
@@ -318,7 +341,8 @@ TEST(SlamSettings, CheckNamesTheYamlKeys) {
 TEST(SlamSettings, ReferenceFileDocumentsEveryKeyAtItsDefault) {
   std::ifstream in(std::string(FWSLAM_SOURCE_DIR) + "/config/reference.yaml");
   const std::set<std::string> words{std::istream_iterator<std::string>(in), std::istream_iterator<std::string>()};
-  for (const std::string fixture : {"tracking.yaml", "local_mapping.yaml", "orb_matcher.yaml", "loop_closing.yaml"}) {
+  for (const std::string fixture : {"tracking.yaml", "local_mapping.yaml", "orb_matcher.yaml", "loop_closing.yaml",
+                                   "map_merging.yaml"}) {
     std::ifstream keys(kData + fixture);
     std::string line;
     while (std::getline(keys, line)) {
@@ -334,6 +358,7 @@ TEST(SlamSettings, ReferenceFileDocumentsEveryKeyAtItsDefault) {
   ExpectDefaults(reference.tracking);
   ExpectDefaults(reference.mapping);
   ExpectDefaults(reference.matcher);
+  ExpectDefaults(reference.merging);
 }
 
 }  // namespace

@@ -364,5 +364,62 @@ TEST(AtlasTest, MapsHaveUniqueIdsAndOneActive) {
   EXPECT_THROW(atlas.SetActiveMap(MapId(7)), Error);
 }
 
+// Map merging's hand-over: every keyframe, point and erasure record of the
+// active map moves into the other map, which keeps its root and knows what it
+// absorbed; the Atlas drops the empty map and makes the survivor active.
+TEST(AtlasTest, MergedMapHandsEverythingToTheSurvivor) {
+  Atlas atlas;
+  std::mt19937 rng(5);
+  const std::shared_ptr<Map> old_map = atlas.ActiveMap();
+  const auto old_root = old_map->CreateKeyFrame(test::MakeGridFrame(0, 40, SE3::Identity(), rng));
+  const std::shared_ptr<Map> current = atlas.CreateNewMap();
+  std::vector<std::shared_ptr<KeyFrame>> keyframes;
+  for (int i = 0; i < 3; ++i) {
+    keyframes.push_back(current->CreateKeyFrame(
+        test::MakeGridFrame(static_cast<uint64_t>(i + 1), 40, test::CameraPose(Vec3(0.1 * i, 0, 0)), rng)));
+  }
+  for (int p = 0; p < 20; ++p) {
+    const auto point = current->CreateMapPoint(Vec3(0, 0, 5), keyframes[0]);
+    for (size_t k = 0; k < keyframes.size(); ++k) current->AddObservation(keyframes[k], static_cast<size_t>(p), point);
+  }
+  for (const auto& keyframe : keyframes) keyframe->UpdateConnections(15);
+  const SE3 T_2_w = keyframes[2]->T_c_w();
+  ASSERT_TRUE(current->EraseKeyFrame(keyframes[2]->Id()));
+  const size_t points = current->NumMapPoints();
+
+  current->MergeInto(old_map);
+  EXPECT_EQ(current->NumKeyFrames(), 0u);
+  EXPECT_EQ(current->NumMapPoints(), 0u);
+  EXPECT_EQ(current->MergedInto(), old_map);
+  EXPECT_EQ(SurvivingMap(current), old_map);
+  EXPECT_EQ(old_map->NumKeyFrames(), 3u);
+  EXPECT_EQ(old_map->NumMapPoints(), points + 0u);
+  EXPECT_EQ(old_map->RootKeyFrame(), old_root);
+  EXPECT_TRUE(old_map->HasKeyFrame(keyframes[1]->Id()));
+  EXPECT_TRUE(old_map->Absorbed(current->Id()));
+  EXPECT_FALSE(old_map->Absorbed(old_map->Id()));
+  // The erased keyframe's record came along: its pose still resolves.
+  const std::optional<KeyFramePoseAndScale> erased = old_map->ResolveKeyFrame(keyframes[2]->Id());
+  ASSERT_TRUE(erased);
+  EXPECT_LT((erased->T_c_w.matrix() - T_2_w.matrix()).norm(), 1e-12);
+  EXPECT_THROW(current->MergeInto(old_map), Error);  // Merged already.
+  EXPECT_THROW(old_map->MergeInto(old_map), Error);
+
+  try {
+    atlas.RemoveMergedMap(old_map->Id(), current->Id());
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "Atlas: map 0 was not merged into map 1");
+  }
+  atlas.RemoveMergedMap(current->Id(), old_map->Id());
+  EXPECT_EQ(atlas.ActiveMap(), old_map);
+  EXPECT_EQ(atlas.NumMaps(), 1u);
+  // A map merged into the survivor later brings what it absorbed along.
+  const std::shared_ptr<Map> third = atlas.CreateNewMap();
+  old_map->MergeInto(third);
+  EXPECT_EQ(third->AbsorbedMaps(), (std::vector<MapId>{old_map->Id(), current->Id()}));
+  EXPECT_EQ(SurvivingMap(current), third);
+}
+
 }  // namespace
 }  // namespace fwslam

@@ -213,6 +213,36 @@ TEST_F(KeyFrameDatabaseTest, LoopCandidatesExcludeConnectedKeyFrames) {
   }
 }
 
+// Map merging looks only into the other maps: a revisit of the keyframe's
+// own map that looks more alike is left out, and the thresholds are relative
+// to the other maps' best place, so a weaker view there is still returned.
+TEST_F(KeyFrameDatabaseTest, MergeCandidatesComeFromTheOtherMapsOnly) {
+  const std::vector<test::Feature> place = Place();
+  const auto current = map_.AddKeyFrame(View(place));
+  const auto own_revisit = map_.AddKeyFrame(PartialView(place, 0.9));
+  const auto other_map = map_.AddKeyFrame(PartialView(place, 0.5));
+  for (int p = 0; p < 8; ++p) database_.Add(map_.AddKeyFrame(View(Place())));
+  for (const auto& keyframe : {current, own_revisit, other_map}) database_.Add(keyframe);
+
+  const std::vector<PlaceCandidate> loops = database_.DetectLoopCandidates(*current, 0.0);
+  ASSERT_FALSE(loops.empty());
+  EXPECT_EQ(loops[0].keyframe, own_revisit);
+  const std::vector<PlaceCandidate> merges =
+      database_.DetectMergeCandidates(*current, 0.0, {current->Id(), own_revisit->Id()});
+  ASSERT_EQ(merges.size(), 1u);
+  EXPECT_EQ(merges[0].keyframe, other_map);
+  EXPECT_TRUE(database_.DetectMergeCandidates(*current, merges[0].score + 1e-6, {own_revisit->Id()}).empty());
+
+  const auto absent = map_.AddKeyFrame(View(place));
+  try {
+    database_.DetectMergeCandidates(*absent, 0.0, {});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "KeyFrameDatabase::DetectMergeCandidates: keyframe " +
+                                         std::to_string(absent->Id().value()) + " is not in the database");
+  }
+}
+
 TEST_F(KeyFrameDatabaseTest, StoredBowIsTheFramesAndIsComputedForKeyFramesNotAdded) {
   const std::vector<test::Feature> place = Place();
   const auto keyframe = map_.AddKeyFrame(place);

@@ -65,3 +65,9 @@ fwslam_add_sequence_fixture(circle_loop_jitter --preset circle --seconds 12 --sp
 # jittered: it passes over its start at half time, then flies on over new
 # ground; loop closing must find the crossing mid-flight (issue #18).
 fwslam_add_sequence_fixture(figure8_jitter --preset figure8 --seconds 16 --speed 15 --max-bank 50 --seed 41)
+# Issue #17 (map merging): 1.25 laps of the test circle (back over its start at
+# 12 s, then on over the first quarter), flapping on, with 4.5 s of black
+# frames after its first third: tracking is lost and a new map starts after
+# the gap; it must be merged into the first one over the start.
+fwslam_add_sequence_fixture(circle_gap_jitter --preset circle --seconds 15 --speed 20 --max-bank 50 --laps 1.25
+                            --blackout 4:4.5 --seed 31)

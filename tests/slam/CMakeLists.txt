@@ -81,3 +81,24 @@ foreach(case LowFlightWithHorizonAndTallBuildingsKeepsItsScale CollapsingMapIsRe
   set_tests_properties(test_slam_scale_${case} PROPERTIES TIMEOUT ${scale_timeout} LABELS e2e
                        FIXTURES_REQUIRED "seq_low_horizon_towns;seq_straight_dark_auto_exposure;seq_straight_flap8")
 endforeach()
+
+# Issue #17 (map merging): the circle with a gap, one CTest entry per case.
+# The threaded case runs three times (the merge must not depend on the
+# threads' timing), alone like the threaded loop tests.
+add_executable(test_slam_map_merging test_map_merging.cc)
+target_link_libraries(test_slam_map_merging PRIVATE fwslam_config fwslam_slam fwslam_io fwslam_test_main)
+target_compile_definitions(test_slam_map_merging PRIVATE FWSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           FWSLAM_TEST_DATA_DIR="${CMAKE_BINARY_DIR}/test_data")
+math(EXPR merge_timeout "600 * ${FWSLAM_TEST_TIMEOUT_SCALE}")
+foreach(case ThreadedRunMergesTheMapsAcrossTheGap DeterministicRunWithAMergeIsBitIdentical FlightStartingAwayFromALoadedMapIsMergedIntoIt)
+  set(repeat "")
+  # Once under a sanitizer (5-15x slower): the thread checks need one run.
+  if(case STREQUAL "ThreadedRunMergesTheMapsAcrossTheGap" AND NOT FWSLAM_SANITIZE)
+    set(repeat --gtest_repeat=3)
+  endif()
+  add_test(NAME test_slam_map_merging_${case}
+           COMMAND test_slam_map_merging --gtest_filter=SlamMapMerging.${case} ${repeat})
+  set_tests_properties(test_slam_map_merging_${case} PROPERTIES TIMEOUT ${merge_timeout} LABELS e2e
+                       FIXTURES_REQUIRED seq_circle_gap_jitter)
+endforeach()
+set_tests_properties(test_slam_map_merging_ThreadedRunMergesTheMapsAcrossTheGap PROPERTIES RUN_SERIAL TRUE)

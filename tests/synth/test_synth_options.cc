@@ -50,6 +50,12 @@ TEST(SynthOptions, BadOptionsGiveClearMessages) {
   o = SynthOptions();
   o.fps = 0;
   EXPECT_EQ(CheckError(o), "fw_synth options: fps must be in (0, 1000]");
+  o = SynthOptions();
+  o.blackout_duration_s = -2;
+  EXPECT_EQ(CheckError(o), "fw_synth options: blackout START:DURATION needs START >= 0 and DURATION >= 0 s");
+  o = SynthOptions();
+  o.circle_laps = 0;
+  EXPECT_EQ(CheckError(o), "fw_synth options: circle_laps must be in (0, 10]");
 }
 
 // The executable prints the one-line message and exits non-zero.
@@ -75,6 +81,7 @@ TEST(SynthOptions, ToolRejectsBadArguments) {
       {"--preset straight --texture /nonexistent.png",
        "fw_synth options: cannot read texture '/nonexistent.png'\n"},
       {"--preset straight --seconds abc", "fw_synth: --seconds expects a number, got 'abc'\n"},
+      {"--preset circle --blackout 4", "fw_synth: --blackout expects A:B, got '4'\n"},
   };
   for (const auto& [args, message] : cases) {
     const auto [status, text] = run(args + " --out " + out);

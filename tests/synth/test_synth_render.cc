@@ -196,5 +196,25 @@ TEST(SynthRender, DarkAlternatingIlluminationDimsFrames) {
               0.1);
 }
 
+// --blackout: the frames of the stretch carry nothing but read noise (a
+// covered lens), the others the scene as usual.
+TEST(SynthRender, BlackoutFramesAreBlack) {
+  SynthOptions o = SmallOptions();
+  o.blackout_start_s = 0.5;
+  o.blackout_duration_s = 1.0;
+  const SynthRenderer renderer(o);
+  const int before = static_cast<int>(0.4 * o.fps), inside = static_cast<int>(1.0 * o.fps),
+            after = static_cast<int>(1.6 * o.fps);
+  ASSERT_FALSE(o.InBlackout(renderer.FrameTime(before)));
+  ASSERT_TRUE(o.InBlackout(renderer.FrameTime(inside)));
+  ASSERT_FALSE(o.InBlackout(renderer.FrameTime(after)));
+  cv::Scalar mean, deviation;
+  cv::meanStdDev(renderer.RenderFrame(inside), mean, deviation);
+  EXPECT_LT(mean[1], 1.0);  // Grey levels: half the read noise clips at 0.
+  EXPECT_LT(deviation[1], 2.0 * o.noise_read_dn);
+  EXPECT_GT(cv::mean(renderer.RenderFrame(before))[1], 40.0);
+  EXPECT_GT(cv::mean(renderer.RenderFrame(after))[1], 40.0);
+}
+
 }  // namespace
 }  // namespace fwslam

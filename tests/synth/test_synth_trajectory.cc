@@ -51,6 +51,21 @@ TEST(SynthTrajectory, PresetsHaveTheirShapeSpeedAndAltitude) {
   EXPECT_LT((circle.SmoothPose(10.0).translation() - circle.SmoothPose(0.0).translation()).head<2>().norm(), 1e-6);
 }
 
+// --laps: a circle flown 1.25 times passes over its start at 4/5 of the
+// flight and flies on over the ground of its first quarter (merge tests).
+TEST(SynthTrajectory, CircleLapsTurnThatManyTimes) {
+  SynthOptions o = Options("circle", 15.0);
+  o.speed_mps = 20.0;
+  o.max_bank_deg = 50.0;
+  o.circle_laps = 1.25;
+  const SynthTrajectory trajectory(o);
+  EXPECT_NEAR(TotalHeadingChange(trajectory) * 180 / kPi, 450.0, 0.05);
+  EXPECT_LT((trajectory.SmoothPose(12.0).translation() - trajectory.SmoothPose(0.0).translation()).head<2>().norm(),
+            1e-6);
+  EXPECT_LT((trajectory.SmoothPose(15.0).translation() - trajectory.SmoothPose(3.0).translation()).head<2>().norm(),
+            1e-6);
+}
+
 // The figure eight (loop tests): two full turns, the second the other way,
 // passing over its start at half time along the same heading; the roll
 // reversal between them keeps the bank limit.

@@ -6,7 +6,7 @@
 //            --altitude M --camera-pitch DEG --building-density N --building-height A:B
 //            --building-clusters R --focal-ratio F --distortion K1:K2[:P1:P2:K3]
 //            --flap-pitch DEG --objects SCALE --visibility M --flap-drift-period S
-//            --clearance M --heave M --vibration DEG]
+//            --clearance M --heave M --vibration DEG --laps N --blackout START:DURATION]
 // --altitude, --camera-pitch and the building flags shape the view: a low
 // flight pitched up a little brings the horizon into the frame at each wing
 // beat; --building-clusters R groups the buildings into blocks of radius R m.
@@ -29,6 +29,10 @@
 // drift, --clearance how far below the path objects stay, --heave and
 // --vibration the flapping heave and the motor vibration amplitudes (so
 // their share in what the stabilizer leaves can be measured).
+// --laps N flies the circle preset N times round (1.25: back over the start,
+// then on over the first quarter again); --blackout START:DURATION makes the
+// frames of that stretch (s) black, the sensor's read noise only (a covered
+// lens, a dropped video link), while the camera flies on.
 
 #include <cstdio>
 #include <cstdlib>
@@ -46,7 +50,8 @@ constexpr const char* kUsage =
     "--auto-exposure-max-gain G --flap-hz A:B "
     "--texture IMAGE... --altitude M --camera-pitch DEG --building-density N --building-height A:B "
     "--building-clusters R --focal-ratio F --distortion K1:K2[:P1:P2:K3] --flap-pitch DEG --objects SCALE "
-    "--visibility M --flap-drift-period S --clearance M --heave M --vibration DEG]";
+    "--visibility M --flap-drift-period S --clearance M --heave M --vibration DEG --laps N "
+    "--blackout START:DURATION]";
 
 double ParseNumber(const std::string& flag, const std::string& text) {
   char* end = nullptr;
@@ -180,6 +185,10 @@ int main(int argc, char** argv) {
         options.flap_heave_m = ParseNumber(flag, value());
       } else if (flag == "--vibration") {
         options.vibration_deg = ParseNumber(flag, value());
+      } else if (flag == "--laps") {
+        options.circle_laps = ParseNumber(flag, value());
+      } else if (flag == "--blackout") {
+        ParseRange(flag, value(), &options.blackout_start_s, &options.blackout_duration_s);
       } else if (flag == "--texture") {
         options.textures.push_back(value());
         while (i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0) options.textures.push_back(args[++i]);

@@ -8,7 +8,9 @@
 // stats.json (version 1):
 //   "settings", "vocabulary", "sequence" (ImageSequence::Describe()),
 //   "options" {stabilizer, enhancer, max_frames},
-//   "summary" {see RunSummary, same names}, "skipped" [{index, reason}],
+//   "summary" {see RunSummary, same names; "merges" is the count, each merge
+//              in "merge_events" [{current, other, merged_map, into_map,
+//              scale, matches, keyframes_moved, ms}]}, "skipped" [{index, reason}],
 //   "frames" [{index, timestamp, state, tracked, features, map_matches,
 //              flapping_hz, map_keyframes, map_points, times_ms {stage: ms}}].
 // Frame "index" is the frame's position in the sequence (0-based); numbers
@@ -82,6 +84,10 @@ struct RunSummary {
   std::vector<std::pair<std::string, double>> loop_mean_ms;
   /// Mean ms per correction of each of its stages (fuse, pose_graph, global_ba, total).
   std::vector<std::pair<std::string, double>> loop_correction_mean_ms;
+  /// Maps merged (MapMerging), each merge in order, and the mean ms per merge
+  /// of each of its stages (move, fuse, weld_ba, pose_graph, global_ba, total).
+  std::vector<MergeRecord> merges;
+  std::vector<std::pair<std::string, double>> merge_mean_ms;
   double wall_s = 0.0;
   double fps = 0.0;             ///< Frames pushed / wall_s (the whole run, threads included).
   bool realtime = false;

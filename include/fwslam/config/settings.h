@@ -11,7 +11,7 @@
 // Common to both: Camera.width/height, Camera.fps, Camera.RGB, ORBextractor.*,
 // and a resize by Camera.newWidth/newHeight or Camera.imageScale. The camera
 // models and their keys come from a CameraFactory (geometry/camera_factory.h).
-// Our own sections: System.*, Tracking.*, LocalMapping.*, LoopClosing.*,
+// Our own sections: System.*, Tracking.*, LocalMapping.*, LoopClosing.*, MapMerging.*,
 // ORBmatcher.* (config/slam_settings.h), Stabilizer.* and Enhancer.*
 // (PreprocessorConfig, read by config/preprocess_settings.h).
 //
@@ -61,6 +61,7 @@ struct Settings {
   TrackingOptions tracking;         ///< Tracking.*
   LocalMappingOptions mapping;      ///< LocalMapping.* (thread_nice: see ToSystemSettings)
   LoopClosingOptions loop_closing;  ///< LoopClosing.* (derived fields: see ToSystemSettings)
+  MapMergingOptions merging;        ///< MapMerging.*
   ORBmatcherOptions matcher;        ///< ORBmatcher.*
 
   /// Unknown keys and defaults worth knowing about, one line each, naming the file.

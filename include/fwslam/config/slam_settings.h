@@ -1,8 +1,8 @@
 #pragma once
 // The settings sections of the SLAM system's own options: System.*
 // (SystemConfig), Tracking.* (TrackingOptions), LocalMapping.*
-// (LocalMappingOptions), LoopClosing.* (LoopClosingOptions) and ORBmatcher.*
-// (ORBmatcherOptions). A key is the section name and the field's name in
+// (LocalMappingOptions), LoopClosing.* (LoopClosingOptions), MapMerging.*
+// (MapMergingOptions) and ORBmatcher.* (ORBmatcherOptions). A key is the section name and the field's name in
 // camelCase (Tracking.motionModelRadiusPx is motion_model_radius_px);
 // config/reference.yaml lists every key with its unit, range and default.
 // Each reader leaves the defaults where keys are absent and records every
@@ -25,6 +25,8 @@ void ReadTrackingOptions(SettingsReader& reader, TrackingOptions* options);
 void ReadLocalMappingOptions(SettingsReader& reader, LocalMappingOptions* options);
 /// LoopClosing.*: every field but covisibility_min_weight and thread_nice (derived).
 void ReadLoopClosingOptions(SettingsReader& reader, LoopClosingOptions* options);
+/// MapMerging.*: every field.
+void ReadMapMergingOptions(SettingsReader& reader, MapMergingOptions* options);
 /// ORBmatcher.*: every field.
 void ReadORBmatcherOptions(SettingsReader& reader, ORBmatcherOptions* options);
 
@@ -33,5 +35,6 @@ void ReadORBmatcherOptions(SettingsReader& reader, ORBmatcherOptions* options);
 std::string DescribeTrackingOptions(const TrackingOptions& options);
 std::string DescribeLocalMappingOptions(const LocalMappingOptions& options);
 std::string DescribeORBmatcherOptions(const ORBmatcherOptions& options);
+std::string DescribeMapMergingOptions(const MapMergingOptions& options);
 
 }  // namespace fwslam

@@ -1,8 +1,10 @@
 #pragma once
 // Atlas: the set of maps, one of them active. Tracking starts a new map when it
-// stays lost (or clears a map too small to keep). Nothing merges maps yet. All
-// maps draw ids from one IdSource, so ids are unique across the Atlas (what a
-// merge would need), and a restored map (RestoreMap) raises it past its ids.
+// stays lost (or clears a map too small to keep); LoopClosing's MapMerging
+// merges the active map into another one when they meet (Map::MergeInto, then
+// RemoveMergedMap). All maps draw ids from one IdSource, so ids are unique
+// across the Atlas (entities move between maps unchanged), and a restored map
+// (RestoreMap) raises it past its ids.
 
 #include <map>
 #include <memory>
@@ -44,6 +46,11 @@ class Atlas {
   /// Removes a map that is not active (e.g. merged into another); throws
   /// Error for the active map or an unknown id.
   void EraseMap(MapId id);
+  /// After Map::MergeInto(survivor): removes the merged (now empty) map and,
+  /// when it was the active one, makes the survivor active, in one step (no
+  /// caller sees an active map that is gone). Throws Error for an unknown id
+  /// or a map that was not merged into `survivor`.
+  void RemoveMergedMap(MapId merged, MapId survivor);
   /// Total keyframes over all maps.
   size_t NumKeyFrames() const;
 

@@ -37,6 +37,9 @@
 //   BA / loops:   hold UpdateMutex() while writing SetPose / SetPosition / RescaleMap;
 //                 InformBigChange() after a loop correction.
 //   Save / load:  MapBuilder::Snapshot(map) -> MapData -> MapBuilder::Build (map_builder.h).
+//   Map merging:  the slam module moves this map's poses and points into the
+//                 other map's frame, then MergeInto(other) hands over every
+//                 entity; this map stays empty, MergedInto() names the survivor.
 
 #include <atomic>
 #include <map>
@@ -77,9 +80,8 @@ class Map {
   std::shared_ptr<KeyFrame> CreateKeyFrame(const Frame& frame);
   std::shared_ptr<MapPoint> CreateMapPoint(const Vec3& position_w,
                                            const std::shared_ptr<KeyFrame>& reference);
-  /// Adds an entity made elsewhere (tests; a map merge, not implemented yet,
-  /// would adopt another map's this way). Throws on a duplicate id, an erased
-  /// keyframe's included.
+  /// Adds an entity made elsewhere (tests; MergeInto moves whole maps itself).
+  /// Throws on a duplicate id, an erased keyframe's included.
   void AddKeyFrame(const std::shared_ptr<KeyFrame>& keyframe);
   void AddMapPoint(const std::shared_ptr<MapPoint>& point);
 
@@ -140,6 +142,23 @@ class Map {
   /// Drops every entity and every erased-keyframe record.
   void Clear();
 
+  // ---- Map merging (graph_mutex_ and map_mutex_ of both maps, this one first). ----
+  /// Moves every keyframe, map point and erased-keyframe record of this map
+  /// into `survivor` (ids are unique across an Atlas, so none collides; the
+  /// survivor keeps its root), which records this map and the maps it had
+  /// absorbed (Absorbed()). Poses and positions are not touched: they must
+  /// already be in the survivor's frame. This map is left empty and
+  /// MergedInto() returns `survivor` from then on. Throws Error for a null or
+  /// the same map, a survivor merged itself, or a map merged already.
+  void MergeInto(const std::shared_ptr<Map>& survivor);
+  /// The map this one was merged into (null if none): the map of keyframes
+  /// handed over with this map's id before the merge.
+  std::shared_ptr<Map> MergedInto() const;
+  /// Whether map `id` was merged into this one (directly or through a map merged into it).
+  bool Absorbed(MapId id) const;
+  /// Every map merged into this one, by increasing id.
+  std::vector<MapId> AbsorbedMaps() const;
+
   /// See the lock order above.
   std::mutex& UpdateMutex() { return update_mutex_; }
 
@@ -174,6 +193,12 @@ class Map {
   /// same critical section that removes it from keyframes_, so an id is always
   /// in exactly one of the two), never changed afterwards.
   std::map<KeyFrameId, ErasedKeyFrame> erased_keyframes_;
+  std::shared_ptr<Map> merged_into_;  ///< Guarded by map_mutex_. Survivors never merge back: no cycle.
+  std::vector<MapId> absorbed_;       ///< Guarded by map_mutex_, sorted.
 };
+
+/// The map a keyframe queued with `map` belongs to now: `map` itself, or the
+/// map it was merged into (followed through later merges).
+std::shared_ptr<Map> SurvivingMap(std::shared_ptr<Map> map);
 
 }  // namespace fwslam

@@ -1,7 +1,8 @@
 #pragma once
 // KeyFrameDatabase: inverted file (word -> keyframes containing it) over the
 // keyframes' bag-of-words vectors, answering "which keyframes look like this
-// image?" for relocalization (Tracking) and loop detection (LoopClosing).
+// image?" for relocalization (Tracking), loop detection and map merging
+// (LoopClosing: loops in the keyframe's map, merges with the other maps).
 //
 // Query (both kinds), after Galvez-Lopez & Tardos 2012 / ORB-SLAM:
 //  1. every keyframe sharing a word with the query is counted (shared words);
@@ -95,6 +96,13 @@ class KeyFrameDatabase {
   /// to it in the covisibility graph, and only keyframes scoring >= min_score
   /// (LoopClosing passes the lowest score of the keyframe's covisibles).
   std::vector<PlaceCandidate> DetectLoopCandidates(const KeyFrame& keyframe, double min_score) const;
+
+  /// Map merging for `keyframe`: as DetectLoopCandidates, among the keyframes
+  /// of the other maps only (`own_map`: every keyframe of the keyframe's map,
+  /// left out like its covisibles), so the shared-word and group thresholds
+  /// are relative to the best place of the other maps, not to the recent past.
+  std::vector<PlaceCandidate> DetectMergeCandidates(const KeyFrame& keyframe, double min_score,
+                                                    const std::vector<KeyFrameId>& own_map) const;
 
  private:
   struct Entry {

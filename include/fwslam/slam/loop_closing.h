@@ -26,6 +26,12 @@
 //     strong covisibility, loop edges) is optimized over Sim(3) poses with
 //     the loop keyframe fixed, every point follows its reference keyframe,
 //     and the map's BigChangeCount() tells Tracking its last pose is stale.
+// Map merging (with an Atlas and MapMerging.enable): before the loop search,
+// the same detection and verification look into the Atlas's other maps
+// (KeyFrameDatabase::DetectMergeCandidates; consistency groups and hypothesis
+// of their own, no drift bound, no nearby keyframe); a confirmed candidate is
+// merged (MapMerging, map_merging.h) instead of closing a loop. Both are steps
+// of this one thread, so they never run at once on a map.
 // Threaded: an object owning its std::thread consuming a BlockingQueue.
 // Deterministic: InsertKeyFrame runs ProcessOne in the caller's thread.
 // Everything below except the statistics is touched only by that one thread.
@@ -43,10 +49,12 @@
 #include "fwslam/core/blocking_queue.h"
 #include "fwslam/core/timer.h"
 #include "fwslam/geometry/sim3.h"
+#include "fwslam/map/atlas.h"
 #include "fwslam/map/key_frame.h"
 #include "fwslam/map/map.h"
 #include "fwslam/matching/orb_matcher.h"
 #include "fwslam/place_recognition/key_frame_database.h"
+#include "fwslam/slam/map_merging.h"
 #include "fwslam/slam/mapper_interfaces.h"
 #include "fwslam/slam/slam_options.h"
 
@@ -76,9 +84,11 @@ class LoopClosing {
   /// (deterministic mode). Without a database (no vocabulary) or with
   /// options.enable off it only counts. Its only RANSAC (cv::solvePnPRansac)
   /// is deterministic. `mapper` (null: none, e.g. in unit tests) is paused
-  /// during a correction; it must outlive this.
+  /// during a correction; it must outlive this. With an `atlas` (and
+  /// merging.enable) the active map is merged into another map it meets.
   LoopClosing(const LoopClosingOptions& options, const ORBmatcherOptions& matcher, bool threaded,
-              std::shared_ptr<KeyFrameDatabase> database = nullptr, MapperControl* mapper = nullptr);
+              std::shared_ptr<KeyFrameDatabase> database = nullptr, MapperControl* mapper = nullptr,
+              std::shared_ptr<Atlas> atlas = nullptr, const MapMergingOptions& merging = {});
   ~LoopClosing();
   LoopClosing(const LoopClosing&) = delete;
   LoopClosing& operator=(const LoopClosing&) = delete;
@@ -96,6 +106,9 @@ class LoopClosing {
   /// Per correction (fuse, pose_graph, global_ba, total), ms.
   StageStatistics CorrectionStatistics() const;
   std::vector<LoopRecord> Loops() const;
+  /// Per merge (move, fuse, weld_ba, pose_graph, global_ba, total), ms.
+  StageStatistics MergeStatistics() const;
+  std::vector<MergeRecord> Merges() const;
 
  private:
   struct Group {
@@ -126,14 +139,28 @@ class LoopClosing {
     int confirmations = 0;
     int failures = 0;     ///< Consecutive keyframes that did not verify it.
   };
+  /// The state of one search: loops look into the keyframe's own map,
+  /// merges into the Atlas's other maps.
+  struct PlaceSearch {
+    explicit PlaceSearch(bool merges = false) : across_maps(merges) {}
+    bool across_maps;
+    std::vector<Group> groups;              ///< Consistency groups of the previous keyframe.
+    std::optional<Hypothesis> hypothesis;   ///< Verified but not yet confirmed, in `map`.
+    MapId map;                              ///< The map the groups and the hypothesis belong to.
+  };
 
   void Run();
   /// The old keyframe nearest to where the map puts `keyframe` (same map: off
   /// by the drift alone), looking the same way; null if none is near enough.
   std::shared_ptr<KeyFrame> NearbyKeyFrame(const Map& map, const KeyFrame& keyframe,
                                            const std::unordered_set<KeyFrameId>& near) const;
-  /// Step 1: the place candidates, most consistent first.
-  std::vector<Candidate> DetectLoop(const Map& map, const std::shared_ptr<KeyFrame>& keyframe);
+  /// Step 1: the place candidates of `search`, most consistent first.
+  std::vector<Candidate> DetectPlaces(const Map& map, const std::shared_ptr<KeyFrame>& keyframe,
+                                      PlaceSearch& search);
+  /// Step 2 over the candidates (the pending hypothesis first): true, with
+  /// `out`, when one is verified and confirmed often enough.
+  bool VerifyCandidates(const Map& map, const std::shared_ptr<KeyFrame>& keyframe,
+                        const std::vector<Candidate>& candidates, PlaceSearch& search, Verified* out);
   /// Step 2 on one candidate (loop_verification.cc): the geometry of the
   /// keyframe's window against the candidate's neighbourhood; `predicted`:
   /// the keyframe's pose in the loop side's world a hypothesis predicts.
@@ -148,8 +175,13 @@ class LoopClosing {
   bool IsPlausibleDrift(const Map& map, const KeyFrame& keyframe, const Verified& loop) const;
   /// Length of the path of the map's keyframes from `loop` to `keyframe`, map units.
   static double PathSinceLoop(const Map& map, const KeyFrame& keyframe, const KeyFrame& loop);
-  /// Whether the pending hypothesis (if any) is confirmed by `keyframe`.
-  bool ConfirmHypothesis(const Map& map, const std::shared_ptr<KeyFrame>& keyframe, Verified* out);
+  /// Whether the search's pending hypothesis is confirmed by `keyframe`.
+  bool ConfirmHypothesis(const Map& map, const std::shared_ptr<KeyFrame>& keyframe, PlaceSearch& search,
+                         Verified* out);
+  /// Whether `map` is the active map and another map of the Atlas has keyframes to merge with.
+  bool OtherMapsToMerge(const std::shared_ptr<Map>& map) const;
+  /// The merge of `map` at a verified match (map_merging.h); false if it went stale.
+  bool MergeMaps(const std::shared_ptr<Map>& map, const std::shared_ptr<KeyFrame>& keyframe, const Verified& match);
   /// Step 3 (loop_correction.cc); returns the times of its stages.
   StageTimes CorrectLoop(Map& map, const std::shared_ptr<KeyFrame>& keyframe, const Verified& loop);
   /// Optional step 4 (loop_correction.cc): a full BA of the corrected map
@@ -162,15 +194,18 @@ class LoopClosing {
   ORBmatcher matcher_;
   MapperControl* const mapper_;  ///< Not owned; null without a mapper.
 
-  std::vector<Group> groups_;          ///< Consistency groups of the previous keyframe.
-  std::optional<Hypothesis> hypothesis_;  ///< The loop verified but not yet confirmed, in groups_map_.
-  MapId groups_map_;                   ///< The map groups_ belong to.
+  const std::shared_ptr<Atlas> atlas_;   ///< Null: no merging. Thread-safe on its own (its atlas_mutex_).
+  std::optional<MapMerging> merging_;   ///< With an Atlas and merging.enable.
+  PlaceSearch loop_search_;
+  PlaceSearch merge_search_{true};
   int keyframes_since_loop_ = 0;
 
   mutable std::mutex stats_mutex_;
   StageStatistics stats_;             ///< Guarded by stats_mutex_.
   StageStatistics correction_stats_;  ///< Guarded by stats_mutex_.
   std::vector<LoopRecord> loops_;     ///< Guarded by stats_mutex_.
+  StageStatistics merge_stats_;       ///< Guarded by stats_mutex_.
+  std::vector<MergeRecord> merges_;   ///< Guarded by stats_mutex_.
 
   BlockingQueue<MappedKeyFrame> queue_;
   std::atomic<size_t> processed_{0};

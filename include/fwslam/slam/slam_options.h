@@ -270,6 +270,26 @@ struct LoopClosingOptions {
   void Check() const { ThrowIfProblems(Problems()); }
 };
 
+/// MapMerging (ORB-SLAM3's "welding", run by the loop thread): the active map
+/// meets another map of the Atlas (a flight that lost its map for a while, or
+/// started away from a loaded one). Place recognition and verification are
+/// LoopClosing's (its options apply: consistency, window, inliers, scale
+/// pairs), without the drift bound, which has no meaning across maps.
+struct MapMergingOptions {
+  /// Search the other maps and merge (needs the vocabulary). ORB-SLAM3 has no
+  /// switch; off, a flight that lost its map ends with one map per stretch.
+  bool enable = true;
+  /// The seam: the merging keyframe and the other map's matched keyframe,
+  /// each with at most this many of its best covisibles (ORB-SLAM3 takes 25
+  /// keyframes around each side; a flight here sees its keyframes for 1-2 s).
+  int window_keyframes = 15;
+  /// LM iterations of the welding BA: the active map's seam keyframes and
+  /// the points they see free, the other map's keyframes fixed.
+  int weld_ba_iterations = 10;
+  OptionProblems Problems() const;
+  void Check() const { ThrowIfProblems(Problems()); }
+};
+
 /// Everything a System needs, built by the settings loader from the YAML file.
 struct SystemSettings {
   std::shared_ptr<const CameraModel> camera;  ///< The lens at working resolution.
@@ -280,6 +300,7 @@ struct SystemSettings {
   TrackingOptions tracking;
   LocalMappingOptions mapping;
   LoopClosingOptions loop_closing;
+  MapMergingOptions merging;
   /// ORBmatcher.*: the descriptor matcher's thresholds (every thread's ORBmatcher).
   ORBmatcherOptions matcher;
   void Check() const;

@@ -8,7 +8,9 @@
 // synchronously in deterministic mode, System.deterministic). Tracking hands
 // keyframes to LocalMapping (KeyFrameMapper), LocalMapping hands each
 // processed keyframe to LoopClosing (a KeyFrameSink into its queue), and
-// LoopClosing pauses LocalMapping during a correction (MapperControl).
+// LoopClosing pauses LocalMapping during a correction (MapperControl); the
+// loop thread also merges the active map into another map of the Atlas when
+// they meet (MapMerging, with the Atlas given to LoopClosing).
 //
 // The settings come from the config module's loader (SystemSettings). The
 // vocabulary (Vocabulary/fw_orb_vocab.bin) enables place recognition: System

@@ -29,6 +29,8 @@ struct SystemSummary {
   StageStatistics loop_closing;              ///< Per keyframe: detect, verify, correct, total, ms.
   StageStatistics loop_corrections;          ///< Per correction: fuse, pose_graph, global_ba, total, ms.
   std::vector<LoopRecord> loops;             ///< Loops closed, in order.
+  StageStatistics map_merging;               ///< Per merge: move, fuse, weld_ba, pose_graph, global_ba, total, ms.
+  std::vector<MergeRecord> merges;           ///< Maps merged, in order.
   std::vector<ScaleCollapse> scale_collapses;  ///< The scale self-check's findings, in order.
   size_t maps = 0;                           ///< Maps in the Atlas.
   MapId active_map;

@@ -19,7 +19,11 @@
 //    to relocalize;
 //  - LOST: recovery by a new map in the Atlas (a map with fewer than
 //    reset_max_keyframes keyframes is discarded instead, its keyframes leave
-//    the database), then NOT_INITIALIZED again.
+//    the database), then NOT_INITIALIZED again;
+//  - a map merge (LoopClosing's MapMerging) switches the active map to the
+//    one that absorbed the tracked map: the next frame follows its last
+//    frame's reference keyframe into it (FollowMapCorrection) and tracking
+//    goes on, state and motion model kept.
 // TrajectoryRecorder keeps every frame's pose relative to its reference keyframe.
 // Tracking and mapping work in the virtual (undistorted pinhole) camera; every
 // pose that leaves Tracking is the REAL camera's (trajectory_recorder.h).
@@ -124,6 +128,8 @@ class Tracking {
     bool odometry = false;
   };
   Frame MakeFrame(const PreprocessedFrame& input, FrameFeatures features);
+  /// The active map's UpdateMutex, locked, for the map still active once held.
+  std::unique_lock<std::mutex> LockActiveMap() const;
   /// The motion-only BA's prior for the current frame: the stabilizer's
   /// measured rotation from the last frame, when there is one.
   RotationPrior CurrentRotationPrior() const;
@@ -150,7 +156,8 @@ class Tracking {
   /// frame is the previous one and was tracked.
   std::optional<Mat3> MeasuredRotationFromLastFrame(const PreprocessedFrame& input) const;
   /// After a loop correction (the active map's BigChangeCount() moved since
-  /// the last call) a pose computed before it is stale: `frame` is re-posed
+  /// the last call) or a merge (the active map absorbed the map of the last
+  /// call) a pose computed before it is stale: `frame` is re-posed
   /// from `reference` (corrected with the map) by the offset it had, and the
   /// motion model's translation scales as the offset did. No-op otherwise or
   /// without a reference.

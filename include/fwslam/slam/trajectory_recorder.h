@@ -8,7 +8,10 @@
 // (video_stabilizer.h). A record names its keyframe by id and the pose is
 // resolved through the Map (Map::ResolveKeyFrame), which follows a culled
 // keyframe through its erasure record: records hold no keyframe, so culled
-// keyframes are freed. Owned and written by Tracking (the caller's thread).
+// keyframes are freed. A record keeps the map it was tracked in; once that map
+// is merged into another (Map::MergeInto), its records belong to the survivor
+// (Map::Absorbed) and resolve there, where their keyframes went. Owned and
+// written by Tracking (the caller's thread).
 
 #include <memory>
 #include <vector>
@@ -40,11 +43,11 @@ class TrajectoryRecorder {
   size_t Add(double timestamp, const Mat3& R_virtual_real);
   /// The record at `index` is tracked in `map` at `T_c_w` (virtual camera).
   void MarkTracked(size_t index, MapId map, const KeyFrame& reference, const SE3& T_c_w);
-  /// Every record of `map` becomes untracked (a discarded map).
-  void ForgetMap(MapId map);
+  /// Every record of `map` (and of the maps merged into it) becomes untracked (a discarded map).
+  void ForgetMap(const Map& map);
   size_t Size() const { return records_.size(); }
-  /// Tracked records of `map`.
-  size_t NumTracked(MapId map) const;
+  /// Tracked records of `map` and of the maps merged into it.
+  size_t NumTracked(const Map& map) const;
   const FrameRecord& At(size_t index) const { return records_.at(index); }
 
   /// Every tracked frame of `map`, real camera, in push order.
@@ -53,6 +56,9 @@ class TrajectoryRecorder {
   std::vector<StampedPose> KeyFrameTrajectory(const Map& map) const;
 
  private:
+  /// Whether `record` was tracked in `map` or in a map merged into it.
+  static bool BelongsTo(const FrameRecord& record, const Map& map);
+
   std::vector<FrameRecord> records_;
 };
 

@@ -51,6 +51,8 @@ struct SynthOptions {
   double altitude_wave_period_s = 12.0;  ///< Period of that undulation, s.
   double max_bank_deg = 30.0;        ///< Turns are widened so the coordinated-turn bank stays below this, deg
                                      ///< (a short circle flies part of a circle of the smallest such radius).
+  double circle_laps = 1.0;          ///< circle: full turns over the flight (1.25: back over the start, then
+                                     ///< a quarter of the circle again over the same ground) (--laps N).
 
   // --- Flapping-wing jitter (camera frame: x right, y down, z forward) ---
   bool jitter = true;                ///< false: no flapping and no motor vibration (--no-jitter).
@@ -83,6 +85,11 @@ struct SynthOptions {
   double noise_shot_gain = 0.012;    ///< Shot-noise variance per grey level of signal.
   double vignetting = 0.12;          ///< Brightness loss at the image corners, fraction.
   double visibility_m = 450.0;       ///< Haze: e-folding distance of the aerial perspective, m.
+  /// Black frames (a covered lens, a dropped video link: nothing but the
+  /// sensor's read noise) from blackout_start_s for blackout_duration_s; 0: none
+  /// (--blackout START:DURATION). The camera flies on; the ground truth has those frames.
+  double blackout_start_s = 0.0;
+  double blackout_duration_s = 0.0;
 
   // --- Scene ---
   std::vector<std::string> textures; ///< Optional images used for ground fields and facades (--texture).
@@ -117,6 +124,10 @@ struct SynthOptions {
   /// Speed after resolving the preset default, m/s.
   double Speed() const;
   int NumFrames() const;
+  /// Whether a frame at time t (s) is black (blackout_start_s <= t < start + duration).
+  bool InBlackout(double t) const {
+    return blackout_duration_s > 0 && t >= blackout_start_s && t < blackout_start_s + blackout_duration_s;
+  }
 };
 
 /// Paper Table II: flight distance (m) and duration (s) of FW-01..04 for a
