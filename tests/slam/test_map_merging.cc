@@ -37,6 +37,7 @@ struct GapRun {
   size_t maps = 0;
   std::vector<MergeRecord> merges;
   MapId main_map;
+  size_t keyframes = 0;                 ///< Of the main map.
   std::vector<MapId> loaded_maps;       ///< With `load`: the maps of the file.
   double merge_ms = 0.0;                ///< Mean of the merges' totals (without the global BA).
 };
@@ -60,6 +61,7 @@ GapRun RunGap(const SystemSettings& settings, size_t begin, size_t end, const st
   system.Shutdown();
   if (!save.empty()) system.SaveAtlas(save);
   run.main_map = system.MainMapId();
+  run.keyframes = system.GetAtlas().GetMap(run.main_map)->NumKeyFrames();
   run.trajectory = system.GetTrajectory(run.main_map);
   for (const TrackedFrame& frame : system.GetTrackedFrames()) {
     if (frame.T_c_w) run.tracked.push_back(frame.timestamp);
@@ -148,8 +150,9 @@ TEST(SlamMapMerging, FlightStartingAwayFromALoadedMapIsMergedIntoIt) {
   const std::string atlas = (dir / "first_stretch.atlas").string();
   const size_t gap_start = static_cast<size_t>(kGapStart_s * settings.fps);
   const size_t gap_end = static_cast<size_t>(kGapEnd_s * settings.fps);
+  const std::string merged_atlas = (dir / "merged.atlas").string();
   const GapRun a = RunGap(settings, 0, gap_start, "", atlas);
-  const GapRun b = RunGap(settings, gap_end, SIZE_MAX, atlas);
+  const GapRun b = RunGap(settings, gap_end, SIZE_MAX, atlas, merged_atlas);
   const std::map<double, Vec3> truth = ReadGroundTruth(GapDir() + "/groundtruth.txt");
   const double ate_b = AlignedCentreError(b.trajectory, truth, SimilarityAlignment(a.trajectory, truth));
   Print("flight B in the loaded map", b, ate_b);
@@ -167,6 +170,12 @@ TEST(SlamMapMerging, FlightStartingAwayFromALoadedMapIsMergedIntoIt) {
   double path_b = 0.0;
   for (size_t i = 1; i < truth_centres.size(); ++i) path_b += (truth_centres[i] - truth_centres[i - 1]).norm();
   EXPECT_LT(ate_b, 0.01 * path_b);
+  // The merged map is a whole map again: saved, it loads (one spanning tree,
+  // every keyframe and point of both flights).
+  System reloaded(VocabularyPath(), settings);
+  reloaded.LoadAtlas(merged_atlas);
+  EXPECT_EQ(reloaded.GetAtlas().NumKeyFrames(), b.keyframes);
+  EXPECT_GT(b.keyframes, a.keyframes);
 }
 
 }  // namespace
