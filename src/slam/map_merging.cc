@@ -186,13 +186,11 @@ std::optional<StageTimes> MapMerging::Merge(const std::shared_ptr<Map>& current,
   PoseGraphResult result = OptimizePoseGraph(graph.nodes, graph.edges, graph_options);
   // Keyframes the mapper has not started have no edges yet: they keep their
   // pose relative to the merging keyframe, as the weld moved it.
-  if (mapper_) {
-    const auto k = graph.index.find(match.keyframe->Id());
-    const auto weld = welded.find(match.keyframe->Id());
+  const auto weld = welded.find(match.keyframe->Id());
+  if (mapper_ && weld != welded.end()) {
     for (const MappedKeyFrame& entry : mapper_->PendingKeyFrames()) {
       const auto it = graph.index.find(entry.keyframe->Id());
-      if (it == graph.index.end() || k == graph.index.end() || weld == welded.end() || fixed.count(entry.keyframe->Id()))
-        continue;
+      if (it == graph.index.end() || fixed.count(entry.keyframe->Id()) > 0) continue;
       result.S_c_w[it->second] = graph.nodes[it->second].S_c_w * weld->second.before.inverse() * weld->second.after;
     }
   }
