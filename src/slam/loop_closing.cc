@@ -139,17 +139,17 @@ bool LoopClosing::VerifyCandidates(const Map& map, const std::shared_ptr<KeyFram
     candidate.keyframe->SetProtected(true);
     Verified trial;
     // Across maps the alignment is free (another map's frame and scale): no drift bound.
-    if (Verify(map, keyframe, candidate.keyframe, std::nullopt, &trial) &&
+    if (Verify(map, keyframe, candidate.keyframe, std::nullopt, {}, &trial) &&
         (search.across_maps || IsPlausibleDrift(map, *keyframe, trial))) {
       const int confirmations = candidate.consistency + trial.agreeing;
-      if (confirmations >= needed) {
+      if (trial.complete && confirmations >= needed) {
         *out = std::move(trial);
         found = true;
         break;
       }
       if (!search.hypothesis || confirmations > search.hypothesis->confirmations)
-        search.hypothesis =
-            Hypothesis{candidate.keyframe, trial.S_c_w.inverse() * Sim3(keyframe->T_c_w()), confirmations, 0};
+        search.hypothesis = Hypothesis{candidate.keyframe, trial.S_c_w.inverse() * Sim3(keyframe->T_c_w()),
+                                       confirmations, 0, trial.scale_ratios};
     }
     candidate.keyframe->SetProtected(false);
   }
@@ -166,15 +166,17 @@ bool LoopClosing::ConfirmHypothesis(const Map& map, const std::shared_ptr<KeyFra
   }
   const Sim3 S_k_loop = Sim3(keyframe->T_c_w()) * hypothesis->S_loop_current.inverse();
   Verified trial;
-  if (!Verify(map, keyframe, hypothesis->loop, S_k_loop.ToSE3(), &trial) ||
+  if (!Verify(map, keyframe, hypothesis->loop, S_k_loop.ToSE3(), hypothesis->scale_ratios, &trial) ||
       (!search.across_maps && !IsPlausibleDrift(map, *keyframe, trial))) {
     if (++hypothesis->failures >= options_.hypothesis_max_failures) hypothesis.reset();
     return false;
   }
   hypothesis->confirmations += 1 + trial.agreeing;
+  hypothesis->scale_ratios.insert(hypothesis->scale_ratios.end(), trial.scale_ratios.begin(),
+                                  trial.scale_ratios.end());
   hypothesis->S_loop_current = trial.S_c_w.inverse() * Sim3(keyframe->T_c_w());
   hypothesis->failures = 0;
-  if (hypothesis->confirmations < options_.consistent_keyframes - 1) return false;
+  if (!trial.complete || hypothesis->confirmations < options_.consistent_keyframes - 1) return false;
   trial.loop->SetProtected(true);
   *out = std::move(trial);
   return true;
