@@ -393,6 +393,7 @@ def summary_table(stats, ate, kind):
             ("initialization frame", s.get("initialization_frame")),
             ("maps / keyframes / points", f"{s.get('maps', 0)} / {s.get('keyframes', 0)} / {s.get('map_points', 0)}"),
             ("loops closed", s.get("loops", 0)),
+            ("maps merged", s.get("merges", 0)),
             ("speed", f"{s.get('fps', 0):.1f} FPS over {s.get('wall_s', 0):.1f} s (camera {s.get('camera_fps', 0):g} FPS)"),
             ("stopped by", s.get("stopped_by") or "-")]
     if ate:

@@ -115,6 +115,7 @@ void Viewer::OnTrackedFrame(const TrackedFrameView& view) {
       const SystemSummary summary = system_.Summary();
       summary_ms = summary_timer.ElapsedMs();
       loops_ = summary.loops.size();
+      merges_ = summary.merges.size();
       maps_ = summary.maps;
       initializations_ = summary.initializations;
       relocalizations_ = summary.relocalizations;
@@ -122,6 +123,7 @@ void Viewer::OnTrackedFrame(const TrackedFrameView& view) {
     }
     state.fps = RecentFps();
     state.loops = loops_;
+    state.merges = merges_;
     state.maps = maps_;
     state.initializations = initializations_;
     state.relocalizations = relocalizations_;
@@ -152,6 +154,7 @@ void Viewer::Finish(const std::string& outcome) {
   last.state.run = outcome;
   last.state.fps = RecentFps();
   last.state.loops = summary.loops.size();
+  last.state.merges = summary.merges.size();
   last.state.maps = summary.maps;
   last.state.initializations = summary.initializations;
   last.state.relocalizations = summary.relocalizations;

@@ -156,6 +156,7 @@ std::string EncodeFrameMessage(const ViewerFrameState& f) {
   AppendInteger(fields.Key("keyframes"), static_cast<long long>(f.keyframes));
   AppendInteger(fields.Key("map_points"), static_cast<long long>(f.map_points));
   AppendInteger(fields.Key("loops"), static_cast<long long>(f.loops));
+  AppendInteger(fields.Key("merges"), static_cast<long long>(f.merges));
   AppendInteger(fields.Key("maps"), static_cast<long long>(f.maps));
   AppendInteger(fields.Key("initializations"), f.initializations);
   AppendInteger(fields.Key("relocalizations"), f.relocalizations);

@@ -120,6 +120,7 @@ TEST_F(ViewerMessages, FrameMessageHasTheCountersTheImageAndTheMatchedKeypoints)
   frame.keyframes = 12;
   frame.map_points = 900;
   frame.loops = 1;
+  frame.merges = 4;
   frame.maps = 2;
   frame.initializations = 1;
   frame.relocalizations = 3;
@@ -129,10 +130,10 @@ TEST_F(ViewerMessages, FrameMessageHasTheCountersTheImageAndTheMatchedKeypoints)
   const std::string json = EncodeFrameMessage(frame);
   const std::vector<std::string> v =
       Query(json, {"frame", "t", "state", "tracked", "camera.p", "features", "matches", "flapping_hz", "fps", "map",
-                   "keyframes", "map_points", "loops", "maps", "initializations", "relocalizations", "run",
+                   "keyframes", "map_points", "loops", "merges", "maps", "initializations", "relocalizations", "run",
                    "image.w", "image.h", "image.jpeg", "keypoints"});
   const std::vector<std::string> expected = {
-      "42", "1.4", "\"OK\"", "true", "[1,2,3]", "1500", "321", "8", "29.5", "7", "12", "900", "1", "2",
+      "42", "1.4", "\"OK\"", "true", "[1,2,3]", "1500", "321", "8", "29.5", "7", "12", "900", "1", "4", "2",
       "1", "3", "\"running\"", "480", "270", "\"/9j/4A==\"", "[10,20.5,300,100.3]"};
   ASSERT_EQ(v.size(), expected.size());
   for (size_t i = 0; i < v.size(); ++i) EXPECT_EQ(v[i], expected[i]) << "field " << i;

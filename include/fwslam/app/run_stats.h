@@ -10,7 +10,10 @@
 //   "sequence_path", "options" {stabilizer, enhancer, max_frames, live_camera},
 //   "summary" {see RunSummary, same names; plus camera_fps, loop_events
 //              [{current_keyframe, loop_keyframe, timestamp, scale, matches,
-//              correction_ms}] and mapping_total_ms (per keyframe mapped)},
+//              correction_ms}] and mapping_total_ms (per keyframe mapped);
+//              "merges" is the count, each merge in "merge_events" [{current,
+//              other, merged_map, into_map, timestamp, scale, matches,
+//              keyframes_moved, ms}]},
 //   "skipped" [{index, reason}],
 //   "frames" [{index, timestamp, state, tracked, map, pose_source, relocalized,
 //              features, map_matches, flapping_hz, rotation_prior,
@@ -103,6 +106,10 @@ struct RunSummary {
   std::vector<std::pair<std::string, double>> loop_mean_ms;
   /// Mean ms per correction of each of its stages (fuse, pose_graph, global_ba, total).
   std::vector<std::pair<std::string, double>> loop_correction_mean_ms;
+  /// Maps merged (MapMerging), each merge in order, and the mean ms per merge
+  /// of each of its stages (move, fuse, weld_ba, pose_graph, global_ba, total).
+  std::vector<MergeRecord> merges;
+  std::vector<std::pair<std::string, double>> merge_mean_ms;
   double wall_s = 0.0;
   double fps = 0.0;             ///< Frames pushed / wall_s (the whole run, threads included).
   bool realtime = false;

@@ -121,7 +121,7 @@ class Viewer {
   std::vector<double> recent_ms_;  ///< Ring of the last call times.
   size_t recent_next_ = 0;
   FrameJob last_;                  ///< The last frame seen (no keypoints unless sent).
-  size_t loops_ = 0, maps_ = 0;
+  size_t loops_ = 0, merges_ = 0, maps_ = 0;
   int initializations_ = 0, relocalizations_ = 0;
   size_t frames_seen_ = 0;
   size_t frames_dropped_ = 0;

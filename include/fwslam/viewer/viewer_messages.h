@@ -7,7 +7,7 @@
 //   {"frame": push number, "t": timestamp s, "state": TrackingState text,
 //    "tracked": bool, "camera": {"p": [x,y,z], "q": [qx,qy,qz,qw]} | null
 //    (the real camera's T_w_c), "features", "matches", "flapping_hz", "fps",
-//    "map": active map id, "keyframes", "map_points", "loops", "maps",
+//    "map": active map id, "keyframes", "map_points", "loops", "merges", "maps",
 //    "initializations", "relocalizations", "run": "running" | "finished" |
 //    the reason it stopped, "image": {"w", "h", "jpeg": base64} | null,
 //    "keypoints": [x0,y0,x1,y1,...] (the matched keypoints, in the image's pixels)}
@@ -47,6 +47,7 @@ struct ViewerFrameState {
   size_t keyframes = 0;     ///< Of the active map.
   size_t map_points = 0;
   size_t loops = 0;         ///< Loops closed so far.
+  size_t merges = 0;        ///< Maps merged so far.
   size_t maps = 0;          ///< Maps in the Atlas.
   int initializations = 0;
   int relocalizations = 0;

@@ -261,6 +261,7 @@ function drawFrame(f) {
   cell('c-keyframes').textContent = `${f.keyframes} / ${f.map_points}`;
   cell('c-maps').textContent = String(f.maps);
   cell('c-loops').textContent = String(f.loops);
+  cell('c-merges').textContent = String(f.merges);
   cell('c-inits').textContent = String(f.initializations);
   cell('c-relocs').textContent = String(f.relocalizations);
   if (f.image) showImage(f);
