@@ -139,7 +139,7 @@ bool LoopClosing::VerifyCandidates(const Map& map, const std::shared_ptr<KeyFram
     candidate.keyframe->SetProtected(true);
     Verified trial;
     // Across maps the alignment is free (another map's frame and scale): no drift bound.
-    if (Verify(map, keyframe, candidate.keyframe, std::nullopt, {}, &trial) &&
+    if (Verify(map, keyframe, candidate.keyframe, std::nullopt, LoopScaleEvidence{}, &trial) &&
         (search.across_maps || IsPlausibleDrift(map, *keyframe, trial))) {
       const int confirmations = candidate.consistency + trial.agreeing;
       if (trial.complete && confirmations >= needed) {
@@ -149,7 +149,7 @@ bool LoopClosing::VerifyCandidates(const Map& map, const std::shared_ptr<KeyFram
       }
       if (!search.hypothesis || confirmations > search.hypothesis->confirmations)
         search.hypothesis = Hypothesis{candidate.keyframe, trial.S_c_w.inverse() * Sim3(keyframe->T_c_w()),
-                                       confirmations, 0, trial.scale_ratios};
+                                       confirmations, 0, trial.scale_evidence};
     }
     candidate.keyframe->SetProtected(false);
   }
@@ -166,14 +166,13 @@ bool LoopClosing::ConfirmHypothesis(const Map& map, const std::shared_ptr<KeyFra
   }
   const Sim3 S_k_loop = Sim3(keyframe->T_c_w()) * hypothesis->S_loop_current.inverse();
   Verified trial;
-  if (!Verify(map, keyframe, hypothesis->loop, S_k_loop.ToSE3(), hypothesis->scale_ratios, &trial) ||
+  if (!Verify(map, keyframe, hypothesis->loop, S_k_loop.ToSE3(), hypothesis->scale_evidence, &trial) ||
       (!search.across_maps && !IsPlausibleDrift(map, *keyframe, trial))) {
     if (++hypothesis->failures >= options_.hypothesis_max_failures) hypothesis.reset();
     return false;
   }
   hypothesis->confirmations += 1 + trial.agreeing;
-  hypothesis->scale_ratios.insert(hypothesis->scale_ratios.end(), trial.scale_ratios.begin(),
-                                  trial.scale_ratios.end());
+  hypothesis->scale_evidence.Add(trial.scale_evidence);
   hypothesis->S_loop_current = trial.S_c_w.inverse() * Sim3(keyframe->T_c_w());
   hypothesis->failures = 0;
   if (!trial.complete || hypothesis->confirmations < options_.consistent_keyframes - 1) return false;

@@ -17,8 +17,10 @@
 //     to the seed in the current map, gets guided matches by projection of the
 //     loop neighbourhood's points and its own motion-only BA, twice;
 //  4. the scale (the drift between the two ends) from the depths of the points
-//     both maps have at (or next to) the same keypoints, over the whole window
-//     and a hypothesis' earlier sightings; without enough of them, or with too
+//     both maps have at (or next to) the same keypoints, and of the loop-side
+//     points that two window keyframes matched, triangulated from their poses
+//     in the current map, over the whole window and a hypothesis' earlier
+//     sightings; without enough of them, or with too
 //     few matches in all, the place is seen but the verification is partial: a
 //     confirmation of a hypothesis, never a correction;
 //  5. the neighbourhood must be consistent: the window keyframe with most
@@ -34,9 +36,11 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "fwslam/geometry/pnp.h"
+#include "fwslam/geometry/two_view_geometry.h"
 #include "fwslam/place_recognition/bow_matcher.h"
 #include "fwslam/slam/loop_closing.h"
 #include "map_optimization.h"
@@ -149,6 +153,97 @@ SE3 PosePredictedFrom(const KeyFrame& member, const KeyFrame& anchor, const SE3&
   return T_member_anchor * T_anchor_loop;
 }
 
+/// Least parallax, degrees, of a triangulated scale pair: one pixel of noise
+/// at a few hundred pixels of focal length is ~0.1 degree, so the depth of a
+/// single pair is within ~10 %; the median of many is much better (on the
+/// jittered test circle their median is within 3 % of the own points').
+constexpr double kMinScalePairParallaxDeg = 1.0;
+
+/// Scale pairs that need no point of the current map: a loop-side point that
+/// two verified window keyframes matched is triangulated from their poses in
+/// the current map (the pair with the widest parallax); its depth there over
+/// its depth in the loop side's world is the scale. The first keyframes back
+/// over a place have few points of their own on the old ground, but all of
+/// them see it.
+void AddTriangulatedRatios(const std::vector<LoopWindowMember>& window,
+                           const std::vector<LoopWindowMember>& earlier_sightings, std::vector<double>* ratios) {
+  // The window's keyframes, then the earlier sightings' (their points counted
+  // only if the window saw them too: the others are in the earlier ratios).
+  std::vector<const LoopWindowMember*> members;
+  std::unordered_set<KeyFrameId> in_window;
+  for (const LoopWindowMember& member : window) {
+    if (member.inliers == 0) continue;
+    members.push_back(&member);
+    in_window.insert(member.keyframe->Id());
+  }
+  const size_t window_count = members.size();
+  for (const LoopWindowMember& member : earlier_sightings) {
+    if (!member.keyframe->IsBad() && in_window.count(member.keyframe->Id()) == 0) members.push_back(&member);
+  }
+  std::unordered_map<MapPointId, std::vector<std::pair<size_t, size_t>>> sightings;  // Point: (member, keypoint).
+  for (size_t m = 0; m < members.size(); ++m) {
+    for (size_t i = 0; i < members[m]->matches.size(); ++i) {
+      const std::shared_ptr<MapPoint>& point = members[m]->matches[i];
+      if (!point) continue;
+      auto found = sightings.find(point->Id());
+      if (m >= window_count && found == sightings.end()) continue;
+      if (found == sightings.end()) found = sightings.emplace(point->Id(), std::vector<std::pair<size_t, size_t>>{}).first;
+      found->second.push_back({m, i});
+    }
+  }
+  const double max_cos = std::cos(kMinScalePairParallaxDeg * 3.14159265358979323846 / 180.0);
+  for (const auto& [id, seen] : sightings) {
+    if (seen.size() < 2) continue;
+    // The widest parallax among the sightings' rays (current-map poses).
+    double best_cos = max_cos;
+    std::optional<std::pair<size_t, size_t>> pair;
+    std::vector<Vec3> rays;
+    for (const auto& [m, i] : seen) {
+      const KeyFrame& keyframe = *members[m]->keyframe;
+      const cv::Point2f& pt = keyframe.UndistortedKeypoint(i).pt;
+      rays.push_back((keyframe.T_w_c().rotation() * keyframe.Intrinsics().Unproject(Vec2(pt.x, pt.y))).normalized());
+    }
+    // Sightings are in member order, the window's first: a pair needs one of them.
+    for (size_t a = 0; a < seen.size() && seen[a].first < window_count; ++a) {
+      for (size_t b = a + 1; b < seen.size(); ++b) {
+        const double c = rays[a].dot(rays[b]);
+        if (c < best_cos) {
+          best_cos = c;
+          pair = std::make_pair(a, b);
+        }
+      }
+    }
+    if (!pair) continue;
+    const auto [ma, ia] = seen[pair->first];
+    const auto [mb, ib] = seen[pair->second];
+    const KeyFrame& ka = *members[ma]->keyframe;
+    const KeyFrame& kb = *members[mb]->keyframe;
+    const SE3 Ta = ka.T_c_w();
+    const SE3 Tb = kb.T_c_w();
+    Eigen::Matrix<double, 3, 4> Pa, Pb;
+    Pa << Ta.rotation(), Ta.translation();
+    Pb << Tb.rotation(), Tb.translation();
+    Pa = ka.Intrinsics().K() * Pa;
+    Pb = kb.Intrinsics().K() * Pb;
+    const cv::KeyPoint& kpa = ka.UndistortedKeypoint(ia);
+    const cv::KeyPoint& kpb = kb.UndistortedKeypoint(ib);
+    const Vec2 xa(kpa.pt.x, kpa.pt.y);
+    const Vec2 xb(kpb.pt.x, kpb.pt.y);
+    Vec3 p_w;
+    if (!TriangulateDLT(Pa, Pb, xa, xb, &p_w) || !p_w.allFinite()) continue;
+    const Vec3 pa = Ta * p_w;
+    const Vec3 pb = Tb * p_w;
+    if (!(pa.z() > 0 && pb.z() > 0)) continue;
+    // A wrong match (or a keyframe moved since) does not reproject.
+    constexpr double kChi2TwoDof95 = 5.991;
+    if ((ka.Intrinsics().Project(pa) - xa).squaredNorm() * ka.Pyramid().InvSigma2(kpa.octave) > kChi2TwoDof95 ||
+        (kb.Intrinsics().Project(pb) - xb).squaredNorm() * kb.Pyramid().InvSigma2(kpb.octave) > kChi2TwoDof95)
+      continue;
+    const double depth_loop = (members[ma]->T_loop * members[ma]->matches[ia]->Position()).z();
+    if (depth_loop > 0) ratios->push_back(pa.z() / depth_loop);
+  }
+}
+
 /// The scale pairs of a window: per verified loop-side match, the depth in
 /// the current map of the window keyframe's own point at that keypoint, or
 /// else at the nearest keypoint with a point within `radius_px` (the first
@@ -156,7 +251,8 @@ SE3 PosePredictedFrom(const KeyFrame& member, const KeyFrame& anchor, const SE3&
 /// next to a matched keypoint is at nearly its depth), over the loop-side
 /// point's depth. Independent of the scale assumed for placing the window
 /// (each depth under its member's own pose).
-std::vector<double> ScaleRatios(const std::vector<LoopWindowMember>& members, double radius_px) {
+std::vector<double> ScaleRatios(const std::vector<LoopWindowMember>& members,
+                                const std::vector<LoopWindowMember>& earlier_sightings, double radius_px) {
   std::vector<double> ratios;
   for (const LoopWindowMember& member : members) {
     if (member.inliers == 0) continue;
@@ -192,6 +288,7 @@ std::vector<double> ScaleRatios(const std::vector<LoopWindowMember>& members, do
       if (depth_own > 0) ratios.push_back(depth_own / depth_loop);
     }
   }
+  AddTriangulatedRatios(members, earlier_sightings, &ratios);
   return ratios;
 }
 
@@ -223,9 +320,16 @@ double RotationAngleDeg(const Mat3& R) {
 
 }  // namespace
 
+void LoopScaleEvidence::Add(const LoopScaleEvidence& other) {
+  ratios.insert(ratios.end(), other.ratios.begin(), other.ratios.end());
+  sightings.insert(sightings.end(), other.sightings.begin(), other.sightings.end());
+  if (sightings.size() > kMaxSightings)
+    sightings.erase(sightings.begin(), sightings.end() - static_cast<std::ptrdiff_t>(kMaxSightings));
+}
+
 bool LoopClosing::Verify(const Map& map, const std::shared_ptr<KeyFrame>& keyframe,
                          const std::shared_ptr<KeyFrame>& candidate, const std::optional<SE3>& predicted,
-                         const std::vector<double>& earlier_scale_ratios, Verified* out) {
+                         const LoopScaleEvidence& earlier, Verified* out) {
   if (candidate->IsBad()) return false;
   // The window: the keyframe first, then its best covisibles.
   std::vector<LoopWindowMember> members;
@@ -331,7 +435,7 @@ bool LoopClosing::Verify(const Map& map, const std::shared_ptr<KeyFrame>& keyfra
       member.T_loop = T;
     }
     Verified trial;
-    if (!AcceptWindow(keyframe, candidate, members, loop_points, earlier_scale_ratios, &trial)) continue;
+    if (!AcceptWindow(keyframe, candidate, members, loop_points, earlier, &trial)) continue;
     // A complete verification from a later seed is worth more than a partial one.
     if (trial.complete || !best || trial.num_matches > best->num_matches) best = std::move(trial);
     if (best->complete) break;
@@ -344,7 +448,7 @@ bool LoopClosing::Verify(const Map& map, const std::shared_ptr<KeyFrame>& keyfra
 bool LoopClosing::AcceptWindow(const std::shared_ptr<KeyFrame>& keyframe, const std::shared_ptr<KeyFrame>& candidate,
                                std::vector<LoopWindowMember>& members,
                                const std::vector<std::shared_ptr<MapPoint>>& loop_points,
-                               const std::vector<double>& earlier_scale_ratios, Verified* out) const {
+                               const LoopScaleEvidence& earlier, Verified* out) const {
   // The anchor: the window keyframe verified on most points.
   size_t anchor = 0;
   for (size_t m = 1; m < members.size(); ++m) {
@@ -356,8 +460,8 @@ bool LoopClosing::AcceptWindow(const std::shared_ptr<KeyFrame>& keyframe, const 
   // (unknown: 1 for placing the window, and the verification is partial).
   const ImageBounds& bounds = keyframe->Features().Bounds();
   const double radius_px = options_.scale_pair_radius * (bounds.max_x - bounds.min_x);
-  std::vector<double> ratios = ScaleRatios(members, radius_px);
-  std::vector<double> pooled = earlier_scale_ratios;
+  std::vector<double> ratios = ScaleRatios(members, earlier.sightings, radius_px);
+  std::vector<double> pooled = earlier.ratios;
   pooled.insert(pooled.end(), ratios.begin(), ratios.end());
   const std::optional<double> known_scale = LoopScale(std::move(pooled), options_.min_scale_pairs);
   const double scale = known_scale.value_or(1.0);
@@ -398,7 +502,10 @@ bool LoopClosing::AcceptWindow(const std::shared_ptr<KeyFrame>& keyframe, const 
   out->loop_points = loop_points;
   out->num_matches = total;
   out->agreeing = agreeing;
-  out->scale_ratios = std::move(ratios);
+  out->scale_evidence.ratios = std::move(ratios);
+  for (const LoopWindowMember& member : members) {
+    if (member.inliers > 0) out->scale_evidence.sightings.push_back(member);
+  }
   return true;
 }
 

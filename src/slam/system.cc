@@ -66,6 +66,7 @@ void System::Shutdown() {
   std::exception_ptr flush_error;
   try {
     TrackReleased(front_end_->Flush());
+    tracking_->FinishFlight();
   } catch (...) {
     flush_error = std::current_exception();
   }

@@ -301,6 +301,19 @@ std::shared_ptr<KeyFrame> Tracking::InsertKeyFrameIfNeeded(Frame& frame) {
   return made;
 }
 
+void Tracking::FinishFlight() {
+  if (localization_only_ || state_ != TrackingState::kOk || !last_frame_ || last_frame_index_ < 0) return;
+  if (!reference_keyframe_ || reference_keyframe_->IsBad() ||
+      reference_keyframe_->Timestamp() == last_frame_->Timestamp())
+    return;
+  if (frame_tracker_.LastInliers() <= options_.keyframe_min_inliers) return;
+  // As in Track: deterministic mode maps inside the insertion, in this thread.
+  std::unique_lock<std::mutex> snapshot;
+  if (!deterministic_) snapshot = LockActiveMap();
+  FollowMapCorrection(*last_frame_, last_frame_reference_, last_frame_offset_);
+  reference_keyframe_ = keyframe_inserter_.CreateNewKeyFrame(*last_frame_, atlas_->ActiveMap());
+}
+
 bool Tracking::CheckScale(const KeyFrame& keyframe, int frame_index, TrackedFrame* result) {
   std::vector<double> depths;
   const SE3 T_c_w = keyframe.T_c_w();

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <memory>
 
@@ -64,6 +65,32 @@ TEST(KeyFrameLifetime, CulledKeyFramesAreFreedAndEveryTrackedFrameIsStillWritten
   EXPECT_GE(tracked, sequence->size() * 98 / 100);
   std::cout << "[ lifetime ] " << tracked << " frames tracked, " << on_culled << " of them on a culled keyframe\n";
   EXPECT_GT(on_culled, 0u);
+}
+
+// The end of a flight is a keyframe (Tracking::FinishFlight): threaded, where
+// the busy mapper keeps most frames from becoming keyframes, the last tracked
+// frame of the flight is the map's last keyframe, where the frame is.
+TEST(KeyFrameLifetime, TheFlightsLastTrackedFrameBecomesAKeyFrame) {
+  const std::string dir = SequenceDir("straight_clean");
+  const SystemSettings settings = SequenceSettings(dir, /*frontend=*/true, /*deterministic=*/false);
+  const std::unique_ptr<ImageSequence> sequence = ImageSequence::Open(dir, settings.fps);
+  System system(VocabularyPath(), settings);
+  const size_t n = std::min<size_t>(sequence->size(), 120);
+  for (size_t i = 0; i < n; ++i) {
+    const ImageSequence::Frame frame = sequence->Read(i);
+    ASSERT_TRUE(frame.ok()) << frame.error;
+    system.TrackMonocular(frame.image, sequence->timestamp(i));
+  }
+  system.Shutdown();
+  const std::vector<StampedPose> frames = system.GetTrajectory();
+  const std::vector<StampedPose> keyframes = system.GetKeyFrameTrajectory();
+  ASSERT_FALSE(frames.empty());
+  ASSERT_FALSE(keyframes.empty());
+  EXPECT_EQ(frames.back().timestamp, sequence->timestamp(n - 1)) << "the last frame must be tracked";
+  EXPECT_EQ(keyframes.back().timestamp, frames.back().timestamp);
+  // Local BA may move the new keyframe a little after the frame was written.
+  const double flown = (frames.back().T_w_c.translation() - frames.front().T_w_c.translation()).norm();
+  EXPECT_LT((keyframes.back().T_w_c.translation() - frames.back().T_w_c.translation()).norm(), 0.01 * flown);
 }
 
 }  // namespace

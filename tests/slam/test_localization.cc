@@ -113,11 +113,13 @@ TEST(SlamLocalization, LocalizingTheSameFlightTwiceIsBitIdentical) {
   }
 }
 
-// A's map covers the first 6 s of the 10 s path: B sees its points until
-// about 8.9 s, beyond that it has none to match and is posed by visual
-// odometry, still in A's frame (measured: 34 frames, 0.8 m off after 1.1 s).
+// A's map covers the first 5.7 s of the 10 s path: B sees its points until
+// near the end, beyond that it has none to match and is posed by visual
+// odometry, still in A's frame (measured with A's first 180 frames: 34
+// frames; once A's last frame became a keyframe, Tracking::FinishFlight, its
+// map reached further and 30; hence 170 frames).
 TEST(SlamLocalization, PastTheEndOfTheMapThePoseComesFromOdometry) {
-  const FlightA& a = SavedFlightA(/*frames=*/180);
+  const FlightA& a = SavedFlightA(/*frames=*/170);
   const FlightB b = FlyB(a, true);
   const std::string dir = SequenceDir("straight_clean_jittered");
   const double path = PathLength(dir + "/meta.json");

@@ -68,6 +68,17 @@ struct LoopWindowMember {
   int inliers = 0;                                 ///< Of its motion-only BA; 0: not verified.
 };
 
+/// What the sightings of one place tell about its loop's scale (the drift
+/// between the two ends), pooled by a hypothesis over its sightings.
+struct LoopScaleEvidence {
+  std::vector<double> ratios;               ///< Scale pairs (loop_verification.cc, LoopScale).
+  std::vector<LoopWindowMember> sightings;  ///< Verified window keyframes, with their loop-side matches.
+
+  /// Appends `other`'s pairs and sightings (the latest kMaxSightings kept).
+  void Add(const LoopScaleEvidence& other);
+  static constexpr size_t kMaxSightings = 12;
+};
+
 /// One accepted and corrected loop.
 struct LoopRecord {
   KeyFrameId current;     ///< The keyframe that closed the loop.
@@ -136,9 +147,9 @@ class LoopClosing {
     /// keyframe back over a place has few points of its own there): one
     /// confirmation of a hypothesis, scale 1 until a complete verification.
     bool complete = true;
-    /// This window's scale pairs (loop_verification.cc, LoopScale): a
-    /// hypothesis pools them over its sightings.
-    std::vector<double> scale_ratios;
+    /// This window's scale pairs and verified keyframes: a hypothesis pools
+    /// them over its sightings.
+    LoopScaleEvidence scale_evidence;
   };
   /// A loop verified by a keyframe but not yet confirmed often enough: the
   /// next keyframes check it where it predicts them, without the database.
@@ -147,7 +158,7 @@ class LoopClosing {
     Sim3 S_loop_current;  ///< The current map's world into the loop side's (x_loop = S x_current).
     int confirmations = 0;
     int failures = 0;     ///< Consecutive keyframes that did not verify it.
-    std::vector<double> scale_ratios;  ///< The scale pairs of its sightings so far.
+    LoopScaleEvidence scale_evidence;  ///< Of its sightings so far.
   };
   /// The state of one search: loops look into the keyframe's own map,
   /// merges into the Atlas's other maps.
@@ -174,13 +185,13 @@ class LoopClosing {
   /// Step 2 on one candidate (loop_verification.cc): the geometry of the
   /// keyframe's window against the candidate's neighbourhood; `predicted`:
   /// the keyframe's pose in the loop side's world a hypothesis predicts.
-  /// `earlier_scale_ratios`: the hypothesis' scale pairs, pooled with the window's.
+  /// `earlier`: the hypothesis' scale evidence, pooled with the window's.
   bool Verify(const Map& map, const std::shared_ptr<KeyFrame>& keyframe, const std::shared_ptr<KeyFrame>& candidate,
-              const std::optional<SE3>& predicted, const std::vector<double>& earlier_scale_ratios, Verified* out);
+              const std::optional<SE3>& predicted, const LoopScaleEvidence& earlier, Verified* out);
   /// The anchor, the scale and the neighbourhood's consistency of a refined window.
   bool AcceptWindow(const std::shared_ptr<KeyFrame>& keyframe, const std::shared_ptr<KeyFrame>& candidate,
                     std::vector<LoopWindowMember>& members, const std::vector<std::shared_ptr<MapPoint>>& loop_points,
-                    const std::vector<double>& earlier_scale_ratios, Verified* out) const;
+                    const LoopScaleEvidence& earlier, Verified* out) const;
   /// Whether the correction's jump of the keyframe's camera centre fits the
   /// drift the path since the loop keyframe can have (max_drift_ratio).
   bool IsPlausibleDrift(const Map& map, const KeyFrame& keyframe, const Verified& loop) const;

@@ -92,6 +92,12 @@ class Tracking {
   TrackedFrame Track(ExtractedFrame extracted);
 
   TrackingState State() const { return state_; }
+  /// The flight is over (System::Shutdown, before the mapper stops): its last
+  /// tracked frame becomes a keyframe unless it is one already or localization
+  /// only is on, so the map covers where the flight ended and a flight that
+  /// ends back over its start has one more sighting of it for loop closing
+  /// (the mapper's business usually keeps the last frames from being keyframes).
+  void FinishFlight();
   const TrajectoryRecorder& Trajectory() const { return recorder_; }
   /// Number of times a map was initialized (1 for a run that never lost track).
   int NumInitializations() const { return num_initializations_; }
