@@ -19,6 +19,21 @@ option(FWSLAM_BUILD_TESTS "Build the GoogleTest suite" ON)
 set(FWSLAM_SANITIZE "" CACHE STRING
     "Sanitizers to build with: empty, 'address,undefined' or 'thread'")
 
+# libFuzzer executables of every parser (tests/fuzz, scripts/fuzz.sh): clang
+# only; every object gets libFuzzer's coverage instrumentation, and the
+# sanitizers default to address,undefined.
+option(FWSLAM_FUZZ "Build the libFuzzer targets fuzz_<name> (needs clang++)" OFF)
+if(FWSLAM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FWSLAM_FUZZ needs clang (CXX=clang++): libFuzzer is part of clang, "
+                        "this is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  if(NOT FWSLAM_SANITIZE)
+    set(FWSLAM_SANITIZE address,undefined)
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 add_compile_options(-Wall -Wextra)
 # Hardware popcount for the Hamming distances of every matcher (all x86-64 CPUs
 # since 2008; 4.3x faster all-pairs distances here).

@@ -9,7 +9,8 @@ target_link_libraries(fwslam_test_main PUBLIC GTest::gtest PRIVATE opencv_core)
 # Each module owns tests/<module>/CMakeLists.txt; every test folder is listed
 # here, so a missing one fails the configure instead of dropping its tests.
 # sequences/ renders the fixtures the end-to-end tests read; module_direction/
-# checks the layering; docs/ checks the README; testing/ (the shared main) and sanitizers/ (suppressions) hold no tests.
+# checks the layering; docs/ checks the README; fuzz/ replays the fuzz corpus (and builds the
+# libFuzzer targets with FWSLAM_FUZZ); testing/ (the shared main) and sanitizers/ (suppressions) hold no tests.
 set(FWSLAM_TEST_DIRS
     sequences
     core
@@ -27,6 +28,7 @@ set(FWSLAM_TEST_DIRS
     app
     evaluation
     vocabulary
+    fuzz
     module_direction
     docs)
 foreach(dir ${FWSLAM_TEST_DIRS})

@@ -29,6 +29,7 @@
 #include "fwslam/core/heap.h"
 #include "fwslam/core/realtime_pacer.h"
 #include "fwslam/core/timer.h"
+#include "fwslam/io/atomic_file.h"
 #include "fwslam/io/image_sequence.h"
 #include "fwslam/io/ply_writer.h"
 #include "fwslam/io/trajectory_io.h"
@@ -301,15 +302,24 @@ class FrameSaver {
     char name[32];
     std::snprintf(name, sizeof(name), "%06zu.png", index);
     const std::string path = (dir_ / name).string();
-    bool ok = false;
+    // Encoded in memory, then written atomically like every output: a full
+    // disk leaves no truncated frame behind.
+    std::string problem;
     try {
-      ok = cv::imwrite(path, frame.colour.empty() ? frame.grey : frame.colour);
-    } catch (const cv::Exception&) {
-      ok = false;
+      std::vector<uint8_t> png;
+      if (cv::imencode(".png", frame.colour.empty() ? frame.grey : frame.colour, png)) {
+        fwslam::WriteFileAtomically(path, {fwslam::ByteSpan{png.data(), png.size()}});
+      } else {
+        problem = path + ": cannot encode the frame";
+      }
+    } catch (const cv::Exception& e) {
+      problem = path + ": cannot encode the frame (" + e.err + ")";
+    } catch (const fwslam::Error& e) {
+      problem = e.what();
     }
-    if (!ok) {
+    if (!problem.empty()) {
       failed_ = true;
-      std::cerr << "mono_fw: warning: " << path << ": cannot write the frame; --save-frames stops here\n";
+      std::cerr << "mono_fw: warning: " << problem << "; --save-frames stops here\n";
     }
   }
   bool Failed() const { return failed_; }
@@ -363,6 +373,7 @@ int Run(const Arguments& args) {
   info.max_frames = args.max_frames;
   info.live_camera = system_settings.system.live_camera;
   info.sequence_frames = sequence->size();
+  info.frames_out_of_order = sequence->FramesOutOfOrder();
   std::optional<FrameSaver> saver;
   if (args.save_frames) {
     saver.emplace(fs::path(args.out) / "frames", info.pushed);

@@ -53,6 +53,13 @@ void WriteSummary(JsonWriter& json, const RunInfo& info, const RunSummary& s) {
   WritePairs(json, "median_ms", s.median_ms);
   WritePairs(json, "mapping_median_ms", s.mapping_median_ms);
   WritePairs(json, "mapping_keyframes", s.mapping_keyframes);
+  json.Key("timestamps")
+      .BeginObject()
+      .Field("median_step_s", s.steps.median_step_s)
+      .Field("gaps", s.steps.gaps)
+      .Field("largest_gap_s", s.steps.largest_gap_s)
+      .Field("frames_out_of_order", s.frames_out_of_order)
+      .EndObject();
   json.Field("loops", s.loops);
   // The scale self-check (issue #18): a map whose scale collapses while tracking says OK.
   json.Field("scale_collapses", s.scale_collapses.size());
@@ -144,6 +151,21 @@ std::vector<std::pair<std::string, double>> OrderedMedians(const StageStatistics
 
 }  // namespace
 
+FrameSteps MeasureFrameSteps(const std::vector<double>& timestamps) {
+  FrameSteps steps;
+  if (timestamps.size() < 2) return steps;
+  std::vector<double> step;
+  for (size_t i = 1; i < timestamps.size(); ++i) step.push_back(timestamps[i] - timestamps[i - 1]);
+  steps.median_step_s = Median(step);
+  for (const double dt : step) {
+    if (dt > FrameSteps::kGapStepFactor * steps.median_step_s) {
+      ++steps.gaps;
+      steps.largest_gap_s = std::max(steps.largest_gap_s, dt);
+    }
+  }
+  return steps;
+}
+
 RunSummary SummarizeRun(const System& system, const RunInfo& info) {
   RunSummary s;
   const std::vector<TrackedFrame>& frames = system.GetTrackedFrames();
@@ -167,6 +189,10 @@ RunSummary SummarizeRun(const System& system, const RunInfo& info) {
   for (const auto& [stage, ms] : s.mapping_median_ms) {
     s.mapping_keyframes.emplace_back(stage, static_cast<double>(mapping_stats.Count(stage)));
   }
+  std::vector<double> timestamps;
+  for (const TrackedFrame& frame : frames) timestamps.push_back(frame.timestamp);
+  s.steps = MeasureFrameSteps(timestamps);
+  s.frames_out_of_order = info.frames_out_of_order + summary.frames_out_of_order;
   s.loops = summary.loops.size();
   s.scale_collapses = summary.scale_collapses;
   for (ScaleCollapse& c : s.scale_collapses) c.frame_index = static_cast<int>(SequenceIndex(info, c.frame_index));
@@ -258,6 +284,13 @@ std::string FormatRunSummary(const RunSummary& s) {
   }
   text << line;
   text << "map         " << s.keyframes << " keyframes, " << s.map_points << " map points\n";
+  if (s.steps.gaps > 0 || s.frames_out_of_order > 0) {
+    std::snprintf(line, sizeof(line),
+                  "timestamps  %zu gap%s (largest %.3f s, median step %.3f s), %zu frame%s out of order skipped\n",
+                  s.steps.gaps, s.steps.gaps == 1 ? "" : "s", s.steps.largest_gap_s, s.steps.median_step_s,
+                  s.frames_out_of_order, s.frames_out_of_order == 1 ? "" : "s");
+    text << line;
+  }
   text << "median ms   per frame:";
   for (const auto& [stage, ms] : s.median_ms) {
     std::snprintf(line, sizeof(line), " %s %.1f", stage.c_str(), ms);

@@ -7,6 +7,7 @@
 #include "fwslam/config/preprocess_settings.h"
 #include "fwslam/config/section_reader.h"
 #include "fwslam/core/error.h"
+#include "fwslam/core/quoted.h"
 
 namespace fwslam {
 
@@ -107,7 +108,7 @@ Settings LoadSettings(const std::string& path, const CameraFactory& cameras) {
   }
   reader.ThrowIfErrors();
   for (const auto& key : reader.UnknownKeys()) {
-    settings.warnings.push_back(path + ": unknown key '" + key + "' is ignored");
+    settings.warnings.push_back(path + ": unknown key '" + Quoted(key) + "' is ignored");
   }
   // The section readers judged each value by the same Problems() as Check();
   // this catches what only the whole shows (the camera's size).

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "fwslam/core/error.h"
+#include "fwslam/core/quoted.h"
 
 namespace fwslam {
 namespace {
@@ -25,15 +26,30 @@ std::string RangeText(double min, double max) {
   return out.str();
 }
 
+// What OpenCV's parser found, for a user: its parse errors carry
+// "<file>(<line>): <problem>" in func; the rest of its message (OpenCV's
+// version, source file and error code, over two lines) means nothing to them.
+std::string ParseProblem(const std::string& path, const cv::Exception& e) {
+  const std::string prefix = path + "(";
+  if (e.code == cv::Error::StsParseError && e.func.rfind(prefix, 0) == 0) {
+    const size_t close = e.func.find("): ", prefix.size());
+    if (close != std::string::npos) {
+      return "line " + e.func.substr(prefix.size(), close - prefix.size()) + ": " + Quoted(e.func.substr(close + 3));
+    }
+  }
+  return Quoted(e.err);
+}
+
 }  // namespace
 
 SettingsReader::SettingsReader(const std::string& path) : path_(path) {
   std::ifstream probe(path);
   if (!probe) ThrowInputError(path, "cannot open settings file");
+  if (probe.peek() == std::ifstream::traits_type::eof()) ThrowInputError(path, "the settings file is empty");
   try {
     storage_.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
   } catch (const cv::Exception& e) {
-    ThrowInputError(path, "not a valid OpenCV YAML settings file (" + e.msg + ")");
+    ThrowInputError(path, "not a valid OpenCV YAML settings file (" + ParseProblem(path, e) + ")");
   }
   if (!storage_.isOpened()) ThrowInputError(path, "not a valid OpenCV YAML settings file");
 }
@@ -141,7 +157,7 @@ bool SettingsReader::Read(const std::string& key, std::string* value,
   if (!allowed.empty() && !allowed.count(read)) {
     std::string options;
     for (const auto& option : allowed) options += (options.empty() ? "" : ", ") + option;
-    AddError(key, "value '" + read + "' is not one of: " + options);
+    AddError(key, "value '" + Quoted(read) + "' is not one of: " + options);
     return false;
   }
   *value = read;

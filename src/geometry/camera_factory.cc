@@ -1,6 +1,7 @@
 #include "fwslam/geometry/camera_factory.h"
 
 #include "fwslam/core/error.h"
+#include "fwslam/core/quoted.h"
 #include "fwslam/geometry/kannala_brandt_camera.h"
 
 namespace fwslam {
@@ -31,7 +32,7 @@ CameraBuilder CameraFactory::Parse(const std::string& type, CameraKeys& keys) co
   if (it == parsers_.end()) {
     std::string known;
     for (const std::string& name : Types()) known += (known.empty() ? "" : ", ") + name;
-    throw Error("unknown camera type '" + type + "' (known: " + known + ")");
+    throw Error("unknown camera type '" + Quoted(type) + "' (known: " + known + ")");
   }
   return it->second(keys);
 }

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "fwslam/core/error.h"
+#include "fwslam/core/quoted.h"
 
 namespace fwslam {
 namespace {
@@ -77,7 +78,7 @@ bool ParseNumber(const std::string& text, double* value) {
 std::string Where(int line) { return "line " + std::to_string(line); }
 
 std::string Where(int line, int column, const std::string& header) {
-  return Where(line) + ", column " + std::to_string(column + 1) + " (" + header + ")";
+  return Where(line) + ", column " + std::to_string(column + 1) + " (" + Quoted(header) + ")";
 }
 
 struct HeaderColumn {
@@ -145,7 +146,7 @@ void CheckHeaderComplete(const std::string& name, const Header& header) {
     if (header.column[role] >= 0) continue;
     std::string looked, found;
     for (const auto& alias : RoleAliases(role)) looked += (looked.empty() ? "" : "/") + alias;
-    for (const auto& column : header.names) found += (found.empty() ? "" : ", ") + column;
+    for (const auto& column : header.names) found += (found.empty() ? "" : ", ") + Quoted(column);
     ThrowInputError(name, Where(header.line) + ": no " + RoleName(role) + " column (" + looked +
                               ") among the header's columns: " + found);
   }
@@ -160,7 +161,7 @@ double SecondsPerTick(const std::string& name, const Header& header, const std::
   if (unit == "ns") return 1e-9;
   if (!unit.empty()) {
     ThrowInputError(
-        name, Where(header.line) + ": timestamp unit '" + unit + "' is not one of s, ms, us, ns");
+        name, Where(header.line) + ": timestamp unit '" + Quoted(unit) + "' is not one of s, ms, us, ns");
   }
   double max_abs = 0.0;
   for (double value : t) max_abs = std::max(max_abs, std::abs(value));
@@ -254,21 +255,21 @@ std::vector<GeodeticFix> ParseGpsCsv(std::istream& in, const std::string& name,
       const int c = header.column[role];
       if (!ParseNumber(fields[c], &value[role])) {
         ThrowInputError(name,
-                        Where(line, c, header.names[c]) + ": '" + fields[c] + "' is not a number");
+                        Where(line, c, header.names[c]) + ": '" + Quoted(fields[c]) + "' is not a number");
       }
     }
     if (std::abs(value[kLatitude]) > 90.0) {
       ThrowInputError(
           name, Where(line, header.column[kLatitude], header.names[header.column[kLatitude]]) +
-                    ": latitude " + fields[header.column[kLatitude]] + " is outside [-90, 90]");
+                    ": latitude " + Quoted(fields[header.column[kLatitude]]) + " is outside [-90, 90]");
     }
     if (std::abs(value[kLongitude]) > 180.0) {
       ThrowInputError(
           name, Where(line, header.column[kLongitude], header.names[header.column[kLongitude]]) +
-                    ": longitude " + fields[header.column[kLongitude]] + " is outside [-180, 180]");
+                    ": longitude " + Quoted(fields[header.column[kLongitude]]) + " is outside [-180, 180]");
     }
     if (!raw_t.empty() && !(value[kTime] > raw_t.back())) {
-      ThrowInputError(name, Where(line) + ": timestamp " + fields[header.column[kTime]] +
+      ThrowInputError(name, Where(line) + ": timestamp " + Quoted(fields[header.column[kTime]]) +
                                 " is not after the previous fix's (line " +
                                 std::to_string(fix_lines.back()) + ")");
     }
@@ -309,11 +310,11 @@ std::vector<EnuSample> ParseEnuTrack(std::istream& in, const std::string& name) 
     for (int c = 0; c < kFields; ++c) {
       static const std::array<const char*, kFields> names = {"t", "east", "north", "up"};
       if (!ParseNumber(fields[c], &value[c])) {
-        ThrowInputError(name, Where(line, c, names[c]) + ": '" + fields[c] + "' is not a number");
+        ThrowInputError(name, Where(line, c, names[c]) + ": '" + Quoted(fields[c]) + "' is not a number");
       }
     }
     if (!samples.empty() && !(value[0] > samples.back().t_s)) {
-      ThrowInputError(name, Where(line) + ": timestamp " + fields[0] +
+      ThrowInputError(name, Where(line) + ": timestamp " + Quoted(fields[0]) +
                                 " is not after the previous sample's (line " +
                                 std::to_string(previous_line) + ")");
     }

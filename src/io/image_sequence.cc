@@ -14,6 +14,7 @@
 #include <opencv2/videoio/registry.hpp>
 
 #include "fwslam/core/error.h"
+#include "fwslam/core/quoted.h"
 
 namespace fwslam {
 namespace {
@@ -73,51 +74,85 @@ bool ParseTimestamp(const std::string& token, double* seconds) {
   return true;
 }
 
-void CheckIncreasing(const std::string& file, const std::vector<int>& line_numbers,
-                     const std::vector<double>& timestamps) {
-  for (size_t i = 1; i < timestamps.size(); ++i) {
-    if (!(timestamps[i] > timestamps[i - 1])) {
-      ThrowInputError(file, "line " + std::to_string(line_numbers[i]) + ": timestamp " +
-                                Number(timestamps[i]) + " is not after the previous one (" +
-                                Number(timestamps[i - 1]) + ")");
+// A camera that repeats or steps back its clock: warnings about more frames
+// than this are summed up in one line.
+constexpr size_t kMaxTimestampWarnings = 10;
+
+// The frames of a timestamps file that go forward in time: a frame whose
+// timestamp is not after the last kept frame's is skipped, with one warning
+// naming its line. Returns the indices kept (the first frame always is).
+std::vector<size_t> KeepIncreasing(const std::string& file, const std::vector<int>& line_numbers,
+                                   const std::vector<double>& timestamps, const std::vector<std::string>& frames,
+                                   std::vector<std::string>* warnings) {
+  std::vector<size_t> kept;
+  std::vector<int> skipped_lines;
+  for (size_t i = 0; i < timestamps.size(); ++i) {
+    if (kept.empty() || timestamps[i] > timestamps[kept.back()]) {
+      kept.push_back(i);
+      continue;
     }
+    skipped_lines.push_back(line_numbers[i]);
+    if (skipped_lines.size() > kMaxTimestampWarnings) continue;
+    const size_t previous = kept.back();
+    warnings->push_back(file + " line " + std::to_string(line_numbers[i]) + ": timestamp " +
+                        Number(timestamps[i]) +
+                        (timestamps[i] == timestamps[previous] ? " repeats" : " goes back before") +
+                        " the previous frame's (" + Number(timestamps[previous]) + ", line " +
+                        std::to_string(line_numbers[previous]) + "); frame " +
+                        Quoted(fs::path(frames[i]).filename().string()) + " skipped");
   }
+  if (skipped_lines.size() > kMaxTimestampWarnings) {
+    warnings->push_back(file + ": " + std::to_string(skipped_lines.size() - kMaxTimestampWarnings) +
+                        " more frames skipped whose timestamp is not after the previous frame's (lines " +
+                        std::to_string(skipped_lines[kMaxTimestampWarnings]) + " to " +
+                        std::to_string(skipped_lines.back()) + ")");
+  }
+  return kept;
 }
 
-std::vector<double> ReadTimesFile(const std::string& file) {
+template <typename T>
+std::vector<T> Select(const std::vector<T>& values, const std::vector<size_t>& indices) {
+  std::vector<T> selected;
+  selected.reserve(indices.size());
+  for (const size_t i : indices) selected.push_back(values[i]);
+  return selected;
+}
+
+struct TimestampLines {
   std::vector<double> timestamps;
   std::vector<int> line_numbers;
+};
+
+TimestampLines ReadTimesFile(const std::string& file) {
+  TimestampLines read;
   for (const auto& [number, text] : ContentLines(file)) {
     double seconds = 0;
     if (!ParseTimestamp(text, &seconds)) {
       ThrowInputError(file, "line " + std::to_string(number) +
-                                ": expected one timestamp in seconds, got '" + text + "'");
+                                ": expected one timestamp in seconds, got '" + Quoted(text) + "'");
     }
-    timestamps.push_back(seconds);
-    line_numbers.push_back(number);
+    read.timestamps.push_back(seconds);
+    read.line_numbers.push_back(number);
   }
-  CheckIncreasing(file, line_numbers, timestamps);
-  return timestamps;
+  return read;
 }
 
 // TUM rgb.txt: "timestamp path" with the path relative to the folder.
-void ReadRgbFile(const std::string& file, const fs::path& folder, std::vector<double>* timestamps,
+void ReadRgbFile(const std::string& file, const fs::path& folder, TimestampLines* read,
                  std::vector<std::string>* images) {
-  std::vector<int> line_numbers;
   for (const auto& [number, text] : ContentLines(file)) {
     std::istringstream in(text);
     std::string stamp, image, extra;
     double seconds = 0;
     if (!(in >> stamp >> image) || (in >> extra) || !ParseTimestamp(stamp, &seconds)) {
       ThrowInputError(file, "line " + std::to_string(number) +
-                                ": expected 'timestamp image-path', got '" + text + "'");
+                                ": expected 'timestamp image-path', got '" + Quoted(text) + "'");
     }
-    timestamps->push_back(seconds);
+    read->timestamps.push_back(seconds);
     images->push_back((folder / image).string());
-    line_numbers.push_back(number);
+    read->line_numbers.push_back(number);
   }
-  if (timestamps->empty()) ThrowInputError(file, "lists no images");
-  CheckIncreasing(file, line_numbers, *timestamps);
+  if (read->timestamps.empty()) ThrowInputError(file, "lists no images");
 }
 
 std::vector<std::string> ListImages(const fs::path& folder) {
@@ -173,6 +208,12 @@ class FileSequence final : public ImageSequence {
   std::string FrameName(std::size_t i) const override {
     CheckIndex(i);
     return files_[i];
+  }
+
+  /// The frames KeepIncreasing dropped and its warnings.
+  void ReportOutOfOrder(size_t frames, std::vector<std::string> warnings) {
+    frames_out_of_order_ = frames;
+    warnings_ = std::move(warnings);
   }
 
  private:
@@ -269,12 +310,21 @@ std::unique_ptr<ImageSequence> OpenFolder(const fs::path& folder, double fallbac
   const auto source = sequence_folder ? ImageSequence::Source::kSequenceFolder
                                       : ImageSequence::Source::kImageFolder;
 
+  // Only the frames that go forward in time; the others are reported.
+  const auto in_time_order = [&](const std::string& file, const std::vector<std::string>& files,
+                                 const TimestampLines& read) -> std::unique_ptr<ImageSequence> {
+    std::vector<std::string> warnings;
+    const std::vector<size_t> kept = KeepIncreasing(file, read.line_numbers, read.timestamps, files, &warnings);
+    auto sequence =
+        std::make_unique<FileSequence>(name, source, Select(files, kept), Select(read.timestamps, kept), file);
+    sequence->ReportOutOfOrder(read.timestamps.size() - kept.size(), std::move(warnings));
+    return sequence;
+  };
   if (!fs::exists(times) && fs::exists(rgb)) {
-    std::vector<double> timestamps;
+    TimestampLines read;
     std::vector<std::string> files;
-    ReadRgbFile(rgb.string(), folder, &timestamps, &files);
-    return std::make_unique<FileSequence>(name, source, std::move(files), std::move(timestamps),
-                                          rgb.string());
+    ReadRgbFile(rgb.string(), folder, &read, &files);
+    return in_time_order(rgb.string(), files, read);
   }
   std::vector<std::string> files = ListImages(images_dir);
   if (files.empty()) {
@@ -282,14 +332,13 @@ std::unique_ptr<ImageSequence> OpenFolder(const fs::path& folder, double fallbac
                                                          : "no images found (nor an images/ folder)");
   }
   if (fs::exists(times)) {
-    std::vector<double> timestamps = ReadTimesFile(times.string());
-    if (timestamps.size() != files.size()) {
-      ThrowInputError(times.string(), std::to_string(timestamps.size()) + " timestamps for " +
+    const TimestampLines read = ReadTimesFile(times.string());
+    if (read.timestamps.size() != files.size()) {
+      ThrowInputError(times.string(), std::to_string(read.timestamps.size()) + " timestamps for " +
                                           std::to_string(files.size()) + " images in " +
                                           images_dir.string());
     }
-    return std::make_unique<FileSequence>(name, source, std::move(files), std::move(timestamps),
-                                          times.string());
+    return in_time_order(times.string(), files, read);
   }
   std::vector<double> timestamps = EvenTimestamps(files.size(), fallback_fps);
   return std::make_unique<FileSequence>(name, source, std::move(files), std::move(timestamps),

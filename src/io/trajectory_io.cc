@@ -8,12 +8,15 @@
 #include <sstream>
 
 #include "fwslam/core/error.h"
+#include "fwslam/core/quoted.h"
 #include "fwslam/io/atomic_file.h"
 
 namespace fwslam {
 namespace {
 
 constexpr int kTumFields = 8;  // t tx ty tz qx qy qz qw
+// A quaternion shorter than this has no direction to normalize.
+constexpr double kMinQuaternionNorm = 1e-9;
 
 // strtod over one whitespace-separated token; false unless it is all number.
 bool ParseDouble(const std::string& token, double* value) {
@@ -48,12 +51,17 @@ std::vector<StampedPose> ReadTumTrajectory(const std::string& path) {
     double v[kTumFields];
     for (int i = 0; i < kTumFields; ++i) {
       if (!ParseDouble(tokens[i], &v[i])) {
-        ThrowInputError(where, "field " + std::to_string(i + 1) + " '" + tokens[i] +
+        ThrowInputError(where, "field " + std::to_string(i + 1) + " '" + Quoted(tokens[i]) +
                                    "' is not a finite number");
       }
     }
-    const Quat q(v[7], v[4], v[5], v[6]);
-    if (q.norm() < 1e-9) ThrowInputError(where, "quaternion has zero norm");
+    Quat q(v[7], v[4], v[5], v[6]);
+    // Scaled by its largest component first: the norm of 1e300-sized
+    // components would overflow and normalize them to nothing.
+    const double largest = q.coeffs().cwiseAbs().maxCoeff();
+    const double norm = largest > 0 ? largest * (q.coeffs() / largest).norm() : 0.0;
+    if (!(norm >= kMinQuaternionNorm)) ThrowInputError(where, "quaternion has zero norm");
+    q.coeffs() /= largest;
     StampedPose pose;
     pose.timestamp = v[0];
     pose.T_w_c = MakeSE3(q, Vec3(v[1], v[2], v[3]));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <exception>
 #include <thread>
 
@@ -42,6 +43,13 @@ System::~System() {
 
 std::optional<SE3> System::TrackMonocular(const cv::Mat& image, double timestamp) {
   if (shut_down_) throw Error("System::TrackMonocular: called after Shutdown()");
+  // A camera that repeats or steps back its clock: the frame is not tracked
+  // (the motion model and the stabilizer need time to go forward).
+  if (!std::isfinite(timestamp) || (last_timestamp_ && !(timestamp > *last_timestamp_))) {
+    ++frames_out_of_order_;
+    return std::nullopt;
+  }
+  last_timestamp_ = timestamp;
   ++frames_pushed_;
   if (settings_.system.live_camera && !settings_.system.deterministic) {
     tracking_->SetBehindCamera(camera_lateness_.Update(timestamp, clock_.ElapsedMs()));
@@ -181,6 +189,7 @@ SystemSummary System::Summary() const {
   const std::shared_ptr<Map> active = atlas_->ActiveMap();
   s.active_map = active->Id();
   s.active_keyframes = active->NumKeyFrames();
+  s.frames_out_of_order = frames_out_of_order_;
   return s;
 }
 

@@ -123,7 +123,7 @@ TrackedFrame Tracking::Track(ExtractedFrame extracted) {
     // The last frame is the coasting guess, not a measurement: the velocity
     // measured before the loss (kept while coasting) predicts the next frame.
   } else if (step.tracked && !step.initialized_now && last_frame_ && last_frame_->HasPose()) {
-    motion_model_.Update(frame.T_c_w(), last_frame_->T_w_c());
+    motion_model_.Update(frame.T_c_w(), last_frame_->T_w_c(), frame.Timestamp() - last_frame_->Timestamp());
   }
   // A keyframe waits for a frame tracked from the relocalized one (ORB-SLAM
   // waits longer; the next frame's own checks suffice here).
@@ -224,7 +224,8 @@ Tracking::Step Tracking::TrackAgainstMap(Frame& frame, const RotationPrior& prio
   bool ok = false;
   bool relocalized = false;
   if (!recovering && motion_model_.HasVelocity() && last_frame_) {
-    ok = frame_tracker_.TrackWithMotionModel(frame, *last_frame_, motion_model_.PredictedMotion(), prior);
+    ok = frame_tracker_.TrackWithMotionModel(
+        frame, *last_frame_, motion_model_.PredictedMotion(frame.Timestamp() - last_frame_->Timestamp()), prior);
   }
   if (!ok && recovering && relocalizer_) {
     if (std::shared_ptr<KeyFrame> found = relocalizer_->Relocalize(frame, *atlas_->ActiveMap(), prior, *frame_bow_)) {
@@ -267,9 +268,10 @@ Tracking::Step Tracking::TrackAgainstMap(Frame& frame, const RotationPrior& prio
 
 Tracking::Step Tracking::TrackByOdometry(Frame& frame) {
   FrameTracker::ClearAssociations(frame);
-  const std::optional<Mat3> predicted = motion_model_.HasVelocity()
-                                            ? std::optional<Mat3>(motion_model_.Velocity()->linear())
-                                            : std::nullopt;
+  const std::optional<Mat3> predicted =
+      motion_model_.HasVelocity()
+          ? std::optional<Mat3>(motion_model_.VelocityOver(frame.Timestamp() - last_frame_->Timestamp()).linear())
+          : std::nullopt;
   frame.SetPose(odometry_.Estimate(*last_frame_, frame, motion_model_.MeasuredRotation(), predicted));
   Step step;
   step.tracked = true;
@@ -325,8 +327,9 @@ void Tracking::RecordFrame(Frame& frame, size_t record, bool tracked, TrackedFra
     result->num_map_matches = frame.NumTrackedPoints();
   } else if (state_ == TrackingState::kRecentlyLost && last_frame_ && last_frame_->HasPose()) {
     // Keep coasting on the motion model so the next search starts near the truth.
-    const std::optional<SE3>& velocity = motion_model_.Velocity();
-    frame.SetPose(velocity ? *velocity * last_frame_->T_c_w() : last_frame_->T_c_w());
+    frame.SetPose(motion_model_.HasVelocity()
+                      ? motion_model_.VelocityOver(frame.Timestamp() - last_frame_->Timestamp()) * last_frame_->T_c_w()
+                      : last_frame_->T_c_w());
     for (size_t i = 0; i < frame.NumFeatures(); ++i) frame.ClearMapPoint(i);
   }
   result->state = state_;

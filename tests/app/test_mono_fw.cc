@@ -20,6 +20,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "../testing/sequence_edit.h"
 #include "app_test_helpers.h"
 #include "fwslam/core/timer.h"
 #include "fwslam/io/trajectory_io.h"
@@ -359,6 +360,53 @@ TEST_F(MonoFwRun, CorruptImageIsReportedAndSkipped) {
   EXPECT_EQ(processed.channels(), raw.channels());
   EXPECT_GT(cv::norm(processed, raw, cv::NORM_L1) / static_cast<double>(raw.total() * raw.channels()), 1.0)
       << "the saved frame is the preprocessed one, not the input";
+}
+
+// Issue #20: frames as cameras deliver them. The first 90 frames of the
+// fixture with frames 30-32 dropped (a gap of four periods) and 60 dropped (a
+// gap of two), line 46 repeating the previous timestamp and line 71 going back
+// in time: one warning per mis-stamped line naming it, those frames skipped,
+// the gaps in stats.json, the run still tracked.
+TEST_F(MonoFwRun, GapsAndMisStampedFramesAreReported) {
+  const std::string dir = FreshDir("timestamps");
+  const std::string sequence = dir + "/seq";
+  constexpr double kPeriod = 1.0 / 30.0;
+  std::vector<EditedFrame> frames = KeptFrames(FixtureDir(), [](size_t i) {
+    return i < 90 && (i < 30 || i > 32) && i != 60;
+  });
+  frames[42].timestamp = frames[41].timestamp;         // Line 43: frame 45 stamped as frame 44.
+  frames[66].timestamp = frames[65].timestamp - 0.5;  // Line 67: frame 70 half a second back.
+  WriteEditedSequence(FixtureDir(), sequence, frames);
+  const std::string out = dir + "/out";
+  const CommandResult result = RunCommand(MonoFwCommand({VocabularyPath(), settings_, sequence, "--out", out, "--quiet"}), dir);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string times = sequence + "/times.txt";
+  std::istringstream err(result.err);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(err, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 2u) << result.err;
+  EXPECT_EQ(lines[0].rfind("mono_fw: warning: " + times + " line 43: timestamp ", 0), 0u) << lines[0];
+  EXPECT_NE(lines[0].find(" repeats the previous frame's ("), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find(", line 42); frame 000042.png skipped"), std::string::npos) << lines[0];
+  EXPECT_EQ(lines[1].rfind("mono_fw: warning: " + times + " line 67: timestamp ", 0), 0u) << lines[1];
+  EXPECT_NE(lines[1].find(" goes back before the previous frame's ("), std::string::npos) << lines[1];
+
+  CheckOutputs(out, dir);
+  const std::vector<std::string> v = JsonQuery(
+      out + "/stats.json",
+      {"summary.frames", "summary.timestamps.gaps", "summary.timestamps.largest_gap_s",
+       "summary.timestamps.median_step_s", "summary.timestamps.frames_out_of_order", "summary.tracked_fraction"},
+      dir);
+  EXPECT_EQ(v[0], std::to_string(frames.size() - 2));
+  // The repeated line's frame is skipped too: line 42 -> 44 is a step of two periods.
+  EXPECT_EQ(v[1], "4");
+  EXPECT_NEAR(std::stod(v[2]), 4 * kPeriod, 1e-6);
+  EXPECT_NEAR(std::stod(v[3]), kPeriod, 1e-6);
+  EXPECT_EQ(v[4], "2");
+  EXPECT_GE(std::stod(v[5]), kMinTrackedFraction);
+  EXPECT_NE(result.out.find("timestamps  4 gaps (largest 0.133 s, median step 0.033 s), 2 frames out of order skipped"),
+            std::string::npos)
+      << result.out;
 }
 
 }  // namespace

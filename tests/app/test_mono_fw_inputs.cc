@@ -4,14 +4,25 @@
 // sequence kinds run: a video file (timestamps from the container) and a plain
 // folder of images (timestamps from Camera.fps). Inputs are built here (small
 // images, copies of the repository's settings and vocabulary), so no rendered
-// sequence is needed; SLAM does not initialize on them and need not.
+// sequence is needed; SLAM does not initialize on them and need not. Outputs
+// that cannot be written (issue #20): a folder made read-only mid-run and a
+// full filesystem.
 
 #include <gtest/gtest.h>
 
+#include <sys/statvfs.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <future>
+#include <thread>
+
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "app_test_helpers.h"
+#include "fwslam/io/trajectory_io.h"
 
 namespace fwslam::test {
 namespace {
@@ -40,6 +51,103 @@ std::string MakeSequence(const std::string& dir, int images, int times, int widt
   }
   return dir;
 }
+
+/// A sequence folder of `count` 640x360 frames of blurred noise (ORB finds
+/// features; PNGs stay small) with times.txt at 30 fps; fixed seed.
+std::string MakeNoiseSequence(const std::string& dir, int count) {
+  fs::create_directories(dir + "/images");
+  cv::RNG rng(9);
+  std::string times;
+  for (int i = 0; i < count; ++i) {
+    cv::Mat coarse(90, 160, CV_8UC1);
+    rng.fill(coarse, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat image;
+    cv::resize(coarse, image, cv::Size(640, 360), 0, 0, cv::INTER_LINEAR);
+    char name[32];
+    std::snprintf(name, sizeof(name), "/images/%06d.png", i);
+    cv::imwrite(dir + name, image);
+    times += std::to_string(i / 30.0) + "\n";
+  }
+  WriteText(dir + "/times.txt", times);
+  return dir;
+}
+
+/// Makes a folder read-only for as long as it lives: a bind mount of it
+/// remounted read-only when root (root writes through permissions), else its
+/// write permissions (and its frames/ subfolder's) taken away.
+class ReadOnlyFolder {
+ public:
+  explicit ReadOnlyFolder(const std::string& folder) : folder_(folder), root_(geteuid() == 0) {
+    if (!root_) {
+      for (const std::string& dir : {folder_, folder_ + "/frames"}) {
+        std::error_code ignored;
+        fs::permissions(dir, fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write,
+                        fs::perm_options::remove, ignored);
+      }
+      return;
+    }
+    const std::string quoted = ShellQuote(folder_);
+    if (std::system(("mount --bind " + quoted + " " + quoted).c_str()) != 0) {
+      ADD_FAILURE() << "cannot bind-mount " << folder_;
+      return;
+    }
+    mounted_ = true;
+    // Busy while a file is open for writing (a frame being saved): try again.
+    for (int attempt = 0; attempt < 200; ++attempt) {
+      if (std::system(("mount -o remount,ro,bind " + quoted + " 2>/dev/null").c_str()) == 0) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ADD_FAILURE() << "cannot remount " << folder_ << " read-only";
+  }
+  ~ReadOnlyFolder() {
+    if (mounted_) {
+      if (std::system(("umount " + ShellQuote(folder_)).c_str()) != 0) ADD_FAILURE() << "cannot unmount " << folder_;
+    } else if (!root_) {
+      for (const std::string& dir : {folder_, folder_ + "/frames"}) {
+        std::error_code ignored;
+        fs::permissions(dir, fs::perms::owner_write, fs::perm_options::add, ignored);
+      }
+    }
+  }
+  ReadOnlyFolder(const ReadOnlyFolder&) = delete;
+  ReadOnlyFolder& operator=(const ReadOnlyFolder&) = delete;
+
+ private:
+  const std::string folder_;
+  const bool root_;
+  bool mounted_ = false;
+};
+
+/// A tmpfs of `size` (mount's size=) mounted on `folder` for as long as it lives.
+class SmallFilesystem {
+ public:
+  SmallFilesystem(const std::string& folder, const std::string& size) : folder_(folder) {
+    fs::create_directories(folder_);
+    mounted_ = std::system(("mount -t tmpfs -o size=" + size + " fwslam_test_tmpfs " + ShellQuote(folder_) +
+                            " 2>/dev/null").c_str()) == 0;
+  }
+  ~SmallFilesystem() {
+    if (mounted_ && std::system(("umount " + ShellQuote(folder_)).c_str()) != 0) {
+      ADD_FAILURE() << "cannot unmount " << folder_;
+    }
+  }
+  SmallFilesystem(const SmallFilesystem&) = delete;
+  SmallFilesystem& operator=(const SmallFilesystem&) = delete;
+
+  bool Mounted() const { return mounted_; }
+  /// Writes a filler file so that `bytes` are left free.
+  void FillLeaving(size_t bytes) const {
+    struct statvfs stats {};
+    ASSERT_EQ(statvfs(folder_.c_str(), &stats), 0);
+    const size_t free_bytes = static_cast<size_t>(stats.f_bavail) * stats.f_frsize;
+    ASSERT_GT(free_bytes, bytes);
+    WriteText(folder_ + "/filler", std::string(free_bytes - bytes, 'f'));
+  }
+
+ private:
+  const std::string folder_;
+  bool mounted_ = false;
+};
 
 class MonoFwInputs : public ::testing::Test {
  protected:
@@ -163,6 +271,84 @@ TEST_F(MonoFwInputs, OutputFolderNotWritable) {
               out + ": cannot create the output folder (Not a directory)");
   ExpectError({VocabularyPath(), SettingsPath(), sequence_, "--out", file}, kExitFailure,
               file + ": output path is not a folder");
+}
+
+// Issue #20: outputs that are never half-written. A folder that becomes
+// read-only mid-run (a bind mount remounted read-only when root, else the
+// permissions taken away): every output that cannot be written is one line
+// naming it, exit 1, the map file in another folder is still written, and the
+// previous run's files are left whole. A small full filesystem (a tmpfs the
+// test mounts; root only): what fits is written whole, what does not is one
+// line naming it and leaves the previous file, never a truncated one.
+TEST_F(MonoFwInputs, OutputFolderTurnedReadOnlyMidRunKeepsThePreviousFilesWhole) {
+  const std::string sequence = MakeNoiseSequence(dir_ + "/noise", 60);
+  const std::string out = dir_ + "/out";
+  fs::create_directories(out);
+  const std::vector<std::string> outputs = {"CameraTrajectory.txt", "KeyFrameTrajectory.txt", "MapPoints.ply",
+                                            "stats.json"};
+  for (const std::string& name : outputs) WriteText(out + "/" + name, "previous run's " + name + "\n");
+  const std::string map = dir_ + "/maps/run.atlas";
+  fs::create_directories(dir_ + "/maps");
+  std::future<CommandResult> run = std::async(std::launch::async, [&] {
+    return RunCommand(MonoFwCommand({VocabularyPath(), SettingsPath(), sequence, "--out", out, "--save-frames",
+                                     "--save-map", map, "--no-stabilizer"}),
+                      dir_);
+  });
+  // Mid-run: once the tenth frame is saved.
+  const fs::path tenth = fs::path(out) / "frames" / "000009.png";
+  while (!fs::exists(tenth) && run.wait_for(std::chrono::milliseconds(5)) != std::future_status::ready) {
+  }
+  ASSERT_TRUE(fs::exists(tenth)) << "mono_fw ended before its tenth frame: " << run.get().err;
+  const ReadOnlyFolder read_only(out);
+  const CommandResult result = run.get();
+  EXPECT_EQ(result.exit_code, kExitFailure) << result.err;
+  std::vector<std::string> lines;
+  std::istringstream err(result.err);
+  for (std::string line; std::getline(err, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), outputs.size() + 1) << result.err;
+  // The frame saver stops at the first frame it cannot write, in one line ...
+  EXPECT_EQ(lines[0].rfind("mono_fw: warning: " + out + "/frames/", 0), 0u) << lines[0];
+  EXPECT_NE(lines[0].find(": cannot open for writing ("), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("; --save-frames stops here"), std::string::npos) << lines[0];
+  // ... and each output is one line naming it.
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    EXPECT_EQ(lines[i + 1].rfind("mono_fw: " + out + "/" + outputs[i] + ": cannot open for writing (", 0), 0u)
+        << lines[i + 1];
+    EXPECT_EQ(ReadText(out + "/" + outputs[i]), "previous run's " + outputs[i] + "\n") << outputs[i];
+    EXPECT_FALSE(fs::exists(out + "/" + outputs[i] + ".tmp")) << outputs[i];
+  }
+  EXPECT_TRUE(fs::is_regular_file(map)) << "the map file in a writable folder is still written";
+  EXPECT_NE(result.out.find("outputs     " + map), std::string::npos) << result.out;
+  // The frames saved before are whole PNGs.
+  for (const fs::directory_entry& entry : fs::directory_iterator(out + "/frames")) {
+    EXPECT_FALSE(cv::imread(entry.path().string()).empty()) << entry.path();
+    EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
+  }
+}
+
+TEST_F(MonoFwInputs, FullFilesystemWritesWhatFitsWholeAndNamesWhatDoesNot) {
+  if (geteuid() != 0) GTEST_SKIP() << "mounting the small filesystem this test fills needs root";
+  const std::string sequence = MakeNoiseSequence(dir_ + "/noise", 60);
+  const std::string out = dir_ + "/small_disk";
+  const SmallFilesystem disk(out, "1m");
+  if (!disk.Mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (no CAP_SYS_ADMIN)";
+  WriteText(out + "/stats.json", "previous run's stats\n");
+  // Three pages left: enough for the small outputs of a run that never
+  // initializes (empty trajectories, a PLY header), not for its stats.json.
+  disk.FillLeaving(3 * 4096);
+  const CommandResult result =
+      RunCommand(MonoFwCommand({VocabularyPath(), SettingsPath(), sequence, "--out", out, "--no-stabilizer"}), dir_);
+  EXPECT_EQ(result.exit_code, kExitFailure) << result.err;
+  EXPECT_EQ(result.err, "mono_fw: " + out + "/stats.json: write failed (No space left on device)\n");
+  EXPECT_EQ(ReadText(out + "/stats.json"), "previous run's stats\n");
+  for (const char* name : {"CameraTrajectory.txt", "KeyFrameTrajectory.txt", "MapPoints.ply"}) {
+    EXPECT_NE(result.out.find(out + "/" + name), std::string::npos) << name << " is not listed as written";
+  }
+  EXPECT_TRUE(ReadTumTrajectory(out + "/CameraTrajectory.txt").empty());
+  EXPECT_TRUE(ReadPlyPoints(out + "/MapPoints.ply").empty());
+  for (const fs::directory_entry& entry : fs::directory_iterator(out)) {
+    EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
+  }
 }
 
 TEST_F(MonoFwInputs, SaveFramesFolderCannotBeCreated) {

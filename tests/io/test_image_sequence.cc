@@ -244,13 +244,6 @@ TEST(ImageSequence, ErrorsNameTheFileAndLine) {
   EXPECT_EQ(OpenError(malformed.string()),
             (malformed / "times.txt").string() + ": line 3: expected one timestamp in seconds, got '0.1x'");
 
-  const fs::path decreasing = Folder("decreasing");
-  WriteFrames(decreasing / "images", 3);
-  WriteText(decreasing / "times.txt", "0.0\n0.2\n0.2\n");
-  EXPECT_EQ(OpenError(decreasing.string()),
-            (decreasing / "times.txt").string() + ": line 3: timestamp 0.20000000000000001 is not "
-                                                  "after the previous one (0.20000000000000001)");
-
   const fs::path rgb = Folder("rgb_malformed");
   WriteFrames(rgb / "images", 2);
   WriteText(rgb / "rgb.txt", "0.0 images/000000.png\n0.1\n");
@@ -268,6 +261,49 @@ TEST(ImageSequence, ErrorsNameTheFileAndLine) {
             (single / "000000.png").string() + ": is a single image; pass the folder that holds the images");
 
   EXPECT_EQ(OpenError(empty.string(), 0.0), empty.string() + ": fallback frame rate must be positive");
+}
+
+// Issue #20: frames as cameras deliver them. A frame whose timestamp repeats
+// the previous frame's or goes back before it is skipped with one warning
+// naming its line; a gap (dropped frames) is kept as it is.
+TEST(ImageSequence, FramesOutOfTimeOrderAreSkippedWithAWarningNamingTheLine) {
+  const fs::path folder = Folder("out_of_order");
+  WriteFrames(folder / "images", 7);
+  WriteText(folder / "times.txt", "# t\n0.0\n0.1\n0.1\n0.05\n0.2\n0.9\n1.0\n");
+  const auto sequence = ImageSequence::Open(folder.string(), 30.0);
+  const std::string times = (folder / "times.txt").string();
+  ASSERT_EQ(sequence->size(), 5u);
+  EXPECT_EQ(sequence->FramesOutOfOrder(), 2u);
+  const std::vector<double> expected = {0.0, 0.1, 0.2, 0.9, 1.0};
+  EXPECT_EQ(sequence->timestamps(), expected);
+  const std::vector<int> images = {0, 1, 4, 5, 6};  // The frames of the lines kept.
+  for (size_t i = 0; i < images.size(); ++i) {
+    const ImageSequence::Frame frame = sequence->Read(i);
+    ASSERT_TRUE(frame.ok()) << frame.error;
+    EXPECT_EQ(FrameIndexOf(frame.image), images[i]) << i;
+  }
+  ASSERT_EQ(sequence->warnings().size(), 2u);
+  EXPECT_EQ(sequence->warnings()[0], times + " line 4: timestamp 0.10000000000000001 repeats the previous frame's "
+                                             "(0.10000000000000001, line 3); frame 000002.png skipped");
+  EXPECT_EQ(sequence->warnings()[1], times + " line 5: timestamp 0.050000000000000003 goes back before the "
+                                             "previous frame's (0.10000000000000001, line 3); frame 000003.png skipped");
+
+  // rgb.txt the same way; past ten skipped frames, one line sums up the rest.
+  const fs::path rgb = Folder("out_of_order_rgb");
+  std::string listing = "5.0 a.png\n";
+  for (int i = 0; i < 13; ++i) listing += "4.0 b.png\n";
+  WriteText(rgb / "rgb.txt", listing + "6.0 c.png\n");
+  const auto listed = ImageSequence::Open(rgb.string(), 30.0);
+  ASSERT_EQ(listed->size(), 2u);
+  EXPECT_EQ(listed->FrameName(1), (rgb / "c.png").string());
+  EXPECT_EQ(listed->FramesOutOfOrder(), 13u);
+  ASSERT_EQ(listed->warnings().size(), 11u);
+  EXPECT_EQ(listed->warnings()[0], (rgb / "rgb.txt").string() +
+                                       " line 2: timestamp 4 goes back before the previous frame's (5, line 1); "
+                                       "frame b.png skipped");
+  EXPECT_EQ(listed->warnings()[10], (rgb / "rgb.txt").string() +
+                                        ": 3 more frames skipped whose timestamp is not after the previous "
+                                        "frame's (lines 12 to 14)");
 }
 
 TEST(ImageSequence, OutOfRangeIndexThrows) {

@@ -68,6 +68,13 @@ fwslam_add_gtest(test_slam_localization SOURCES test_localization.cc LIBS fwslam
 set_tests_properties(test_slam_localization PROPERTIES
   FIXTURES_REQUIRED "seq_straight_clean;seq_straight_clean_jittered")
 
+# Issue #20: the motion model's velocity over the real time step (unit), and
+# frames as cameras deliver them end to end (dropped frames, refused timestamps).
+fwslam_add_gtest(test_slam_motion_model SOURCES test_motion_model.cc LIBS fwslam_slam TIMEOUT 60)
+fwslam_add_gtest(test_slam_timestamps SOURCES test_timestamps.cc LIBS fwslam_config fwslam_slam fwslam_io
+                 LABELS e2e TIMEOUT 600)
+set_tests_properties(test_slam_timestamps PROPERTIES FIXTURES_REQUIRED "seq_straight_flap8;seq_straight_clean")
+
 # Issue #18: the scale self-check (unit) and a scale that holds / a collapse that is found (end to end).
 fwslam_add_gtest(test_scale_monitor SOURCES test_scale_monitor.cc LIBS fwslam_slam TIMEOUT 60)
 add_executable(test_slam_scale test_scale.cc)

@@ -8,7 +8,9 @@
 // stats.json (version 1):
 //   "settings", "vocabulary", "sequence" (ImageSequence::Describe()),
 //   "options" {stabilizer, enhancer, max_frames},
-//   "summary" {see RunSummary, same names}, "skipped" [{index, reason}],
+//   "summary" {see RunSummary, same names; the time steps as "timestamps"
+//              {median_step_s, gaps, largest_gap_s, frames_out_of_order}},
+//   "skipped" [{index, reason}],
 //   "frames" [{index, timestamp, state, tracked, features, map_matches,
 //              flapping_hz, map_keyframes, map_points, times_ms {stage: ms}}].
 // Frame "index" is the frame's position in the sequence (0-based); numbers
@@ -49,7 +51,25 @@ struct RunInfo {
   bool realtime = false;      ///< Frames handed at the camera's pace (mono_fw --realtime).
   double camera_fps = 30.0;   ///< The settings' Camera.fps (the camera buffer's frame period).
   std::vector<double> lateness_ms;  ///< With realtime: how late each pushed frame was handed, ms.
+  /// Frames the sequence reader skipped: their timestamp was not after the
+  /// previous frame's (ImageSequence::FramesOutOfOrder()).
+  size_t frames_out_of_order = 0;
 };
+
+/// The time steps of a frame stream as a camera delivered it: a dropped frame
+/// leaves a gap, a step of two frame periods or more.
+struct FrameSteps {
+  double median_step_s = 0.0;  ///< The usual step; 0 with fewer than two frames.
+  size_t gaps = 0;             ///< Steps longer than kGapStepFactor times the median.
+  double largest_gap_s = 0.0;  ///< The longest of them; 0 without a gap.
+  /// A gap is a step this much longer than the median: one dropped frame
+  /// doubles the step, while a live camera's timing jitter stays well under
+  /// half a period.
+  static constexpr double kGapStepFactor = 1.5;
+};
+
+/// The steps between consecutive `timestamps` (seconds, increasing).
+FrameSteps MeasureFrameSteps(const std::vector<double>& timestamps);
 
 /// The figures of a run, as stats.json's "summary" names them.
 struct RunSummary {
@@ -74,6 +94,10 @@ struct RunSummary {
   /// Keyframes that went through each local-mapping stage (a busy threaded
   /// mapper skips fusion and local BA while another keyframe waits).
   std::vector<std::pair<std::string, double>> mapping_keyframes;
+  FrameSteps steps;  ///< The time steps between the frames processed.
+  /// Frames skipped because their timestamp was not after the previous
+  /// frame's: by the sequence reader (RunInfo) and by System::TrackMonocular.
+  size_t frames_out_of_order = 0;
   size_t loops = 0;  ///< Loops closed (corrected).
   /// The scale self-check's collapses (frame_index as a sequence index).
   std::vector<ScaleCollapse> scale_collapses;

@@ -4,7 +4,10 @@
 //   (or in the folder itself) sorted by name, with timestamps from times.txt
 //   (one per line, seconds; '#' comments); else a TUM rgb.txt
 //   (`timestamp images/NNNNNN.png` per line, '#' comments; the listed files
-//   are the frames); else fallback_fps;
+//   are the frames); else fallback_fps. Frames as cameras deliver them: a
+//   frame whose timestamp repeats or goes back before the previous frame's
+//   is skipped, with a warning naming its line (warnings(),
+//   FramesOutOfOrder()); gaps (dropped frames) are kept as they are;
 // - a plain folder of images (every file OpenCV reads by extension, sorted by
 //   name), timestamps i / fallback_fps;
 // - a video file (.mp4/.mov/.avi/.mkv/... through cv::VideoCapture, FFmpeg
@@ -42,7 +45,7 @@ class ImageSequence {
   /// Opens `path` (a folder or a video file). fallback_fps (> 0, usually
   /// Camera.fps) times frames that come without timestamps. Throws Error on a
   /// missing path, an empty folder, a times.txt whose count differs from the
-  /// images', a malformed or non-increasing timestamps file, an unreadable video.
+  /// images', a malformed timestamps file, an unreadable video.
   static std::unique_ptr<ImageSequence> Open(const std::string& path, double fallback_fps);
 
   virtual ~ImageSequence() = default;
@@ -64,6 +67,9 @@ class ImageSequence {
   std::string Describe() const;
   /// Things worth telling the user that do not stop the run, one line each.
   const std::vector<std::string>& warnings() const { return warnings_; }
+  /// Frames of the timestamps file skipped because their timestamp was not
+  /// after the previous frame's (not counted in size()).
+  std::size_t FramesOutOfOrder() const { return frames_out_of_order_; }
 
  protected:
   ImageSequence(std::string path, Source source) : path_(std::move(path)), source_(source) {}
@@ -74,6 +80,7 @@ class ImageSequence {
   std::vector<double> timestamps_;
   std::string timestamp_origin_;  ///< Where timestamps came from, for Describe().
   std::vector<std::string> warnings_;
+  std::size_t frames_out_of_order_ = 0;
 };
 
 /// Whether OpenCV's imread reads files with this name's extension (case-insensitive).

@@ -59,6 +59,10 @@ class System {
   /// seconds. Returns the REAL camera pose T_c_w of the frame that left the
   /// preprocessing chain in this call (with the stabilizer's look-ahead that
   /// is an earlier frame), or nothing when no frame left it or it was not tracked.
+  /// A frame whose timestamp is not finite or not after the previous frame's
+  /// (a camera that repeats or steps back its clock) is not taken: nothing is
+  /// returned and Summary().frames_out_of_order counts it. Gaps (dropped
+  /// frames) are fine: the motion model scales by the real time step.
   std::optional<SE3> TrackMonocular(const cv::Mat& image, double timestamp);
   /// Tracks the frames the stabilizer still holds, then stops and joins
   /// LocalMapping and LoopClosing (also when tracking those frames throws,
@@ -137,6 +141,8 @@ class System {
   PreprocessedFrameObserver observer_;  ///< Empty: none.
   bool shut_down_ = false;
   int frames_pushed_ = 0;
+  std::optional<double> last_timestamp_;  ///< Of the last frame taken (caller's thread).
+  size_t frames_out_of_order_ = 0;        ///< Frames refused for their timestamp.
   /// System.liveCamera, threaded: whether the frames fall behind the camera,
   /// on the wall clock clock_ (both used by the caller's thread only).
   LatenessMonitor camera_lateness_{kBehindCameraEnterMs, kBehindCameraLeaveMs};

@@ -33,6 +33,8 @@ struct SystemSummary {
   size_t maps = 0;                           ///< Maps in the Atlas.
   MapId active_map;
   size_t active_keyframes = 0;
+  /// Frames TrackMonocular refused: their timestamp was not after the previous frame's.
+  size_t frames_out_of_order = 0;
 };
 
 /// The active map's geometry at one moment.

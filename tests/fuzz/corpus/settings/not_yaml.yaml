@@ -1,0 +1,3 @@
+%YAML:1.0
+Camera.fx: 500
+  Camera.fy: {a: [1, {b: 2}]
