@@ -31,14 +31,7 @@ malloc_limit_mb=256
 timeout_s=10
 
 if [[ "${FWSLAM_FUZZ_NO_BUILD:-0}" != 1 ]]; then
-  for package in clang libfuzzer-14-dev; do
-    if [[ "$(dpkg-query -W -f='${Status}' "$package" 2>/dev/null)" != "install ok installed" ]]; then
-      echo "fuzz: installing $package"
-      sudo_cmd=()
-      [[ "$(id -u)" == 0 ]] || sudo_cmd=(sudo)
-      DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "$package" >/dev/null
-    fi
-  done
+  "$root/scripts/install_packages.sh" clang libfuzzer-14-dev
   launcher=()
   command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   echo "== fuzz: configuring $build (clang, FWSLAM_FUZZ=ON, address,undefined)"

@@ -9,7 +9,17 @@
 #         test_main.cc): its oneTBB back-end is not instrumented, so TSan
 #         would report every parallel_for_ hand-off; what is left to
 #         suppress is in tests/sanitizers/tsan.supp.
-# Usage: scripts/run_sanitizers.sh [asan|tsan|all] [extra ctest arguments...]
+#   ci:   what .ci/run runs after the test suite, building only what it runs
+#         (with ccache when there is one): clang's ASan + UBSan with the fuzz
+#         targets (-DFWSLAM_FUZZ=ON) in build-ci-asan/, every C++ test but the
+#         end-to-end ones plus the shortest end-to-end SLAM test
+#         (test_slam_atlas_file), then every fuzz target for
+#         FWSLAM_CI_FUZZ_SECONDS (default 30) from its corpus
+#         (scripts/fuzz.sh); then TSan of the threaded end-to-end test
+#         (test_slam_straight_clean) in build-ci-tsan/. The rendered
+#         sequences come from the Release build (FWSLAM_BUILD_DIR, default
+#         build/) where it has them. FWSLAM_CI_TSAN=0 leaves TSan out.
+# Usage: scripts/run_sanitizers.sh [asan|tsan|all|ci] [extra ctest arguments...]
 # Environment: FWSLAM_SANITIZE_JOBS (default 2) for the build and ctest -j;
 #   FWSLAM_SANITIZE_BUILD_PREFIX (default <source>/build-) names the build
 #   directories <prefix>asan and <prefix>tsan, e.g. /tmp/b_ for /tmp/b_asan.
@@ -52,6 +62,9 @@ count() { cat "$2"/* 2>/dev/null | grep -c "$1"; }
 
 # run_one NAME SANITIZERS CTEST_REGEX TARGETS [ctest args...]: configure,
 # build TARGETS (a space-separated list; empty: everything), test, summarize.
+# CTEST_REGEX @ci-unit: every C++ test not labelled e2e (and their
+# executables as TARGETS), found in the configured build. Globals:
+# compiler_env (e.g. CXX=clang++) and cmake_extra (more -D options).
 run_one() {
   local name="$1" sanitizers="$2" regex="$3" targets="$4"
   shift 4
@@ -63,17 +76,22 @@ run_one() {
   # barriers TSan cannot see (the loop thread's pose graph reported one).
   [[ "$sanitizers" == thread ]] && opencv_threads=0 && serial_env=(OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1)
   local log="$build/sanitizer_ctest.log" reports="$build/sanitizer_reports"
-  echo "== $name: configuring $build (FWSLAM_SANITIZE=$sanitizers)"
-  if ! cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-       -DFWSLAM_SANITIZE="$sanitizers" >/dev/null; then
+  echo "== $name: configuring $build (FWSLAM_SANITIZE=$sanitizers ${cmake_extra[*]})"
+  if ! env "${compiler_env[@]}" cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+       -DFWSLAM_SANITIZE="$sanitizers" "${cmake_extra[@]}" >/dev/null; then
     summary+=("$name ($sanitizers): configure FAILED")
+    status=1
     return
   fi
-  echo "== $name: building (-j$jobs)"
+  if [[ "$regex" == @ci-unit ]]; then
+    read -r regex targets < <(ci_unit_tests "$build" "$targets")
+  fi
+  echo "== $name: building ${targets:-everything} (-j$jobs)"
   local target_args=()
   [[ -n "$targets" ]] && target_args=(--target $targets)
   if ! cmake --build "$build" -j"$jobs" "${target_args[@]}"; then
     summary+=("$name ($sanitizers): build FAILED")
+    status=1
     return
   fi
   local select=()
@@ -100,12 +118,65 @@ run_one() {
   done
   local findings
   case "$name" in
-    asan) findings="asan=$asan lsan=$lsan ubsan=$ubsan" ;;
+    *asan) findings="asan=$asan lsan=$lsan ubsan=$ubsan" ;;
     *) findings="tsan=$tsan" ;;
   esac
   local line="$name ($sanitizers): $((${total:-0} - ${failed:-0}))/${total:-0} tests passed | findings: $findings | reports $reports"
   summary+=("$line")
   [[ -n "$total" && "$failed" == 0 && $((asan + lsan + ubsan + tsan)) == 0 ]] || status=1
+}
+
+# ci_unit_tests BUILD EXTRA_TARGETS: "REGEX TARGETS" of the C++ tests of the
+# configured BUILD that are not labelled e2e plus test_slam_atlas_file (the
+# shortest end-to-end SLAM test), TARGETS being their executables, fw_synth
+# (for sequences not reused) and EXTRA_TARGETS.
+ci_unit_tests() {
+  (cd "$1" && ctest --show-only=json-v1) | /usr/bin/python3 -c '
+import json, sys
+tests, targets = [], set(sys.argv[1].split())
+for test in json.load(sys.stdin)["tests"]:
+    properties = {p["name"]: p["value"] for p in test.get("properties", [])}
+    executable = test.get("command", [""])[0].rsplit("/", 1)[-1]
+    if executable in ("", "python3", "fw_synth") or test["name"].startswith("eval_"):
+        continue
+    if "e2e" in properties.get("LABELS", []) and test["name"] != "test_slam_atlas_file":
+        continue
+    tests.append(test["name"])
+    targets.add(executable)
+targets.add("fw_synth")
+print("^(" + "|".join(tests) + ")$", " ".join(sorted(targets)))
+' "$2"
+}
+
+# reuse_release_sequences BUILD: links the sequences the Release build
+# (FWSLAM_BUILD_DIR or build/) rendered into BUILD/test_data and prints the
+# ctest arguments that skip their fixtures' setup (the renders are the same
+# program on the same seeds; under ASan they take minutes each).
+reuse_release_sequences() {
+  local release="${FWSLAM_BUILD_DIR:-$root/build}/test_data" reused=() dir seq
+  mkdir -p "$1/test_data"
+  for dir in "$release"/*/; do
+    seq="$(basename "$dir")"
+    [[ -f "$dir/times.txt" && -f "$dir/camera.yaml" ]] || continue
+    rm -rf "$1/test_data/$seq"
+    ln -s "$(cd "$dir" && pwd)" "$1/test_data/$seq"
+    reused+=("$seq")
+  done
+  ((${#reused[@]})) && echo "-FS ^seq_($(IFS='|'; echo "${reused[*]}"))\$"
+}
+
+# ci_fuzz BUILD: every fuzz target of BUILD for FWSLAM_CI_FUZZ_SECONDS from its corpus.
+ci_fuzz() {
+  local seconds="${FWSLAM_CI_FUZZ_SECONDS:-30}" line
+  echo "== ci-fuzz: every target for $seconds s"
+  if FWSLAM_FUZZ_BUILD_DIR="$1" FWSLAM_FUZZ_NO_BUILD=1 FWSLAM_FUZZ_JOBS="$jobs" bash "$root/scripts/fuzz.sh" \
+       "$seconds" | tee "$1/ci_fuzz.log"; then
+    line="ci-fuzz: every target ${seconds} s, no findings"
+  else
+    line="ci-fuzz: FINDINGS (see $1/ci_fuzz.log)"
+    status=1
+  fi
+  summary+=("$line | $(sed -nE 's/^([a-z_]+) +([0-9]+) execs.*/\1 \2/p' "$1/ci_fuzz.log" | paste -sd, -)")
 }
 
 # reuse_sequences: ctest arguments for the tsan run. fw_synth starts no thread
@@ -129,6 +200,10 @@ reuse_sequences() {
 
 status=0
 summary=()
+compiler_env=()
+cmake_extra=()
+ccache=()
+command -v ccache >/dev/null && ccache=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 case "$which" in
   asan) run_one asan address,undefined "" "" "$@" ;;
   tsan) run_one tsan thread "$tsan_tests" "${tsan_targets[*]}" $(reuse_sequences) "$@" ;;
@@ -136,7 +211,27 @@ case "$which" in
     run_one asan address,undefined "" "" "$@"
     run_one tsan thread "$tsan_tests" "${tsan_targets[*]}" $(reuse_sequences) "$@"
     ;;
-  *) echo "run_sanitizers.sh: unknown build '$which' (asan, tsan or all)" >&2; exit 2 ;;
+  ci)
+    # Paths inside the checkout are hashed relative to it, so a clone
+    # elsewhere reuses the objects of an earlier one.
+    export CCACHE_BASEDIR="$root"
+    "$root/scripts/install_packages.sh" clang libfuzzer-14-dev
+    start=$SECONDS
+    compiler_env=(CXX=clang++ CC=clang)
+    cmake_extra=(-DFWSLAM_FUZZ=ON "${ccache[@]}")
+    run_one ci-asan address,undefined @ci-unit fuzz_all $(reuse_release_sequences "${prefix}ci-asan") "$@"
+    [[ -x "${prefix}ci-asan/bin/fuzz_settings" ]] && ci_fuzz "${prefix}ci-asan"
+    echo "== ci: ASan + UBSan and the fuzz targets took $((SECONDS - start)) s"
+    if [[ "${FWSLAM_CI_TSAN:-1}" != 0 ]]; then
+      start=$SECONDS
+      compiler_env=()
+      cmake_extra=("${ccache[@]}")
+      run_one ci-tsan thread '^test_slam_straight_clean$' test_slam_straight_clean \
+        $(reuse_release_sequences "${prefix}ci-tsan") "$@"
+      echo "== ci: TSan took $((SECONDS - start)) s"
+    fi
+    ;;
+  *) echo "run_sanitizers.sh: unknown build '$which' (asan, tsan, all or ci)" >&2; exit 2 ;;
 esac
 
 echo "== sanitizer summary"

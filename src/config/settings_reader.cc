@@ -52,6 +52,8 @@ SettingsReader::SettingsReader(const std::string& path) : path_(path) {
     ThrowInputError(path, "not a valid OpenCV YAML settings file (" + ParseProblem(path, e) + ")");
   }
   if (!storage_.isOpened()) ThrowInputError(path, "not a valid OpenCV YAML settings file");
+  // Keys live in the top-level map; a file that is one list or one value has none.
+  if (!storage_.root().isMap()) ThrowInputError(path, "not a settings file: its top level is not a map of keys");
 }
 
 bool SettingsReader::Has(const std::string& key) const {

@@ -41,6 +41,10 @@ void ScalePyramid::Check() const {
 
 void FrameOptions::Check() const {
   if (grid_cols < 1 || grid_rows < 1) throw Error("FrameOptions: grid_cols and grid_rows must be >= 1");
+  if (static_cast<long long>(grid_cols) * grid_rows > kMaxGridCells) {
+    throw Error("FrameOptions: a grid of " + std::to_string(grid_cols) + " x " + std::to_string(grid_rows) +
+                " cells is more than " + std::to_string(kMaxGridCells));
+  }
   if (bound_samples_per_edge < 2) throw Error("FrameOptions: bound_samples_per_edge must be >= 2");
 }
 

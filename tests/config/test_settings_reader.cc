@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "../testing/error_message.h"
 #include "fwslam/core/error.h"
 #include "fwslam/config/settings_reader.h"
 
@@ -73,9 +74,15 @@ TEST(SettingsReader, MissingAndMalformedFilesNameTheFile) {
     SettingsReader reader(path);
     FAIL() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(path + ": not a valid OpenCV YAML settings file"),
-              std::string::npos);
+    EXPECT_EQ(std::string(e.what()),
+              path + ": not a valid OpenCV YAML settings file (line 2: Missing , between the elements)");
   }
+  // Issue #20 (found by fuzz_settings): files that parse but hold no keys, and an empty one.
+  const std::string list = WriteTemp("list.yaml", "%YAML:1.0\n- Camera.fx\n- 500\n");
+  EXPECT_EQ(test::ErrorMessage([&] { SettingsReader reader(list); }),
+            list + ": not a settings file: its top level is not a map of keys");
+  const std::string empty = WriteTemp("empty.yaml", "");
+  EXPECT_EQ(test::ErrorMessage([&] { SettingsReader reader(empty); }), empty + ": the settings file is empty");
 }
 
 }  // namespace

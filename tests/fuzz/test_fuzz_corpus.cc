@@ -3,8 +3,12 @@
 // any compiler: each file must keep the contract (a value, or one
 // fwslam::Error naming the file with a reason). Files named valid_* must give
 // a value (they are the seeds that reach deep into the parser); regression_*
-// files are inputs a fuzzing run once broke the contract with. Each target's
-// corpus holds valid files and near-misses.
+// files are inputs a fuzzing run once broke the contract with (a crash, an
+// oversized allocation, a foreign exception, a value that broke an
+// invariant), each malformed, so each must now be rejected with an Error: a
+// build whose parser accepts one again fails here even without the
+// sanitizers or libFuzzer's allocation limit. Each target's corpus holds
+// valid files and near-misses.
 
 #include <gtest/gtest.h>
 
@@ -47,6 +51,9 @@ TEST_P(FuzzCorpus, EveryFileKeepsTheContract) {
     EXPECT_EQ(outcome.violation, "") << name;
     if (StartsWith(name, "valid")) {
       EXPECT_TRUE(outcome.parsed) << name << ": " << outcome.error;
+    }
+    if (StartsWith(name, "regression")) {
+      EXPECT_FALSE(outcome.parsed) << name << " is accepted again";
     }
     valid += outcome.parsed ? 1 : 0;
     errors += outcome.parsed ? 0 : 1;

@@ -208,6 +208,9 @@ TEST(FeatureSet, InconsistentDataIsRejected) {
                "FeatureSet: image bounds must be finite with min < max");
   expect_error([](FeatureSetData& d) { d.intrinsics.fx = 0; }, "FeatureSet: intrinsics must be finite with fx, fy > 0");
   expect_error([](FeatureSetData& d) { d.grid_cols = 0; }, "FrameOptions: grid_cols and grid_rows must be >= 1");
+  // Issue #20 (found by fuzz_atlas_payload): a stored grid size no map has.
+  expect_error([](FeatureSetData& d) { d.grid_cols = d.grid_rows = 1 << 16; },
+               "FrameOptions: a grid of 65536 x 65536 cells is more than 12288");
   expect_error([](FeatureSetData& d) { d.keypoints[0].octave = d.undistorted_keypoints[0].octave = 9; },
                "FeatureSet: keypoint octave 9 outside the pyramid");
 }

@@ -55,6 +55,10 @@ struct FrameOptions {
   /// Raw path: border samples per image edge undistorted to find the bounds
   /// (corners alone miss the bulge of barrel distortion).
   int bound_samples_per_edge = 16;
+  /// Most cells of the grid (each an index list, also when empty): four times
+  /// the default's, a cap that keeps a stored grid size (atlas file) from
+  /// costing more memory than the keypoints it indexes.
+  static constexpr int kMaxGridCells = 4 * 64 * 48;
   void Check() const;
 };
 
