@@ -283,7 +283,14 @@ std::vector<GeodeticFix> ParseGpsCsv(std::istream& in, const std::string& name,
                     "no GPS fixes after the header (line " + std::to_string(header.line) + ")");
   }
   const double scale = SecondsPerTick(name, header, raw_t, options);
-  for (auto& fix : fixes) fix.t_s *= scale;
+  for (size_t i = 0; i < fixes.size(); ++i) {
+    fixes[i].t_s *= scale;
+    // Two ticks a double cannot tell apart once in seconds (a ns clock near 1e18).
+    if (i > 0 && !(fixes[i].t_s > fixes[i - 1].t_s)) {
+      ThrowInputError(name, Where(fix_lines[i]) + ": timestamp is not after the previous fix's (line " +
+                                std::to_string(fix_lines[i - 1]) + ") once converted to seconds");
+    }
+  }
   return fixes;
 }
 

@@ -76,6 +76,9 @@ TEST(GpsCsv, Errors) {
   EXPECT_EQ(ParseError("latitude longitude altitude\n"),
             "gps.csv: line 1: no timestamp column (timestamp/time/t) among the header's "
             "columns: latitude, longitude, altitude");
+  // Two ticks of a nanosecond clock that are one double apart, equal once in seconds (issue #20).
+  EXPECT_EQ(ParseError("t [ns],lat,lon,alt\n7.2154003261924246e+19,2,3,4\n7.215400326192425e+19,2,3,4\n"),
+            "gps.csv: line 3: timestamp is not after the previous fix's (line 2) once converted to seconds");
   GpsCsvOptions options;
   options.ns_min_median_step = 0.0;
   EXPECT_THROW(options.Check(), Error);
