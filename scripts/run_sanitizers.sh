@@ -128,7 +128,8 @@ run_one() {
 
 # ci_unit_tests BUILD EXTRA_TARGETS: "REGEX TARGETS" of the C++ tests of the
 # configured BUILD that are not labelled e2e plus test_slam_atlas_file (the
-# shortest end-to-end SLAM test), TARGETS being their executables, fw_synth
+# shortest end-to-end SLAM test), TARGETS being their executables (the
+# fwslam_add_gtest tests' targets are named as the tests), fw_synth
 # (for sequences not reused) and EXTRA_TARGETS.
 ci_unit_tests() {
   (cd "$1" && ctest --show-only=json-v1) | /usr/bin/python3 -c '
@@ -136,7 +137,8 @@ import json, sys
 tests, targets = [], set(sys.argv[1].split())
 for test in json.load(sys.stdin)["tests"]:
     properties = {p["name"]: p["value"] for p in test.get("properties", [])}
-    executable = test.get("command", [""])[0].rsplit("/", 1)[-1]
+    # A test whose executable is not built yet has no command: its target is its name.
+    executable = (test.get("command") or [test["name"]])[0].rsplit("/", 1)[-1]
     if executable in ("", "python3", "fw_synth") or test["name"].startswith("eval_"):
         continue
     if "e2e" in properties.get("LABELS", []) and test["name"] != "test_slam_atlas_file":

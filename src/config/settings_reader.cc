@@ -50,6 +50,11 @@ SettingsReader::SettingsReader(const std::string& path) : path_(path) {
     storage_.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
   } catch (const cv::Exception& e) {
     ThrowInputError(path, "not a valid OpenCV YAML settings file (" + ParseProblem(path, e) + ")");
+  } catch (const std::exception& e) {
+    // OpenCV 4.6's parser itself breaks on some malformed files (a key
+    // without a name makes it size a string from a negative length).
+    ThrowInputError(path, "not a valid OpenCV YAML settings file (OpenCV's parser failed on it: " +
+                              Quoted(e.what()) + ")");
   }
   if (!storage_.isOpened()) ThrowInputError(path, "not a valid OpenCV YAML settings file");
   // Keys live in the top-level map; a file that is one list or one value has none.

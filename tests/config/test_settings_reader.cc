@@ -81,6 +81,10 @@ TEST(SettingsReader, MissingAndMalformedFilesNameTheFile) {
   const std::string list = WriteTemp("list.yaml", "%YAML:1.0\n- Camera.fx\n- 500\n");
   EXPECT_EQ(test::ErrorMessage([&] { SettingsReader reader(list); }),
             list + ": not a settings file: its top level is not a map of keys");
+  // OpenCV's own parser throws std::length_error on a nested key without a name.
+  const std::string nameless = WriteTemp("nameless.yaml", "%YAML:1.0\nA:\n   rows: 1\n   : x\n");
+  EXPECT_EQ(test::ErrorMessage([&] { SettingsReader reader(nameless); }),
+            nameless + ": not a valid OpenCV YAML settings file (OpenCV's parser failed on it: basic_string::_M_create)");
   const std::string empty = WriteTemp("empty.yaml", "");
   EXPECT_EQ(test::ErrorMessage([&] { SettingsReader reader(empty); }), empty + ": the settings file is empty");
 }
