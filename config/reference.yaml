@@ -208,9 +208,12 @@ LoopClosing.searchRadiusFactor: 10
 LoopClosing.minMemberInliers: 10
 LoopClosing.minTotalMatches: 40
 # The loop's scale is the median depth ratio (current map over loop side) of
-# the verified matches whose keypoint has a point of its own, over the
-# window: at least this many (>= 1; default 12).
+# the verified matches whose keypoint, or else the nearest keypoint within
+# scalePairRadius x the image width ([0, 0.5]; 0: the same keypoint only;
+# default 0.02), has a point of its own, over the window and the hypothesis'
+# earlier sightings: at least this many (>= 1; default 12).
 LoopClosing.minScalePairs: 12
+LoopClosing.scalePairRadius: 0.02
 # Besides the database's candidates, the old keyframe nearest to where the map
 # puts the keyframe is verified: within nearbyDistanceRatio x the keyframe's
 # median scene depth (>= 0; 0: off; default 0.5), looking within
@@ -237,6 +240,23 @@ LoopClosing.globalBAIterations: 10
 # (LoopClosing refreshes covisibility connections with
 # LocalMapping.covisibilityMinWeight; its thread's nice is System.backgroundThreadNice.)
 LoopClosing.queueCapacity: 8
+
+#------------------------------------------------------------------------------
+# MapMerging (ORB-SLAM3's welding, in the loop thread; needs the vocabulary)
+#------------------------------------------------------------------------------
+# When the active map reaches ground another map of the Atlas holds (after a
+# stretch where tracking was lost, or a flight that started away from a loaded
+# map), the active map is merged into the other one: LoopClosing's place
+# recognition and verification (its keys above) without the drift bound, then
+# the active map moved by the Sim(3), the seam's duplicated points fused, a
+# welding BA and the essential graph. ORB-SLAM3 has no switch (0/1; default 1).
+MapMerging.enable: 1
+# The seam on each side: the keyframe and at most this many of its best
+# covisibles (>= 1; default 15).
+MapMerging.windowKeyFrames: 15
+# LM iterations of the welding BA over the active map's seam keyframes and
+# their points, the other map fixed (>= 1; default 10).
+MapMerging.weldBAIterations: 10
 
 #------------------------------------------------------------------------------
 # Tracking (ORB-SLAM3's tracking thread; include/fwslam/slam/slam_options.h)

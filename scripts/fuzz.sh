@@ -59,18 +59,23 @@ run_target() {
     "$build/bin/fuzz_$name" "$corpus" "$root/tests/fuzz/corpus/$name" -max_total_time="$seconds" \
       -timeout="$timeout_s" -malloc_limit_mb="$malloc_limit_mb" -rss_limit_mb=2048 -max_len="$max_len" \
       -artifact_prefix="$findings/" -print_final_stats=1 >"$log" 2>&1
+  echo "$?" >"$log.status"
 }
 
 # summarize NAME: "NAME: N execs (R/s), corpus C files, F findings".
 summarize() {
-  local name="$1" log="$build/fuzz_logs/$1.log" findings execs rate corpus
+  local name="$1" log="$build/fuzz_logs/$1.log" findings execs rate corpus exit_status
   findings="$(find "$build/findings/$name" -type f | wc -l)"
   execs="$(sed -nE 's/^stat::number_of_executed_units: *([0-9]+).*/\1/p' "$log" | tail -n 1)"
   rate="$(sed -nE 's/^stat::average_exec_per_sec: *([0-9]+).*/\1/p' "$log" | tail -n 1)"
   corpus="$(find "$build/corpus/$name" -type f | wc -l)"
+  # A run that failed without saving an input (it could not start, or died
+  # outside an input) is a finding too.
+  exit_status="$(cat "$log.status" 2>/dev/null || echo missing)"
+  [[ "$exit_status" == 0 || "$findings" != 0 ]] || findings="1 (exit status $exit_status, no input saved)"
   printf '%-16s %10s execs (%s/s), %5s corpus files, %s findings%s\n' "$name" "${execs:-?}" "${rate:-?}" "$corpus" \
-    "$findings" "$( ((findings)) && echo " in $build/findings/$name/ (log $log)")"
-  ((findings == 0))
+    "$findings" "$( [[ "$findings" != 0 ]] && echo " in $build/findings/$name/ (log $log)")"
+  [[ "$findings" == 0 ]]
 }
 
 echo "== fuzz: ${#targets[@]} targets, ${seconds} s each, $jobs at a time"

@@ -104,6 +104,7 @@ OptionProblems LoopClosingOptions::Problems() const {
   c.Require(min_pnp_inliers <= min_bow_matches, "LoopClosing.minPnPInliers",
             "must be <= LoopClosing.minBowMatches (" + std::to_string(min_bow_matches) + ")");
   c.RequireIn(min_scale_pairs, 1, kMaxCount, "LoopClosing.minScalePairs");
+  c.RequireIn(scale_pair_radius, 0.0, 0.5, "LoopClosing.scalePairRadius");
   c.RequireIn(search_radius_factor, 1e-3, 1e3, "LoopClosing.searchRadiusFactor");
   c.RequireIn(min_total_matches, 3, kMaxCount, "LoopClosing.minTotalMatches");
   c.Require(min_total_matches >= min_pnp_inliers, "LoopClosing.minTotalMatches",
@@ -128,6 +129,13 @@ OptionProblems LoopClosingOptions::Problems() const {
   return c.Problems();
 }
 
+OptionProblems MapMergingOptions::Problems() const {
+  OptionChecker c;
+  c.RequireIn(window_keyframes, 1, 1000, "MapMerging.windowKeyFrames");
+  c.RequireIn(weld_ba_iterations, 1, 1000, "MapMerging.weldBAIterations");
+  return c.Problems();
+}
+
 void SystemSettings::Check() const {
   if (!camera) throw Error("SystemSettings: no camera model");
   if (camera->width <= 0 || camera->height <= 0) throw Error("SystemSettings: camera size must be positive");
@@ -138,6 +146,7 @@ void SystemSettings::Check() const {
   tracking.Check();
   mapping.Check();
   loop_closing.Check();
+  merging.Check();
   matcher.Check();
 }
 
