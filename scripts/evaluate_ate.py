@@ -26,6 +26,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fwslam_eval import EvalError  # noqa: E402
 from fwslam_eval.alignment import ALIGNMENTS, align  # noqa: E402
 from fwslam_eval.association import associate, coverage  # noqa: E402
+from fwslam_eval.atomic_file import atomic_text_output  # noqa: E402
 from fwslam_eval.metrics import error_stats, parse_rpe_delta, rpe  # noqa: E402
 from fwslam_eval.trajectory_io import find_geodetic_tool, read_gps_enu, read_tum  # noqa: E402
 
@@ -177,12 +178,9 @@ def main(argv=None) -> int:
     try:
         results = evaluate(args)
         if args.json:
-            try:
-                with open(args.json, "w", encoding="utf-8") as f:
-                    json.dump(results, f, indent=2)
-                    f.write("\n")
-            except OSError as e:
-                raise EvalError(f"{args.json}: cannot write: {e.strerror}") from None
+            with atomic_text_output(args.json) as f:
+                json.dump(results, f, indent=2)
+                f.write("\n")
     except EvalError as e:
         print(f"{PROGRAM}: {e}", file=sys.stderr)
         return EXIT_INPUT_ERROR

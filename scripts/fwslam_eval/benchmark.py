@@ -30,6 +30,7 @@ import numpy as np  # noqa: E402
 
 from fwslam_eval import EvalError  # noqa: E402
 from fwslam_eval.association import associate  # noqa: E402
+from fwslam_eval.atomic_file import atomic_text_output  # noqa: E402
 from fwslam_eval.trajectory_io import read_tum  # noqa: E402
 
 PROGRAM = "benchmark.py"
@@ -392,7 +393,7 @@ def main(argv=None) -> int:
         if args.kind == "bar":
             results["orbslam3_bar"] = ORBSLAM3_BAR
         path = os.path.join(args.out, "results.json" if args.kind == "paper" else "results_bar.json")
-        with open(path, "w", encoding="utf-8") as f:
+        with atomic_text_output(path) as f:
             json.dump(results, f, indent=2)
             f.write("\n")
     except EvalError as e:

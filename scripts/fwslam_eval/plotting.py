@@ -1,8 +1,11 @@
 """Figure for evaluate_ate.py: top-down aligned trajectories and ATE over time."""
 
+import os
+
 import numpy as np
 
 from . import EvalError
+from .atomic_file import replace_with, temporary_name
 
 FIGURE_SIZE_IN = (12.0, 5.0)
 FIGURE_DPI = 100
@@ -35,9 +38,16 @@ def plot_ate(path: str, t: np.ndarray, ref_p: np.ndarray, aligned_p: np.ndarray,
     err.set_title("ATE over time")
     fig.suptitle(title)
     fig.tight_layout()
+    # Atomically (atomic_file.py): the format from PATH's extension, as
+    # savefig would take it, since the temporary name ends in .tmp.
+    temporary = temporary_name(path)
+    extension = os.path.splitext(path)[1][1:].lower()
     try:
-        fig.savefig(path)
+        fig.savefig(temporary, format=extension or matplotlib.rcParams["savefig.format"])
     except OSError as e:
+        if os.path.exists(temporary):
+            os.remove(temporary)
         raise EvalError(f"{path}: cannot write the plot: {e.strerror}") from None
     finally:
         plt.close(fig)
+    replace_with(temporary, path)

@@ -3,7 +3,7 @@
 # (Examples/Tools/fw_geodetic); its GPS CSV reader is tested in tests/io.
 
 set(FWSLAM_EVAL_PYTHON /usr/bin/python3)  # the interpreter with numpy and matplotlib
-set(FWSLAM_EVAL_PYTHON_TESTS test_alignment test_association test_benchmark test_evaluate_ate test_gps
+set(FWSLAM_EVAL_PYTHON_TESTS test_alignment test_association test_atomic_file test_benchmark test_evaluate_ate test_gps
     test_input_errors test_speed_summary)
 foreach(module ${FWSLAM_EVAL_PYTHON_TESTS})
   add_test(NAME eval_${module}

@@ -15,7 +15,6 @@
 #include <GeographicLib/LocalCartesian.hpp>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -23,6 +22,7 @@
 #include <vector>
 
 #include "fwslam/core/error.h"
+#include "fwslam/io/atomic_file.h"
 #include "fwslam/io/gps_csv.h"
 
 namespace fwslam {
@@ -162,11 +162,9 @@ void Run(const Arguments& args) {
     std::cout << kUsage << "\n";
     return;
   }
-  std::ofstream file;
-  if (!args.out.empty()) {
-    file.open(args.out);
-    if (!file) ThrowInputError(args.out, "cannot open file for writing");
-  }
+  // --out is built in memory and written atomically like every output
+  // (io/atomic_file.h): a full disk leaves the previous file, never half of one.
+  std::ostringstream file;
   std::ostream& out = args.out.empty() ? std::cout : file;
   if (args.command == "to-enu") {
     const std::vector<GeodeticFix> fixes = ReadGpsCsv(args.input);
@@ -174,8 +172,12 @@ void Run(const Arguments& args) {
   } else {
     WriteGeodetic(ReadEnuTrack(args.input), *args.origin, args.nanoseconds, out);
   }
+  if (!args.out.empty()) {
+    WriteFileAtomically(args.out, file.str());
+    return;
+  }
   out.flush();
-  if (!out) ThrowInputError(args.out.empty() ? "stdout" : args.out, "write failed");
+  if (!out) ThrowInputError("stdout", "write failed");
 }
 
 }  // namespace

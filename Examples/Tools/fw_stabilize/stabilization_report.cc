@@ -2,12 +2,12 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 
 #include <opencv2/imgproc.hpp>
 
 #include "fwslam/core/error.h"
+#include "fwslam/io/atomic_file.h"
 
 namespace fwslam {
 namespace {
@@ -46,8 +46,8 @@ void InterFramePsnr::Add(const cv::Mat& grey) {
 }
 
 void StabilizationReport::WriteJson(const std::string& path) const {
-  std::ofstream out(path);
-  if (!out) ThrowInputError(path, "cannot be written");
+  // Built in memory, then written atomically like every output (io/atomic_file.h).
+  std::ostringstream out;
   const double gain = psnr_before_db > 0 ? 100.0 * (psnr_after_db / psnr_before_db - 1.0) : 0.0;
   out << "{\n  \"settings\": " << Quoted(settings_path) << ",\n  \"sequence\": " << Quoted(sequence_path)
       << ",\n  \"frames\": " << frames.size() << ",\n  \"psnr\": {\"crop_fraction\": " << Number(crop_fraction)
@@ -82,7 +82,7 @@ void StabilizationReport::WriteJson(const std::string& path) const {
     out << "}}" << (i + 1 < frames.size() ? "," : "") << "\n";
   }
   out << "  ]\n}\n";
-  if (!out) ThrowInputError(path, "write failed");
+  WriteFileAtomically(path, out.str());
 }
 
 std::string StabilizationReport::Table() const {
