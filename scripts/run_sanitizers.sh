@@ -139,6 +139,9 @@ import json, sys
 tests, targets = [], set(sys.argv[1].split())
 for test in json.load(sys.stdin)["tests"]:
     properties = {p["name"]: p["value"] for p in test.get("properties", [])}
+    # A fixture setup (a render) runs when a selected test needs it, unless reused (-FS).
+    if "FIXTURES_SETUP" in properties:
+        continue
     # A test whose executable is not built yet has no command: its target is its name.
     executable = (test.get("command") or [test["name"]])[0].rsplit("/", 1)[-1]
     if executable in ("", "python3", "fw_synth") or test["name"].startswith("eval_"):
