@@ -11,23 +11,11 @@ packages=(build-essential cmake ninja-build pkg-config
           libsuitesparse-dev libgeographiclib-dev zlib1g-dev libgtest-dev
           python3-numpy python3-matplotlib python3-geographiclib
           libcpp-httplib-dev chromium chromium-driver)
-missing=()
-for package in "${packages[@]}"; do
-  status="$(dpkg-query -W -f='${Status}' "$package" 2>/dev/null || true)"
-  [[ "$status" == "install ok installed" ]] || missing+=("$package")
-done
 # Node.js and npm run the viewer's browser test; any installed ones do (a
 # NodeSource nodejs package brings its own npm), else Debian's.
-command -v node >/dev/null 2>&1 || missing+=(nodejs)
-command -v npm >/dev/null 2>&1 || missing+=(npm)
-if ((${#missing[@]})); then
-  echo "setup: installing ${missing[*]}"
-  sudo_cmd=()
-  [[ "$(id -u)" == 0 ]] || sudo_cmd=(sudo)
-  export DEBIAN_FRONTEND=noninteractive
-  "${sudo_cmd[@]}" apt-get update -qq
-  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-fi
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
+"$root/scripts/install_packages.sh" "${packages[@]}"
 
 build="${FWSLAM_BUILD_DIR:-$root/build}"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null

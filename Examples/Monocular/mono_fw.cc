@@ -33,6 +33,7 @@
 #include "fwslam/core/heap.h"
 #include "fwslam/core/realtime_pacer.h"
 #include "fwslam/core/timer.h"
+#include "fwslam/io/atomic_file.h"
 #include "fwslam/io/image_sequence.h"
 #include "fwslam/io/ply_writer.h"
 #include "fwslam/io/trajectory_io.h"
@@ -350,6 +351,7 @@ int Run(const Arguments& args) {
   info.live_camera = system_settings.system.live_camera;
   info.sequence_frames = sequence->size();
   info.sequence_path = args.sequence;
+  info.frames_out_of_order = sequence->FramesOutOfOrder();
   std::optional<FrameSaver> saver;
   if (args.save_frames) saver.emplace(fs::path(args.out) / "frames", info.pushed);
   // The report's front-end figures and a few frame pairs (a quarter, half and

@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "fwslam/core/error.h"
 #include "fwslam/core/timer.h"
+#include "fwslam/io/atomic_file.h"
 #include "fwslam/preprocess/preprocessor.h"
 #include "fwslam/slam/system.h"
 #include "fwslam/viewer/viewer.h"
@@ -75,15 +77,24 @@ class FrameSaver {
     char name[32];
     std::snprintf(name, sizeof(name), "%06zu.png", index);
     const std::string path = (dir_ / name).string();
-    bool ok = false;
+    // Encoded in memory, then written atomically like every output: a full
+    // disk leaves no truncated frame behind.
+    std::string problem;
     try {
-      ok = cv::imwrite(path, frame.colour.empty() ? frame.grey : frame.colour);
-    } catch (const cv::Exception&) {
-      ok = false;
+      std::vector<uint8_t> png;
+      if (cv::imencode(".png", frame.colour.empty() ? frame.grey : frame.colour, png)) {
+        fwslam::WriteFileAtomically(path, {fwslam::ByteSpan{png.data(), png.size()}});
+      } else {
+        problem = path + ": cannot encode the frame";
+      }
+    } catch (const cv::Exception& e) {
+      problem = path + ": cannot encode the frame (" + e.err + ")";
+    } catch (const fwslam::Error& e) {
+      problem = e.what();
     }
-    if (!ok) {
+    if (!problem.empty()) {
       failed_ = true;
-      std::cerr << "mono_fw: warning: " << path << ": cannot write the frame; --save-frames stops here\n";
+      std::cerr << "mono_fw: warning: " << problem << "; --save-frames stops here\n";
     }
   }
   bool Failed() const { return failed_; }

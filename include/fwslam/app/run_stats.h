@@ -11,6 +11,8 @@
 //   "summary" {see RunSummary, same names; plus camera_fps, loop_events
 //              [{current_keyframe, loop_keyframe, timestamp, scale, matches,
 //              correction_ms}] and mapping_total_ms (per keyframe mapped);
+//              the time steps as "timestamps" {median_step_s, gaps,
+//              largest_gap_s, frames_out_of_order};
 //              "merges" is the count, each merge in "merge_events" [{current,
 //              other, merged_map, into_map, timestamp, scale, matches,
 //              keyframes_moved, ms}]},
@@ -73,7 +75,25 @@ struct RunInfo {
   /// The front-end's per-frame record (null: none kept).
   const FrontEndRecorder* front_end = nullptr;
   std::vector<FramePairFiles> frame_pairs;
+  /// Frames the sequence reader skipped: their timestamp was not after the
+  /// previous frame's (ImageSequence::FramesOutOfOrder()).
+  size_t frames_out_of_order = 0;
 };
+
+/// The time steps of a frame stream as a camera delivered it: a dropped frame
+/// leaves a gap, a step of two frame periods or more.
+struct FrameSteps {
+  double median_step_s = 0.0;  ///< The usual step; 0 with fewer than two frames.
+  size_t gaps = 0;             ///< Steps longer than kGapStepFactor times the median.
+  double largest_gap_s = 0.0;  ///< The longest of them; 0 without a gap.
+  /// A gap is a step this much longer than the median: one dropped frame
+  /// doubles the step, while a live camera's timing jitter stays well under
+  /// half a period.
+  static constexpr double kGapStepFactor = 1.5;
+};
+
+/// The steps between consecutive `timestamps` (seconds, increasing).
+FrameSteps MeasureFrameSteps(const std::vector<double>& timestamps);
 
 /// The figures of a run, as stats.json's "summary" names them.
 struct RunSummary {
@@ -98,6 +118,10 @@ struct RunSummary {
   /// Keyframes that went through each local-mapping stage (a busy threaded
   /// mapper skips fusion and local BA while another keyframe waits).
   std::vector<std::pair<std::string, double>> mapping_keyframes;
+  FrameSteps steps;  ///< The time steps between the frames processed.
+  /// Frames skipped because their timestamp was not after the previous
+  /// frame's: by the sequence reader (RunInfo) and by System::TrackMonocular.
+  size_t frames_out_of_order = 0;
   size_t loops = 0;  ///< Loops closed (corrected).
   /// The scale self-check's collapses (frame_index as a sequence index).
   std::vector<ScaleCollapse> scale_collapses;
