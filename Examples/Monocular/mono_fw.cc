@@ -475,9 +475,13 @@ int Run(const Arguments& args) {
     write_errors.push_back(e.what());
   }
   const fwslam::RunSummary summary = fwslam::SummarizeRun(system, info);
+  const size_t errors_before_stats = write_errors.size();
   write(out / "stats.json",
         [&](const std::string& path) { fwslam::WriteRunStatsJson(path, system, info, summary); });
-  if (args.report) {
+  // The report is made from stats.json: without this run's, it would show a previous run's.
+  if (args.report && write_errors.size() > errors_before_stats) {
+    write_errors.push_back((out / "report.html").string() + ": not written (its stats.json could not be written)");
+  } else if (args.report) {
     const fwslam::HtmlReportResult report =
         fwslam::WriteHtmlReport(kPython, ReportScript(), args.out, ReportReference(args.sequence));
     if (report.status == fwslam::HtmlReportResult::Status::kWritten) {

@@ -310,18 +310,24 @@ TEST_F(MonoFwInputs, OutputFolderTurnedReadOnlyMidRunKeepsThePreviousFilesWhole)
   std::vector<std::string> lines;
   std::istringstream err(result.err);
   for (std::string line; std::getline(err, line);) lines.push_back(line);
-  ASSERT_EQ(lines.size(), outputs.size() + 1) << result.err;
+  // The frame saver's line, one per output, the report's frame pairs and the
+  // report itself (made from stats.json, so not made without it).
+  ASSERT_EQ(lines.size(), outputs.size() + 3) << result.err;
   // The frame saver stops at the first frame it cannot write, in one line ...
   EXPECT_EQ(lines[0].rfind("mono_fw: warning: " + out + "/frames/", 0), 0u) << lines[0];
   EXPECT_NE(lines[0].find(": cannot open for writing ("), std::string::npos) << lines[0];
   EXPECT_NE(lines[0].find("; --save-frames stops here"), std::string::npos) << lines[0];
   // ... and each output is one line naming it.
+  const std::vector<std::string> in_order = {lines[1], lines[2], lines[3], lines[5]};
   for (size_t i = 0; i < outputs.size(); ++i) {
-    EXPECT_EQ(lines[i + 1].rfind("mono_fw: " + out + "/" + outputs[i] + ": cannot open for writing (", 0), 0u)
-        << lines[i + 1];
+    EXPECT_EQ(in_order[i].rfind("mono_fw: " + out + "/" + outputs[i] + ": cannot open for writing (", 0), 0u)
+        << in_order[i];
     EXPECT_EQ(ReadText(out + "/" + outputs[i]), "previous run's " + outputs[i] + "\n") << outputs[i];
     EXPECT_FALSE(fs::exists(out + "/" + outputs[i] + ".tmp")) << outputs[i];
   }
+  EXPECT_EQ(lines[4].rfind("mono_fw: " + out + "/report_frames: cannot create the folder (", 0), 0u) << lines[4];
+  EXPECT_EQ(lines[6], "mono_fw: " + out + "/report.html: not written (its stats.json could not be written)");
+  EXPECT_FALSE(fs::exists(out + "/report.html"));
   EXPECT_TRUE(fs::is_regular_file(map)) << "the map file in a writable folder is still written";
   EXPECT_NE(result.out.find("outputs     " + map), std::string::npos) << result.out;
   // The frames saved before are whole PNGs.
@@ -344,7 +350,20 @@ TEST_F(MonoFwInputs, FullFilesystemWritesWhatFitsWholeAndNamesWhatDoesNot) {
   const CommandResult result =
       RunCommand(MonoFwCommand({VocabularyPath(), SettingsPath(), sequence, "--out", out, "--no-stabilizer"}), dir_);
   EXPECT_EQ(result.exit_code, kExitFailure) << result.err;
-  EXPECT_EQ(result.err, "mono_fw: " + out + "/stats.json: write failed (No space left on device)\n");
+  // The report's frame pairs (written before stats.json) may not fit either,
+  // each one line naming it; the report is not made without this run's stats.json.
+  std::string other_lines;
+  std::istringstream err(result.err);
+  for (std::string line; std::getline(err, line);) {
+    if (line.rfind("mono_fw: " + out + "/report_frames/", 0) == 0) {
+      EXPECT_NE(line.find(": cannot write the frame"), std::string::npos) << line;
+    } else {
+      other_lines += line + "\n";
+    }
+  }
+  EXPECT_EQ(other_lines, "mono_fw: " + out + "/stats.json: write failed (No space left on device)\nmono_fw: " + out +
+                             "/report.html: not written (its stats.json could not be written)\n");
+  EXPECT_FALSE(fs::exists(out + "/report.html"));
   EXPECT_EQ(ReadText(out + "/stats.json"), "previous run's stats\n");
   for (const char* name : {"CameraTrajectory.txt", "KeyFrameTrajectory.txt", "MapPoints.ply"}) {
     EXPECT_NE(result.out.find(out + "/" + name), std::string::npos) << name << " is not listed as written";
