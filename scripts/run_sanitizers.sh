@@ -228,10 +228,12 @@ case "$which" in
     compiler_env=(CXX=clang++ CC=clang)
     cmake_extra=(-DFWSLAM_FUZZ=ON "${ccache[@]}")
     # Built by clang (for libFuzzer), these cases miss their numeric bounds
-    # (or, KeypointGrid, a line's cell set) with no sanitizer report; they
-    # pass in the Release (gcc) suite. Left out here until the difference is
-    # understood (first clang run: 2026-12-22; see docs/benchmarks.md).
-    gtest_env=("GTEST_FILTER=-TwoViewReconstruction.PlanarSceneSelectsTheHomography:TwoViewReconstruction.FivePointFallbackNeverAcceptsThePlanarTwin:RotationFit.RecoversRotationDespiteOutliers:KeypointGrid.WindowQueryEqualsBruteForce:PoseOptimization.RotationPriorResolvesDegenerateGeometry:ContrastEnhancer.SameCornersKeepTheirDescriptorsAcrossAFlappingBeat")
+    # with no sanitizer report; they pass in the Release (gcc) suite. Likely
+    # cause: their random scenes are drawn in function arguments, whose order
+    # of evaluation gcc and clang choose differently, so clang's scenes are
+    # others, and the bounds hold for gcc's only. Left out here until that is
+    # fixed (first clang run: 2026-12-22; see docs/benchmarks.md).
+    gtest_env=("GTEST_FILTER=-TwoViewReconstruction.PlanarSceneSelectsTheHomography:TwoViewReconstruction.FivePointFallbackNeverAcceptsThePlanarTwin:RotationFit.RecoversRotationDespiteOutliers:PoseOptimization.RotationPriorResolvesDegenerateGeometry:ContrastEnhancer.SameCornersKeepTheirDescriptorsAcrossAFlappingBeat")
     run_one ci-asan address,undefined @ci-unit fuzz_all $(reuse_release_sequences "${prefix}ci-asan") "$@"
     [[ -x "${prefix}ci-asan/bin/fuzz_settings" ]] && ci_fuzz "${prefix}ci-asan"
     gtest_env=()

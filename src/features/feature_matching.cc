@@ -62,7 +62,14 @@ KeypointGrid::KeypointGrid(const std::vector<cv::KeyPoint>& keypoints, cv::Size 
   cols_ = std::max(1, static_cast<int>(std::ceil(image_size.width / cell_size_)));
   rows_ = std::max(1, static_cast<int>(std::ceil(image_size.height / cell_size_)));
   cells_.resize(static_cast<size_t>(cols_ * rows_));
+  min_x_ = min_y_ = 0.f;
+  max_x_ = cols_ * cell_size_;
+  max_y_ = rows_ * cell_size_;
   for (size_t i = 0; i < keypoints.size(); ++i) {
+    min_x_ = std::min(min_x_, keypoints[i].pt.x);
+    max_x_ = std::max(max_x_, keypoints[i].pt.x);
+    min_y_ = std::min(min_y_, keypoints[i].pt.y);
+    max_y_ = std::max(max_y_, keypoints[i].pt.y);
     const int cx = std::clamp(static_cast<int>(std::floor(keypoints[i].pt.x / cell_size_)), 0, cols_ - 1);
     const int cy = std::clamp(static_cast<int>(std::floor(keypoints[i].pt.y / cell_size_)), 0, rows_ - 1);
     cells_[static_cast<size_t>(cy * cols_ + cx)].push_back(static_cast<int>(i));
@@ -99,14 +106,18 @@ void KeypointGrid::CellsNearLine(const Vec3& line, float band_px, std::vector<in
   const int steps = walk_x ? cols_ : rows_;
   const int span = walk_x ? rows_ : cols_;
   const double p = walk_x ? a : b, q = walk_x ? b : a;  // p * u + q * v + c = 0, walking u.
+  // The edge cells also hold the keypoints beyond the grid (clamped there).
+  const double u_min = walk_x ? min_x_ : min_y_, u_max = walk_x ? max_x_ : max_y_;
+  const double v_min = walk_x ? min_y_ : min_x_, v_max = walk_x ? max_y_ : max_x_;
   for (int s = 0; s < steps; ++s) {
-    const double u0 = s * cell_size_, u1 = (s + 1) * cell_size_;
+    const double u0 = s == 0 ? u_min : s * cell_size_;
+    const double u1 = s == steps - 1 ? u_max : (s + 1) * cell_size_;
     const double va = (-c - p * u0) / q, vb = (-c - p * u1) / q;
     const double half = band_px / std::abs(q);
     const int lo = std::clamp(static_cast<int>(std::floor((std::min(va, vb) - half) / cell_size_)), 0, span - 1);
     const int hi = std::clamp(static_cast<int>(std::floor((std::max(va, vb) + half) / cell_size_)), 0, span - 1);
     // Bands wholly before or past the grid along v touch no cell.
-    if (std::max(va, vb) + half < 0.0 || std::min(va, vb) - half >= span * cell_size_) continue;
+    if (std::max(va, vb) + half < v_min || std::min(va, vb) - half > v_max) continue;
     for (int t = lo; t <= hi; ++t) {
       const int cell = walk_x ? t * cols_ + s : s * cols_ + t;
       const std::vector<int>& members = cells_[static_cast<size_t>(cell)];

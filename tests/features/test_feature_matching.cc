@@ -92,6 +92,24 @@ TEST(KeypointGrid, WindowQueryEqualsBruteForce) {
   }
 }
 
+// Keypoints beyond the image (undistorted ones can be) sit in the edge cells:
+// a line whose band passes them there still finds them (a clang build's
+// random keypoints of the test above found the case; gcc's draw did not).
+TEST(KeypointGrid, LineBandReachesKeypointsBeyondTheImage) {
+  std::vector<cv::KeyPoint> keypoints;
+  keypoints.emplace_back(cv::Point2f(-4.f, 95.5f), 31.f);  // Left of the image, on y = x + 99.5.
+  keypoints.emplace_back(cv::Point2f(300.f, -3.5f), 31.f);  // Above it, on y = -3.5.
+  keypoints.emplace_back(cv::Point2f(-3.5f, 200.f), 31.f);  // Left of it, on x = -3.5.
+  const KeypointGrid grid(keypoints, {640, 480});
+  std::vector<int> found;
+  const std::vector<std::pair<Vec3, int>> lines = {
+      {Vec3(1.0, -1.0, 99.5), 0}, {Vec3(0.0, 1.0, 3.5), 1}, {Vec3(1.0, 0.0, 3.5), 2}};
+  for (const auto& [line, index] : lines) {
+    grid.CellsNearLine(line, 2.f, &found);
+    EXPECT_NE(std::find(found.begin(), found.end(), index), found.end()) << "keypoint " << index;
+  }
+}
+
 TEST(SearchForInitialization, MostMatchesAreCorrectUnderASmallMotion) {
   const PlaneScene scene(21);
   const Features f1 = Extract(scene.image1), f2 = Extract(scene.image2);

@@ -40,6 +40,9 @@ class KeypointGrid {
   const std::vector<cv::KeyPoint>* keypoints_;
   float cell_size_;
   int cols_, rows_;
+  /// The keypoints' extent: those outside the image (undistorted ones can be)
+  /// sit in the edge cells, which CellsNearLine widens to reach them.
+  float min_x_ = 0.f, max_x_ = 0.f, min_y_ = 0.f, max_y_ = 0.f;
   std::vector<std::vector<int>> cells_;  // Row-major, cols_ x rows_.
 };
 
