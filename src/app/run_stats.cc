@@ -427,6 +427,20 @@ std::vector<std::string> ScaleWarnings(const RunSummary& s) {
   return warnings;
 }
 
+namespace {
+
+/// " stage value" for each stage, the value with `decimals` decimals.
+void AppendStages(std::ostringstream& text, const std::vector<std::pair<std::string, double>>& stages,
+                  int decimals) {
+  char value[64];
+  for (const auto& [stage, number] : stages) {
+    std::snprintf(value, sizeof(value), "%.*f", decimals, number);
+    text << ' ' << stage << ' ' << value;
+  }
+}
+
+}  // namespace
+
 std::string FormatRunSummary(const RunSummary& s) {
   std::ostringstream text;
   char line[256];
@@ -451,36 +465,21 @@ std::string FormatRunSummary(const RunSummary& s) {
     text << line;
   }
   text << "median ms   per frame:";
-  for (const auto& [stage, ms] : s.median_ms) {
-    std::snprintf(line, sizeof(line), " %s %.1f", stage.c_str(), ms);
-    text << line;
-  }
+  AppendStages(text, s.median_ms, 1);
   text << '\n';
   if (!s.mapping_median_ms.empty()) {
     text << "median ms   local mapping per keyframe:";
-    for (const auto& [stage, ms] : s.mapping_median_ms) {
-      std::snprintf(line, sizeof(line), " %s %.1f", stage.c_str(), ms);
-      text << line;
-    }
+    AppendStages(text, s.mapping_median_ms, 1);
     text << '\n';
     text << "keyframes   through each local-mapping stage:";
-    for (const auto& [stage, count] : s.mapping_keyframes) {
-      std::snprintf(line, sizeof(line), " %s %.0f", stage.c_str(), count);
-      text << line;
-    }
+    AppendStages(text, s.mapping_keyframes, 0);
     text << '\n';
   }
   if (!s.loop_mean_ms.empty()) {
     text << "loops       " << s.loops << " closed; mean ms per keyframe:";
-    for (const auto& [stage, ms] : s.loop_mean_ms) {
-      std::snprintf(line, sizeof(line), " %s %.1f", stage.c_str(), ms);
-      text << line;
-    }
+    AppendStages(text, s.loop_mean_ms, 1);
     if (!s.loop_correction_mean_ms.empty()) text << "; per correction:";
-    for (const auto& [stage, ms] : s.loop_correction_mean_ms) {
-      std::snprintf(line, sizeof(line), " %s %.1f", stage.c_str(), ms);
-      text << line;
-    }
+    AppendStages(text, s.loop_correction_mean_ms, 1);
     text << '\n';
   }
   if (!s.merges.empty()) {
@@ -492,10 +491,7 @@ std::string FormatRunSummary(const RunSummary& s) {
       text << line;
     }
     text << "); mean ms per merge:";
-    for (const auto& [stage, ms] : s.merge_mean_ms) {
-      std::snprintf(line, sizeof(line), " %s %.1f", stage.c_str(), ms);
-      text << line;
-    }
+    AppendStages(text, s.merge_mean_ms, 1);
     text << '\n';
   }
   std::snprintf(line, sizeof(line), "speed       %.1f FPS (%.1f s wall)\n", s.fps, s.wall_s);

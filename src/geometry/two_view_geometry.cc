@@ -65,6 +65,12 @@ double SquaredEpipolarDistance2(const Mat3& F12, const Vec2& x1, const Vec2& x2)
   return residual * residual / norm2;
 }
 
+Eigen::Matrix<double, 3, 4> ProjectionMatrix(const PinholeIntrinsics& k, const SE3& T_c_w) {
+  Eigen::Matrix<double, 3, 4> P;
+  P << T_c_w.rotation(), T_c_w.translation();
+  return k.K() * P;
+}
+
 bool TriangulateDLT(const Eigen::Matrix<double, 3, 4>& P1, const Eigen::Matrix<double, 3, 4>& P2,
                     const Vec2& x1, const Vec2& x2, Vec3* point) {
   // Each view gives two rows of A X = 0: x * P.row(2) - P.row(0), y * P.row(2) - P.row(1).

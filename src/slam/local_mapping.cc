@@ -163,9 +163,7 @@ void LocalMapping::CreateNewMapPoints(Map& map, const std::shared_ptr<KeyFrame>&
   const PinholeIntrinsics& K = keyframe->Intrinsics();
   const SE3 T1 = keyframe->T_c_w();
   const Vec3 O1 = keyframe->CameraCenter();
-  Eigen::Matrix<double, 3, 4> P1;
-  P1 << T1.rotation(), T1.translation();
-  P1 = K.K() * P1;
+  const Eigen::Matrix<double, 3, 4> P1 = ProjectionMatrix(K, T1);
   const ScalePyramid& pyramid = keyframe->Pyramid();
   const double ratio_factor = options_.scale_consistency_factor * pyramid.ScaleFactor();
 
@@ -182,9 +180,7 @@ void LocalMapping::CreateNewMapPoints(Map& map, const std::shared_ptr<KeyFrame>&
     if (!(median_depth > 0) || (O2 - O1).norm() / median_depth < options_.min_baseline_depth_ratio) continue;
 
     const Mat3 F12 = ORBmatcher::ComputeF12(*keyframe, *neighbour);
-    Eigen::Matrix<double, 3, 4> P2;
-    P2 << T2.rotation(), T2.translation();
-    P2 = neighbour->Intrinsics().K() * P2;
+    const Eigen::Matrix<double, 3, 4> P2 = ProjectionMatrix(neighbour->Intrinsics(), T2);
     for (const auto& [i1, i2] : matcher_.SearchForTriangulation(*keyframe, *neighbour, F12)) {
       const cv::KeyPoint& kp1 = keyframe->UndistortedKeypoint(i1);
       const cv::KeyPoint& kp2 = neighbour->UndistortedKeypoint(i2);

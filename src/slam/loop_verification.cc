@@ -220,11 +220,8 @@ void AddTriangulatedRatios(const std::vector<LoopWindowMember>& window,
     const KeyFrame& kb = *members[mb]->keyframe;
     const SE3 Ta = ka.T_c_w();
     const SE3 Tb = kb.T_c_w();
-    Eigen::Matrix<double, 3, 4> Pa, Pb;
-    Pa << Ta.rotation(), Ta.translation();
-    Pb << Tb.rotation(), Tb.translation();
-    Pa = ka.Intrinsics().K() * Pa;
-    Pb = kb.Intrinsics().K() * Pb;
+    const Eigen::Matrix<double, 3, 4> Pa = ProjectionMatrix(ka.Intrinsics(), Ta);
+    const Eigen::Matrix<double, 3, 4> Pb = ProjectionMatrix(kb.Intrinsics(), Tb);
     const cv::KeyPoint& kpa = ka.UndistortedKeypoint(ia);
     const cv::KeyPoint& kpb = kb.UndistortedKeypoint(ib);
     const Vec2 xa(kpa.pt.x, kpa.pt.y);

@@ -13,6 +13,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "bow/vocabulary.h"
 #include "fuzz_targets.h"
 #include "fwslam/core/error.h"
 #include "fwslam/features/descriptor.h"
@@ -34,15 +35,6 @@ constexpr size_t kWordRecordBytes = 4;
 // The atlas container (io/binary_archive.h): magic, version u32, payload size u64, CRC-32 u32.
 constexpr char kAtlasMagic[8] = {'F', 'W', 'A', 'T', 'L', 'A', 'S', '\0'};
 constexpr int kMaxDescriptorsTransformed = 8;
-
-uint64_t Fnv1a64(const std::string& bytes) {
-  uint64_t hash = 0xcbf29ce484222325ull;
-  for (const char c : bytes) {
-    hash ^= static_cast<uint8_t>(c);
-    hash *= 0x100000001b3ull;
-  }
-  return hash;
-}
 
 uint32_t GetU32(const std::string& bytes, size_t at) {
   uint32_t value = 0;
@@ -75,7 +67,7 @@ std::string RepairVocabulary(const std::string& bytes) {
   PutLittleEndian(&file, kNodeCountOffset, nodes);
   PutLittleEndian(&file, kWordCountOffset, words);
   PutLittleEndian(&file, kPayloadSizeOffset, payload);
-  AppendLittleEndian(&file, Fnv1a64(file));
+  AppendLittleEndian(&file, bow::Vocabulary::FileChecksum(reinterpret_cast<const uint8_t*>(file.data()), file.size()));
   return file;
 }
 

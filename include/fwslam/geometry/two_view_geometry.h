@@ -31,6 +31,9 @@ struct EpipolarSegment {
 };
 EpipolarSegment EpipolarSegmentOfRay(const Vec3& ray_1, const SE3& T_2_1, const PinholeIntrinsics& k2, int axis);
 
+/// The 3x4 projection matrix K [R | t] of a camera with intrinsics `k` at pose T_c_w.
+Eigen::Matrix<double, 3, 4> ProjectionMatrix(const PinholeIntrinsics& k, const SE3& T_c_w);
+
 /// Linear triangulation (DLT, Hartley-Zisserman 12.2) of one point seen at
 /// pixels x1, x2 by cameras with 3x4 projection matrices P1, P2. Returns false
 /// when the solution is at infinity (homogeneous w ~ 0).
